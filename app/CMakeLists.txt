@@ -1,0 +1,7 @@
+add_executable(flarelab
+    main.cpp
+    cmd_devices.cpp
+    cmd_frame.cpp)
+target_link_libraries(flarelab PRIVATE flarelab_engine CLI11::CLI11)
+target_compile_options(flarelab PRIVATE -Wno-deprecated-declarations)
+add_dependencies(flarelab flarelab_shaders)

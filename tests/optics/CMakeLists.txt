@@ -1,0 +1,3 @@
+add_executable(flarelab_optics_tests)
+target_link_libraries(flarelab_optics_tests PRIVATE flarelab_optics flarelab_test_support GTest::gtest_main)
+gtest_discover_tests(flarelab_optics_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
