@@ -1,4 +1,5 @@
 # Scene on the CPU: glTF loading, lights, IES profiles, colour, camera exposure. No Vulkan.
 add_library(flarelab_scene STATIC)
 target_link_libraries(flarelab_scene PUBLIC flarelab_core)
-target_sources(flarelab_scene PRIVATE)
+target_sources(flarelab_scene PRIVATE
+    exposure.cpp)
