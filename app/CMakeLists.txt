@@ -1,7 +1,9 @@
 add_executable(flarelab
     main.cpp
     cmd_devices.cpp
-    cmd_frame.cpp)
+    cmd_frame.cpp
+    cmd_lens.cpp
+    cmd_reference.cpp)
 target_link_libraries(flarelab PRIVATE flarelab_engine CLI11::CLI11)
 target_compile_options(flarelab PRIVATE -Wno-deprecated-declarations)
 add_dependencies(flarelab flarelab_shaders)

@@ -1,3 +1,5 @@
 add_executable(flarelab_optics_tests)
+target_sources(flarelab_optics_tests PRIVATE
+    glass_test.cpp)
 target_link_libraries(flarelab_optics_tests PRIVATE flarelab_optics flarelab_test_support GTest::gtest_main)
 gtest_discover_tests(flarelab_optics_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
