@@ -2,4 +2,7 @@
 add_library(flarelab_scene STATIC)
 target_link_libraries(flarelab_scene PUBLIC flarelab_core)
 target_sources(flarelab_scene PRIVATE
-    exposure.cpp)
+    cie1931.cpp
+    color_temperature.cpp
+    exposure.cpp
+    ies.cpp)
