@@ -1,6 +1,7 @@
 add_executable(flarelab_scene_tests)
 target_sources(flarelab_scene_tests PRIVATE
     color_temperature_test.cpp
+    dfg_test.cpp
     exposure_test.cpp
     ies_test.cpp
     light_units_test.cpp)
