@@ -1,10 +1,110 @@
 // flarelab lens info|draw|convert: the optics core on the command line.
 #include "commands.h"
 
+#include "core/error.h"
+#include "optics/ghosts.h"
+#include "optics/lens_io.h"
+#include "optics/paraxial.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <memory>
+
 namespace fl::app {
+namespace {
+
+struct LensArgs {
+    std::string file;
+    int config = 1;
+};
+
+void addLensArgs(CLI::App* cmd, LensArgs& a) {
+    cmd->add_option("file", a.file, "Lens file (.lens .zmx .dat .csv)")->required();
+    cmd->add_option("--config", a.config, "Zemax configuration (zoom position), 1-based")->check(CLI::PositiveNumber);
+}
+
+void printInfo(const optics::Lens& lens, bool json) {
+    const optics::ParaxialResult p = optics::analyseParaxial(lens);
+    const size_t ghosts = optics::enumerateGhosts(lens).size();
+    const int stop = lens.stopIndex();
+    if (json) {
+        nlohmann::ordered_json j;
+        j["name"] = lens.name;
+        j["source"] = lens.source;
+        j["surfaces"] = lens.refractingSurfaceCount();
+        j["surfaces_total"] = lens.surfaces.size();
+        j["stop_index"] = stop;
+        j["efl_mm"] = p.eflMm;
+        j["bfl_mm"] = p.bflMm;
+        j["fnumber"] = p.fNumber;
+        j["working_fnumber"] = p.workingFNumber;
+        j["nominal_fnumber"] = lens.nominalFNumber;
+        j["front_principal_plane_mm"] = p.frontPrincipalFromFirstVertexMm;
+        j["rear_principal_plane_mm"] = p.rearPrincipalFromLastVertexMm;
+        j["entrance_pupil_position_mm"] = p.entrancePupilFromFirstVertexMm;
+        j["entrance_pupil_diameter_mm"] = p.entrancePupilDiameterMm;
+        j["exit_pupil_position_mm"] = p.exitPupilFromLastVertexMm;
+        j["exit_pupil_diameter_mm"] = p.exitPupilDiameterMm;
+        j["sensor_mm"] = {lens.sensorWidthMm, lens.sensorHeightMm};
+        j["sensor_distance_mm"] = lens.sensorGapMm();
+        j["sensor_at_focus"] = !lens.sensorDistanceMm.has_value();
+        j["field_of_view_diagonal_deg"] = p.fieldOfViewDiagonalDeg;
+        j["total_track_mm"] = p.totalTrackMm;
+        j["has_dispersion"] = lens.hasDispersionData();
+        j["ghosts"] = ghosts;
+        std::printf("%s\n", j.dump(2).c_str());
+        return;
+    }
+    std::printf("name:            %s\n", lens.name.c_str());
+    if (!lens.source.empty()) std::printf("source:          %s\n", lens.source.c_str());
+    std::printf("surfaces:        %d refracting + %s (%zu in all)\n", lens.refractingSurfaceCount(),
+                stop >= 0 ? "stop" : "no stop", lens.surfaces.size());
+    if (stop >= 0) std::printf("stop:            surface %d (index %d), semi-aperture %.4g mm\n", stop + 1, stop,
+                               lens.surfaces[static_cast<size_t>(stop)].semiApertureMm);
+    std::printf("EFL:             %.4f mm\n", p.eflMm);
+    std::printf("BFL:             %.4f mm (paraxial focus behind the last vertex)\n", p.bflMm);
+    std::printf("sensor:          %.4g x %.4g mm at %.4f mm behind the last vertex (%s)\n", lens.sensorWidthMm,
+                lens.sensorHeightMm, lens.sensorGapMm(), lens.sensorDistanceMm ? "from the file" : "paraxial focus");
+    std::printf("f-number:        %.3f paraxial (EFL / entrance pupil)", p.fNumber);
+    if (lens.nominalFNumber > 0.0) std::printf(", nominal %.3g", lens.nominalFNumber);
+    std::printf("\nprincipal:       front %.4f mm from the first vertex, rear %.4f mm from the last vertex\n",
+                p.frontPrincipalFromFirstVertexMm, p.rearPrincipalFromLastVertexMm);
+    std::printf("entrance pupil:  diameter %.4f mm at %.4f mm from the first vertex\n", p.entrancePupilDiameterMm,
+                p.entrancePupilFromFirstVertexMm);
+    std::printf("exit pupil:      diameter %.4f mm at %.4f mm from the last vertex\n", p.exitPupilDiameterMm,
+                p.exitPupilFromLastVertexMm);
+    std::printf("field of view:   %.2f deg diagonal (paraxial, rectilinear)\n", p.fieldOfViewDiagonalDeg);
+    std::printf("dispersion:      %s\n", lens.hasDispersionData() ? "yes (Cauchy fit from nd, Vd)" : "no (constant nd)");
+    std::printf("ghosts:          %zu two-bounce paths\n", ghosts);
+}
+
+} // namespace
 
 void registerLensCommands(CLI::App& app) {
-    app.add_subcommand("lens", "Lens prescriptions: info, draw, convert")->require_subcommand(1);
+    CLI::App* lens = app.add_subcommand("lens", "Lens prescriptions: info, draw, convert");
+    lens->require_subcommand(1);
+
+    auto info = std::make_shared<LensArgs>();
+    auto json = std::make_shared<bool>(false);
+    CLI::App* infoCmd = lens->add_subcommand("info", "Paraxial data, stop, pupils and ghost count of a lens");
+    addLensArgs(infoCmd, *info);
+    infoCmd->add_flag("--json", *json, "Print one JSON object");
+    infoCmd->callback([info, json] { printInfo(optics::readLens(info->file, {info->config}), *json); });
+
+    auto conv = std::make_shared<LensArgs>();
+    auto out = std::make_shared<std::string>();
+    CLI::App* convCmd = lens->add_subcommand("convert", "Convert any supported lens file to the native .lens format");
+    addLensArgs(convCmd, *conv);
+    convCmd->add_option("out", *out, "Output .lens file")->required();
+    convCmd->callback([conv, out] {
+        if (std::filesystem::path(*out).extension() != ".lens") throwUserError(*out + ": the output must be a .lens file");
+        const optics::Lens lens = optics::readLens(conv->file, {conv->config});
+        optics::writeLensNative(lens, *out);
+        std::printf("wrote %s (%d surfaces, EFL %.4f mm)\n", out->c_str(), lens.refractingSurfaceCount(),
+                    optics::analyseParaxial(lens).eflMm);
+    });
+
 }
 
 } // namespace fl::app

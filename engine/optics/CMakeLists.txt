@@ -2,5 +2,11 @@
 add_library(flarelab_optics STATIC)
 target_link_libraries(flarelab_optics PUBLIC flarelab_core)
 target_sources(flarelab_optics PRIVATE
+    ghosts.cpp
     lens.cpp
+    lens_io.cpp
+    lens_io_csv.cpp
+    lens_io_native.cpp
+    lens_io_pbrt.cpp
+    lens_io_zemax.cpp
     paraxial.cpp)

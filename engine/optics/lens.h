@@ -60,6 +60,7 @@ struct Surface {
 struct Lens {
     std::string name;
     std::string source;            // patent or file it came from
+    std::vector<std::string> notes; // provenance and remarks, one line each
     double nominalFocalLengthMm = 0.0; // 0 = not given
     double nominalFNumber = 0.0;       // 0 = not given
     double sensorWidthMm = 36.0;
