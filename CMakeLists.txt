@@ -26,7 +26,8 @@ find_package(TinyGLTF REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
-add_compile_options(-Wall -Wextra)
+# -Wno-missing-field-initializers: Vulkan structs are zero-initialised by `VkFoo info{VK_STRUCTURE_TYPE_FOO}`.
+add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
 
 add_subdirectory(shaders)
 add_subdirectory(engine)

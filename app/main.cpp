@@ -24,6 +24,19 @@ int main(int argc, char** argv) {
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
+        // CLI11 reports an unknown command word as "a subcommand is required": name it instead.
+        if (argc > 1 && argv[1][0] != '-' && e.get_exit_code() != 0) {
+            bool known = false;
+            for (const CLI::App* sub : app.get_subcommands({}))
+                known = known || sub->get_name() == argv[1];
+            if (!known) {
+                std::string names;
+                for (const CLI::App* sub : app.get_subcommands({}))
+                    names += " " + sub->get_name();
+                std::fprintf(stderr, "flarelab: error: unknown command '%s'; commands:%s\n", argv[1], names.c_str());
+                return fl::kExitUserError;
+            }
+        }
         return app.exit(e);
     } catch (const fl::UserError& e) {
         std::fprintf(stderr, "flarelab: error: %s\n", e.what());

@@ -10,6 +10,12 @@
 namespace fl::test {
 
 CliResult runFlarelab(const std::vector<std::string>& args, const std::vector<std::string>& extraEnv) {
+    std::vector<std::string> argv = {FLARELAB_EXE};
+    argv.insert(argv.end(), args.begin(), args.end());
+    return runProcess(argv, extraEnv);
+}
+
+CliResult runProcess(const std::vector<std::string>& argvIn, const std::vector<std::string>& extraEnv) {
     int pipeFds[2];
     CliResult result;
     if (pipe(pipeFds) != 0)
@@ -23,13 +29,11 @@ CliResult runFlarelab(const std::vector<std::string>& args, const std::vector<st
         for (const std::string& e : extraEnv)
             putenv(strdup(e.c_str()));
         std::vector<char*> argv;
-        std::string exe = FLARELAB_EXE;
-        argv.push_back(exe.data());
-        std::vector<std::string> copy = args;
+        std::vector<std::string> copy = argvIn;
         for (std::string& a : copy)
             argv.push_back(a.data());
         argv.push_back(nullptr);
-        execv(exe.c_str(), argv.data());
+        execvp(copy[0].c_str(), argv.data());
         _exit(127);
     }
     close(pipeFds[1]);

@@ -1,0 +1,3 @@
+target_sources(flarelab_engine PRIVATE
+    atomic_file.cpp
+    image_io.cpp)

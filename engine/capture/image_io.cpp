@@ -1,0 +1,136 @@
+#include "capture/image_io.h"
+
+#include "capture/atomic_file.h"
+#include "core/error.h"
+
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+#include <ImfOutputFile.h>
+#include <ImfStandardAttributes.h>
+#include <ImfStringAttribute.h>
+#include <Imath/half.h>
+
+#include <stb_image.h>
+#include <stb_image_write.h>
+
+#include <set>
+
+namespace fl {
+namespace {
+
+const char* kChannels[4] = {"R", "G", "B", "A"};
+
+std::string channelName(const std::string& layer, int c) {
+    return layer.empty() ? kChannels[c] : layer + "." + kChannels[c];
+}
+
+} // namespace
+
+void writeExr(const std::string& path, int width, int height, const std::vector<ExrLayer>& layers,
+              const std::map<std::string, std::string>& attributes, ExrPixelType type) {
+    const size_t count = size_t(width) * size_t(height);
+    writeAtomically(path, [&](const std::string& temp) {
+        Imf::Header header(width, height);
+        header.compression() = Imf::ZIP_COMPRESSION;
+        for (const auto& [key, value] : attributes)
+            header.insert(key, Imf::StringAttribute(value));
+        Imf::PixelType pixelType = type == ExrPixelType::Half ? Imf::HALF : Imf::FLOAT;
+        // Planar copies per channel: OpenEXR reads strided memory, but half needs its own storage anyway.
+        std::vector<std::vector<Imath::half>> halves;
+        std::vector<std::vector<float>> floats;
+        Imf::FrameBuffer frame;
+        for (const ExrLayer& layer : layers) {
+            for (int c = 0; c < 4; ++c) {
+                std::string name = channelName(layer.name, c);
+                header.channels().insert(name, Imf::Channel(pixelType));
+                if (pixelType == Imf::HALF) {
+                    halves.emplace_back(count);
+                    for (size_t i = 0; i < count; ++i)
+                        halves.back()[i] = Imath::half(layer.rgba[i * 4 + c]);
+                    frame.insert(name, Imf::Slice(Imf::HALF, reinterpret_cast<char*>(halves.back().data()),
+                                                  sizeof(Imath::half), sizeof(Imath::half) * width));
+                } else {
+                    floats.emplace_back(count);
+                    for (size_t i = 0; i < count; ++i)
+                        floats.back()[i] = layer.rgba[i * 4 + c];
+                    frame.insert(name, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(floats.back().data()),
+                                                  sizeof(float), sizeof(float) * width));
+                }
+            }
+        }
+        try {
+            Imf::OutputFile file(temp.c_str(), header);
+            file.setFrameBuffer(frame);
+            file.writePixels(height);
+        } catch (const std::exception& e) {
+            throwUserError(path, 0, std::string("cannot write EXR: ") + e.what());
+        }
+    });
+}
+
+ExrImage readExr(const std::string& path) {
+    ExrImage image;
+    try {
+        Imf::InputFile file(path.c_str());
+        const Imf::Header& header = file.header();
+        Imath::Box2i dw = header.dataWindow();
+        image.width = dw.max.x - dw.min.x + 1;
+        image.height = dw.max.y - dw.min.y + 1;
+        for (auto it = header.begin(); it != header.end(); ++it)
+            if (auto* s = dynamic_cast<const Imf::StringAttribute*>(&it.attribute()))
+                image.attributes[it.name()] = s->value();
+        std::set<std::string> layerNames;
+        header.channels().layers(layerNames);
+        bool hasDefault = false;
+        for (auto it = header.channels().begin(); it != header.channels().end(); ++it)
+            if (std::string(it.name()).find('.') == std::string::npos)
+                hasDefault = true;
+        if (hasDefault)
+            image.layers.push_back("");
+        image.layers.insert(image.layers.end(), layerNames.begin(), layerNames.end());
+        const size_t count = size_t(image.width) * image.height;
+        Imf::FrameBuffer frame;
+        for (const std::string& layer : image.layers) {
+            std::vector<float>& rgba = image.rgba[layer];
+            rgba.assign(count * 4, 0.0f);
+            for (int c = 0; c < 4; ++c) {
+                char* base = reinterpret_cast<char*>(rgba.data() + c) -
+                             (size_t(dw.min.x) + size_t(dw.min.y) * image.width) * 4 * sizeof(float);
+                frame.insert(channelName(layer, c), Imf::Slice(Imf::FLOAT, base, 4 * sizeof(float),
+                                                               4 * sizeof(float) * image.width, 1, 1,
+                                                               c == 3 ? 1.0 : 0.0));
+            }
+        }
+        file.setFrameBuffer(frame);
+        file.readPixels(dw.min.y, dw.max.y);
+    } catch (const UserError&) {
+        throw;
+    } catch (const std::exception& e) {
+        throwUserError(path, 0, std::string("cannot read EXR: ") + e.what());
+    }
+    return image;
+}
+
+void writePng(const std::string& path, int width, int height, const std::vector<uint8_t>& rgba8) {
+    if (rgba8.size() != size_t(width) * height * 4)
+        throwUserError(path, 0, "PNG data size does not match its dimensions");
+    writeAtomically(path, [&](const std::string& temp) {
+        if (!stbi_write_png(temp.c_str(), width, height, 4, rgba8.data(), width * 4))
+            throwUserError(path, 0, "cannot write PNG");
+    });
+}
+
+PngImage readPng(const std::string& path) {
+    PngImage image;
+    int channels = 0;
+    unsigned char* data = stbi_load(path.c_str(), &image.width, &image.height, &channels, 4);
+    if (!data)
+        throwUserError(path, 0, std::string("cannot read image: ") + stbi_failure_reason());
+    image.rgba8.assign(data, data + size_t(image.width) * image.height * 4);
+    stbi_image_free(data);
+    return image;
+}
+
+} // namespace fl

@@ -1,0 +1,12 @@
+target_sources(flarelab_engine PRIVATE
+    vk_check.cpp
+    context.cpp
+    resources.cpp
+    pipelines.cpp
+    presenter_headless.cpp
+    presenter_window.cpp
+    frame_loop.cpp
+    timestamps.cpp)
+target_compile_definitions(flarelab_engine PRIVATE
+    FLARELAB_GLSLANG="${GLSLANG_VALIDATOR}"
+    FLARELAB_SHADER_SOURCE_DIR="${CMAKE_SOURCE_DIR}/shaders")

@@ -1,0 +1,53 @@
+#pragma once
+// Buffers and images with their memory: plain structs with create/destroy. The owner destroys them before
+// the Context. Also one-shot command submission and layout transitions.
+
+#include "gpu/context.h"
+
+#include <functional>
+#include <vector>
+
+namespace fl::gpu {
+
+struct Buffer {
+    VkBuffer buffer = VK_NULL_HANDLE;
+    VkDeviceMemory memory = VK_NULL_HANDLE;
+    VkDeviceSize size = 0;
+    void* mapped = nullptr; // host-visible buffers stay mapped
+};
+
+struct Image {
+    VkImage image = VK_NULL_HANDLE;
+    VkDeviceMemory memory = VK_NULL_HANDLE;
+    VkImageView view = VK_NULL_HANDLE;
+    VkFormat format = VK_FORMAT_UNDEFINED;
+    VkExtent2D extent{};
+    VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT;
+};
+
+enum class MemoryKind { DeviceLocal, HostVisible };
+
+uint32_t findMemoryType(const Context& ctx, uint32_t typeBits, VkMemoryPropertyFlags flags);
+
+Buffer createBuffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, MemoryKind kind);
+void destroyBuffer(const Context& ctx, Buffer& buffer);
+
+Image createImage2D(const Context& ctx, VkExtent2D extent, VkFormat format, VkImageUsageFlags usage);
+void destroyImage(const Context& ctx, Image& image);
+
+// Records with `record`, submits on the context's queue and waits for completion.
+void submitNow(const Context& ctx, const std::function<void(VkCommandBuffer)>& record);
+
+// A full-subresource layout transition with synchronization2 (conservative stage masks).
+void transitionImage(VkCommandBuffer cmd, VkImage image, VkImageLayout from, VkImageLayout to,
+                     VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT);
+
+// Copies a 2D colour image (in `layout`, which it keeps) to host memory, tightly packed.
+std::vector<uint8_t> readbackImage(const Context& ctx, VkImage image, VkImageLayout layout, VkExtent2D extent,
+                                   uint32_t bytesPerPixel);
+
+// Uploads `bytes` into a device-local buffer through a staging buffer.
+Buffer createDeviceBufferWithData(const Context& ctx, const void* bytes, VkDeviceSize size,
+                                  VkBufferUsageFlags usage);
+
+} // namespace fl::gpu

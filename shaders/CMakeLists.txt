@@ -1,0 +1,26 @@
+# GLSL -> SPIR-V at build time into build/shaders, with included headers tracked through depfiles.
+set(FLARELAB_SHADERS
+    fullscreen.vert
+    sky.frag
+    mesh.vert
+    mesh.frag
+    tonemap.frag
+    test_flat.vert
+    test_flat.frag)
+
+set(spirv_outputs)
+foreach(shader ${FLARELAB_SHADERS})
+    set(source ${CMAKE_CURRENT_SOURCE_DIR}/${shader})
+    set(output ${FLARELAB_SHADER_DIR}/${shader}.spv)
+    add_custom_command(
+        OUTPUT ${output}
+        COMMAND ${CMAKE_COMMAND} -E make_directory ${FLARELAB_SHADER_DIR}
+        COMMAND ${GLSLANG_VALIDATOR} --target-env vulkan1.3 -I${CMAKE_CURRENT_SOURCE_DIR}
+                --depfile ${output}.d -o ${output} ${source}
+        DEPENDS ${source}
+        DEPFILE ${output}.d
+        COMMENT "glslang ${shader}"
+        VERBATIM)
+    list(APPEND spirv_outputs ${output})
+endforeach()
+add_custom_target(flarelab_shaders ALL DEPENDS ${spirv_outputs})

@@ -1,0 +1,19 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#include "shared.h"
+// A sky gradient between zenith and horizon radiance, a darker ground below the horizon, and the sun disc.
+layout(set = 0, binding = 0) uniform Frame { FrameConstants frame; };
+layout(location = 0) in vec2 inUv;
+layout(location = 0) out vec4 outColor;
+
+void main() {
+    vec4 nearPoint = frame.worldFromClip * vec4(inUv * 2.0 - 1.0, 1.0, 1.0);
+    vec3 dir = normalize(nearPoint.xyz / nearPoint.w - frame.cameraPositionWorld.xyz);
+    float up = dir.y;
+    vec3 sky = mix(frame.skyHorizonRadiance.rgb, frame.skyZenithRadiance.rgb, pow(clamp(up, 0.0, 1.0), 0.5));
+    vec3 ground = frame.skyHorizonRadiance.rgb * 0.25;
+    vec3 color = up >= 0.0 ? sky : ground;
+    if (dot(dir, frame.sunDirectionWorld.xyz) >= frame.sunDirectionWorld.w)
+        color = frame.sunDiscRadiance.rgb;
+    outColor = vec4(min(color, vec3(60000.0)), 1.0);
+}

@@ -1,0 +1,88 @@
+// EXR and PNG files: every value survives a round trip; interrupted writes leave no file behind.
+#include "capture/atomic_file.h"
+#include "capture/image_io.h"
+#include "core/error.h"
+#include "support/run_cli.h"
+
+#include <gtest/gtest.h>
+
+#include <Imath/half.h>
+
+#include <filesystem>
+#include <random>
+
+namespace fl::test {
+namespace {
+
+std::vector<float> randomPixels(int w, int h, unsigned seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> dist(-2.0f, 60000.0f);
+    std::vector<float> v(size_t(w) * h * 4);
+    for (float& x : v)
+        x = dist(rng);
+    return v;
+}
+
+TEST(Exr, FloatRoundTripIsExactForEveryValueAndLayer) {
+    const int w = 37, h = 23;
+    std::vector<float> beauty = randomPixels(w, h, 1), flare = randomPixels(w, h, 2);
+    std::string path = makeTempDir("exr") + "/f.exr";
+    writeExr(path, w, h, {{"", beauty.data()}, {"flare", flare.data()}}, {{"flarelab.scene", "x"}},
+             ExrPixelType::Float);
+    ExrImage img = readExr(path);
+    ASSERT_EQ(img.width, w);
+    ASSERT_EQ(img.height, h);
+    ASSERT_EQ(img.layers.size(), 2u);
+    EXPECT_EQ(img.attributes["flarelab.scene"], "x");
+    EXPECT_EQ(img.rgba[""], beauty);
+    EXPECT_EQ(img.rgba["flare"], flare);
+}
+
+TEST(Exr, HalfRoundTripEqualsHalfRounding) {
+    const int w = 16, h = 9;
+    std::vector<float> pixels = randomPixels(w, h, 3);
+    std::string path = makeTempDir("exr") + "/h.exr";
+    writeExr(path, w, h, {{"", pixels.data()}}, {});
+    ExrImage img = readExr(path);
+    for (size_t i = 0; i < pixels.size(); ++i)
+        ASSERT_EQ(img.rgba[""][i], float(Imath::half(pixels[i]))) << i;
+}
+
+TEST(Png, RoundTripIsExact) {
+    const int w = 31, h = 17;
+    std::vector<uint8_t> rgba(size_t(w) * h * 4);
+    for (size_t i = 0; i < rgba.size(); ++i)
+        rgba[i] = uint8_t((i * 37 + 11) % 256);
+    std::string path = makeTempDir("png") + "/p.png";
+    writePng(path, w, h, rgba);
+    PngImage img = readPng(path);
+    EXPECT_EQ(img.width, w);
+    EXPECT_EQ(img.height, h);
+    EXPECT_EQ(img.rgba8, rgba);
+}
+
+TEST(AtomicFile, FailedWriteLeavesNoFile) {
+    std::string dir = makeTempDir("atomic");
+    std::string path = dir + "/out.exr";
+    EXPECT_THROW(writeAtomically(path,
+                                 [](const std::string& temp) {
+                                     FILE* f = fopen(temp.c_str(), "wb");
+                                     fputs("partial", f);
+                                     fclose(f);
+                                     throw std::runtime_error("interrupted");
+                                 }),
+                 std::runtime_error);
+    EXPECT_TRUE(std::filesystem::is_empty(dir));
+}
+
+TEST(Exr, MissingFileNamesThePath) {
+    try {
+        readExr("/nonexistent/x.exr");
+        FAIL();
+    } catch (const UserError& e) {
+        EXPECT_NE(std::string(e.what()).find("/nonexistent/x.exr"), std::string::npos);
+    }
+}
+
+} // namespace
+} // namespace fl::test

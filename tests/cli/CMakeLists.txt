@@ -1,0 +1,4 @@
+add_executable(flarelab_cli_tests cli_test.cpp)
+target_link_libraries(flarelab_cli_tests PRIVATE flarelab_test_support flarelab_core GTest::gtest_main)
+add_dependencies(flarelab_cli_tests flarelab)
+gtest_discover_tests(flarelab_cli_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

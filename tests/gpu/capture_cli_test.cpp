@@ -1,0 +1,38 @@
+// `flarelab capture` as a user runs it: exit code, files that standard readers open, metadata, no temp files.
+#include "capture/image_io.h"
+#include "support/run_cli.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+namespace fl::test {
+namespace {
+
+TEST(CaptureCli, WritesReadableExrAndPng) {
+    std::string out = makeTempDir("capture");
+    CliResult r = runFlarelab({"capture", "--out", out, "--width", "200", "--height", "120"}, {"FLARELAB_VALIDATE=1"});
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    ExrImage exr = readExr(out + "/frame_0000.exr");
+    EXPECT_EQ(exr.width, 200);
+    EXPECT_EQ(exr.height, 120);
+    EXPECT_EQ(exr.attributes["flarelab.version"], FLARELAB_VERSION);
+    EXPECT_EQ(exr.attributes["flarelab.scene"], "demo");
+    EXPECT_FALSE(exr.attributes["flarelab.camera"].empty());
+    EXPECT_NEAR(std::stod(exr.attributes["flarelab.exposure"]), 1.0 / (1.2 * std::exp2(15.0)), 1e-12);
+    for (float v : exr.rgba[""])
+        ASSERT_TRUE(std::isfinite(v));
+    PngImage png = readPng(out + "/frame_0000.png");
+    EXPECT_EQ(png.width, 200);
+    EXPECT_EQ(png.height, 120);
+    for (const auto& entry : std::filesystem::directory_iterator(out))
+        EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+    // exrheader (Debian package openexr) must open it too.
+    CliResult header = runProcess({"exrheader", out + "/frame_0000.exr"});
+    EXPECT_EQ(header.exitCode, 0) << header.output;
+    EXPECT_NE(header.output.find("flarelab.scene"), std::string::npos) << header.output;
+}
+
+} // namespace
+} // namespace fl::test
