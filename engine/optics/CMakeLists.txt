@@ -2,6 +2,7 @@
 add_library(flarelab_optics STATIC)
 target_link_libraries(flarelab_optics PUBLIC flarelab_core)
 target_sources(flarelab_optics PRIVATE
+    coating.cpp
     ghosts.cpp
     lens.cpp
     lens_io.cpp
@@ -9,4 +10,5 @@ target_sources(flarelab_optics PRIVATE
     lens_io_native.cpp
     lens_io_pbrt.cpp
     lens_io_zemax.cpp
-    paraxial.cpp)
+    paraxial.cpp
+    trace.cpp)

@@ -17,7 +17,7 @@ namespace {
 using detail::LineContext;
 
 struct ZemaxSurface {
-    int line = 0;
+    int line = 0, thicknessLine = 0;
     std::string type = "STANDARD";
     double curvature = 0.0, conic = 0.0, thickness = 0.0, semiDiameter = 0.0;
     bool infiniteThickness = false, stop = false, hasGlass = false;
@@ -104,6 +104,7 @@ Lens parseLensZemax(const TextFile& file, int config) {
                 }
             } else if (key == "DISZ") {
                 if (t.size() < 2) ctx.fail("DISZ without a value");
+                s.thicknessLine = ctx.line;
                 if (t[1] == "INFINITY") s.infiniteThickness = true;
                 else s.thickness = ctx.number(t[1], "DISZ");
             } else if (key == "GLAS") {
@@ -153,7 +154,8 @@ Lens parseLensZemax(const TextFile& file, int config) {
         ctx.fail("configuration " + std::to_string(config) + " out of range 1.." + std::to_string(configs));
     for (const auto& [surface, row] : thic) {
         if (surface < 0 || surface >= static_cast<long>(surfs.size())) LineContext{file, row.line}.fail("THIC surface out of range");
-        surfs[static_cast<size_t>(surface)].thickness = row.value, surfs[static_cast<size_t>(surface)].infiniteThickness = false;
+        ZemaxSurface& z = surfs[static_cast<size_t>(surface)];
+        z.thickness = row.value, z.infiniteThickness = false, z.thicknessLine = row.line;
     }
     for (const auto& [surface, row] : sdia) {
         if (surface < 0 || surface >= static_cast<long>(surfs.size())) LineContext{file, row.line}.fail("SDIA surface out of range");
@@ -165,9 +167,10 @@ Lens parseLensZemax(const TextFile& file, int config) {
     for (size_t i = 1; i + 1 < surfs.size(); ++i) {
         const ZemaxSurface& z = surfs[i];
         LineContext at{file, z.line};
-        if (z.infiniteThickness) at.fail("infinite thickness inside the lens");
+        const LineContext atThickness{file, z.thicknessLine ? z.thicknessLine : z.line};
+        if (z.infiniteThickness) atThickness.fail("infinite thickness inside the lens");
         if (!(z.semiDiameter > 0.0)) at.fail("missing semi-diameter (DIAM)");
-        if (z.thickness < 0.0) at.fail("negative thickness (reflective or folded designs are not supported)");
+        if (z.thickness < 0.0) atThickness.fail("negative thickness (reflective or folded designs are not supported)");
         Surface out;
         if (z.stop) {
             if (z.curvature != 0.0 || z.type != "STANDARD") at.fail("a curved or aspheric aperture stop is not supported");

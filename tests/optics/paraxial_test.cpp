@@ -1,0 +1,115 @@
+// Paraxial analysis against independent values: lensmaker's formula and Gullstrand's combination computed
+// here, and the published figures of the library lenses (copied from the prescriptions' README).
+#include "optics/paraxial.h"
+#include "test_lenses.h"
+
+#include <gtest/gtest.h>
+
+namespace fl::optics {
+namespace {
+
+using test::sphere;
+
+struct ThickLens {
+    double r1, r2, d, n;
+    double power() const { return (n - 1.0) * (1.0 / r1 - 1.0 / r2 + (n - 1.0) * d / (n * r1 * r2)); }
+    // Principal planes relative to the front and rear vertex (Hecht, Optics, 6.2).
+    double frontPrincipal() const { return -(n - 1.0) * d / (n * r2 * power()); }
+    double rearPrincipal() const { return -(n - 1.0) * d / (n * r1 * power()); }
+};
+
+TEST(Paraxial, ThickSingletMatchesLensmaker) {
+    const ThickLens t{50.0, -200.0, 5.0, 1.5168};
+    Lens lens;
+    lens.surfaces = {test::stop(2.0, 8.0), sphere(t.r1, t.d, Medium{t.n, 0.0}, 12.0), sphere(t.r2, 90.0, Medium::air(), 12.0)};
+    const ParaxialResult p = analyseParaxial(lens);
+    const double f = 1.0 / t.power();
+    EXPECT_NEAR(p.eflMm, f, 1e-9 * f);
+    EXPECT_NEAR(p.bflMm, f + t.rearPrincipal(), 1e-9 * f);
+    EXPECT_NEAR(p.frontPrincipalFromFirstVertexMm, 2.0 + t.frontPrincipal(), 1e-9 * f);
+    // The stop is in front of everything: it is the entrance pupil.
+    EXPECT_NEAR(p.entrancePupilDiameterMm, 16.0, 1e-12);
+    EXPECT_NEAR(p.entrancePupilFromFirstVertexMm, 0.0, 1e-12);
+    EXPECT_NEAR(p.fNumber, f / 16.0, 1e-9);
+}
+
+TEST(Paraxial, CementedDoubletMatchesGullstrand) {
+    // Two thick lenses in contact, each by the lensmaker's formula, combined with Gullstrand's equation.
+    const ThickLens a{61.07, -28.0, 6.0, 1.5168}, b{-28.0, -91.5, 2.5, 1.6727};
+    const double e = b.frontPrincipal() - a.rearPrincipal(); // H'_a to H_b
+    const double phi = a.power() + b.power() - e * a.power() * b.power();
+    const double bfl = b.rearPrincipal() - e * a.power() / phi + 1.0 / phi;
+    Lens lens;
+    // The stop sits 3 mm behind the doublet, in air.
+    lens.surfaces = {sphere(a.r1, a.d, Medium{a.n, 0.0}, 15.0), sphere(a.r2, b.d, Medium{b.n, 0.0}, 15.0),
+                     sphere(b.r2, 3.0, Medium::air(), 15.0), test::stop(80.0, 14.0)};
+    const ParaxialResult p = analyseParaxial(lens);
+    EXPECT_NEAR(p.eflMm, 1.0 / phi, 1e-9 / phi);
+    EXPECT_NEAR(p.bflMm, bfl - 3.0, 1e-8); // measured from the stop, the last surface
+    // The stop behind the lens is the exit pupil; the entrance pupil is its image through the doublet.
+    EXPECT_NEAR(p.exitPupilDiameterMm, 28.0, 1e-12);
+}
+
+TEST(Paraxial, AngenieuxBackFocusIsNotItsLastGap) {
+    const Lens lens = test::libraryLens("angenieux.lens");
+    const ParaxialResult p = analyseParaxial(lens);
+    EXPECT_NEAR(p.eflMm, 106.5, 0.05);
+    EXPECT_NEAR(p.bflMm, 54.3, 0.05);
+    EXPECT_DOUBLE_EQ(lens.surfaces.back().thicknessMm, 40.0);
+    EXPECT_NEAR(lens.sensorGapMm(), p.bflMm, 1e-12); // the sensor goes to the focus, not to 40 mm
+    EXPECT_FALSE(lens.hasDispersionData());
+}
+
+TEST(Paraxial, NikonTable) {
+    const Lens lens = test::libraryLens("nikon-28-75mm.lens");
+    const ParaxialResult p = analyseParaxial(lens);
+    EXPECT_NEAR(p.eflMm, 28.90, 0.005);
+    EXPECT_NEAR(p.bflMm, 39.68, 0.005);
+    EXPECT_EQ(lens.refractingSurfaceCount(), 27);
+    EXPECT_EQ(lens.stopIndex(), 14);
+    EXPECT_TRUE(lens.hasDispersionData());
+}
+
+struct Published {
+    const char* file;
+    int config;
+    double eflMm;
+};
+
+TEST(Paraxial, LibraryLensesMatchPublishedFocalLengths) {
+    const Published lenses[] = {
+        {"dgauss-50mm.lens", 1, 50.36},
+        {"nikon-af-s-50mm-f1.4g.lens", 1, 51.60},
+        {"zeiss-planar-50mm-f1.4.lens", 1, 50.00},
+        {"leica-apo-summicron-m-35mm-f2-asph.lens", 1, 34.99},
+        {"canon-ef-200mm-f2.8l-ii.lens", 1, 195.2},
+        {"nikon-af-fisheye-10.5mm-f2.8g.lens", 1, 10.56},
+        {"nikon-af-s-24-70mm-f2.8g.lens", 1, 24.78},
+        {"nikon-af-s-24-70mm-f2.8g-config2.lens", 1, 51.99},
+        {"nikon-af-s-24-70mm-f2.8g-config3.lens", 1, 67.69},
+        {"arri-zeiss-master-prime-100mm-t1.3.lens", 1, 99.79},
+        {"sony-sonnar-fe-55mm-f1.8-za.lens", 1, 53.61},
+    };
+    for (const Published& l : lenses) {
+        SCOPED_TRACE(l.file);
+        EXPECT_NEAR(analyseParaxial(test::libraryLens(l.file)).eflMm, l.eflMm, 1e-3 * l.eflMm);
+    }
+}
+
+TEST(Paraxial, ZemaxConfigurationsFromTheOriginalFile) {
+    const std::string zmx = fl::test::repoPath("lenses/source/zmx/nikon-af-s-24-70mm-f2.8g.zmx");
+    const double efl[] = {24.78, 51.99, 67.69};
+    for (int c = 1; c <= 3; ++c)
+        EXPECT_NEAR(analyseParaxial(readLens(zmx, {c})).eflMm, efl[c - 1], 1e-3 * efl[c - 1]) << "config " << c;
+}
+
+TEST(Paraxial, UnitsAreConverted) {
+    const double mm = analyseParaxial(readLens(test::testData("good-singlet.zmx"))).eflMm;
+    const double cm = analyseParaxial(readLens(test::testData("good-singlet-cm.zmx"))).eflMm;
+    EXPECT_NEAR(mm, cm, 1e-9 * mm);
+    const ThickLens t{50.0, -200.0, 5.0, 1.5168};
+    EXPECT_NEAR(mm, 1.0 / t.power(), 1e-9 * mm);
+}
+
+} // namespace
+} // namespace fl::optics
