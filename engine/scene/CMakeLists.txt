@@ -7,5 +7,12 @@ target_sources(flarelab_scene PRIVATE
     dfg.cpp
     environment.cpp
     exposure.cpp
-    ies.cpp)
-target_link_libraries(flarelab_scene PRIVATE PkgConfig::STB)
+    gltf_lights.cpp
+    gltf_loader.cpp
+    gltf_materials.cpp
+    gltf_meshes.cpp
+    ies.cpp
+    mesh_geometry.cpp
+    sun.cpp)
+# libtinygltf.so carries the tinygltf implementation; images are decoded with libstb's stb_image.
+target_link_libraries(flarelab_scene PRIVATE TinyGLTF::TinyGLTF PkgConfig::STB)
