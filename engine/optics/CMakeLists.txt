@@ -11,4 +11,6 @@ target_sources(flarelab_optics PRIVATE
     lens_io_pbrt.cpp
     lens_io_zemax.cpp
     paraxial.cpp
+    reference.cpp
+    spectrum.cpp
     trace.cpp)
