@@ -1,14 +1,18 @@
 // flarelab lens info|draw|convert: the optics core on the command line.
 #include "commands.h"
 
+#include "capture/image_io.h"
 #include "core/error.h"
 #include "optics/ghosts.h"
+#include "optics/lens_draw.h"
 #include "optics/lens_io.h"
 #include "optics/paraxial.h"
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <memory>
 
 namespace fl::app {
@@ -79,6 +83,46 @@ void printInfo(const optics::Lens& lens, bool json) {
     std::printf("ghosts:          %zu two-bounce paths\n", ghosts);
 }
 
+void registerDraw(CLI::App* lens) {
+    struct DrawArgs {
+        LensArgs lens;
+        std::string out, ghost;
+        double fieldDeg = 0.0;
+        int width = 1600;
+    };
+    auto a = std::make_shared<DrawArgs>();
+    CLI::App* cmd = lens->add_subcommand("draw", "Cross-section to scale with ray fans (SVG or PNG)");
+    addLensArgs(cmd, a->lens);
+    cmd->add_option("--out", a->out, "Output .svg or .png")->required();
+    cmd->add_option("--ghost", a->ghost, "Also draw this ghost's path: A,B (1-based surface numbers)");
+    cmd->add_option("--field-deg", a->fieldDeg, "Field angle of the off-axis fan (default: half the field, at most 30)");
+    cmd->add_option("--width", a->width, "PNG width in pixels")->check(CLI::Range(64, 16384));
+    cmd->callback([a] {
+        const std::string ext = std::filesystem::path(a->out).extension().string();
+        if (ext != ".svg" && ext != ".png") throwUserError(a->out + ": the output must be .svg or .png");
+        if (!(std::abs(a->fieldDeg) < 89.0)) throwUserError("--field-deg must be below 89 degrees");
+        const optics::Lens lens = optics::readLens(a->lens.file, {a->lens.config});
+        optics::DrawSettings s;
+        s.fieldDeg = a->fieldDeg;
+        if (!a->ghost.empty()) s.ghost = optics::parseGhost(lens, a->ghost);
+        const optics::LensDrawing d = optics::drawLens(lens, s);
+        if (ext == ".svg") {
+            const std::string tmp = a->out + ".tmp";
+            {
+                std::ofstream out(tmp);
+                out << optics::drawingToSvg(d, lens.name);
+                if (!out) throwUserError(a->out + ": cannot write");
+            }
+            std::filesystem::rename(tmp, a->out);
+        } else {
+            int height = 0;
+            const std::vector<std::uint8_t> rgba = optics::rasteriseDrawing(d, a->width, height);
+            writePng(a->out, a->width, height, rgba);
+        }
+        std::printf("wrote %s\n", a->out.c_str());
+    });
+}
+
 } // namespace
 
 void registerLensCommands(CLI::App& app) {
@@ -104,6 +148,8 @@ void registerLensCommands(CLI::App& app) {
         std::printf("wrote %s (%d surfaces, EFL %.4f mm)\n", out->c_str(), lens.refractingSurfaceCount(),
                     optics::analyseParaxial(lens).eflMm);
     });
+
+    registerDraw(lens);
 
 }
 

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -185,6 +186,41 @@ TEST(LensIo, ConvertWritesTheSameLens) {
     EXPECT_TRUE(readLens(out).surfaces == test::libraryLens("angenieux.lens").surfaces);
     EXPECT_EQ(fl::test::runFlarelab({"lens", "convert", test::testData("bad-kind.csv"), dir + "/x.lens"}).exitCode, 1);
     EXPECT_FALSE(std::filesystem::exists(dir + "/x.lens"));
+}
+
+} // namespace
+} // namespace fl::optics
+
+namespace fl::optics {
+namespace {
+
+TEST(LensDraw, SvgAndPng) {
+    const std::string dir = fl::test::makeTempDir("draw");
+    const std::string lens = fl::test::repoPath("lenses/nikon-28-75mm.lens");
+    fl::test::CliResult r = fl::test::runFlarelab({"lens", "draw", lens, "--out", dir + "/n.svg", "--ghost", "14,9"});
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    std::ifstream svg(dir + "/n.svg");
+    const std::string text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("<svg"), std::string::npos);
+    EXPECT_GT(std::count(text.begin(), text.end(), '\n'), 60); // surfaces, edges, rays
+    r = fl::test::runFlarelab({"lens", "draw", lens, "--out", dir + "/n.png", "--field-deg", "10"});
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_GT(std::filesystem::file_size(dir + "/n.png"), 1000u);
+    EXPECT_EQ(fl::test::runFlarelab({"lens", "draw", lens, "--out", dir + "/n.jpg"}).exitCode, 1);
+    EXPECT_EQ(fl::test::runFlarelab({"lens", "draw", lens, "--out", dir + "/n.svg", "--ghost", "15,2"}).exitCode, 1);
+}
+
+TEST(ReferenceCli, WritesExrAndRejectsBadValues) {
+    const std::string dir = fl::test::makeTempDir("ref");
+    const std::string lens = fl::test::repoPath("lenses/dgauss-50mm.lens");
+    fl::test::CliResult r = fl::test::runFlarelab({"reference", "ghosts", "--lens", lens, "--sun-deg", "5,2", "--rays", "2000",
+                                                   "--out", dir + "/r.exr", "--ghost", "3,2", "--width", "64"});
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_TRUE(std::filesystem::exists(dir + "/r.exr"));
+    EXPECT_NE(r.output.find("ETA"), std::string::npos);
+    EXPECT_EQ(fl::test::runFlarelab({"reference", "ghosts", "--lens", lens, "--sun-deg", "5;2", "--rays", "10", "--out", dir + "/x.exr"}).exitCode, 1);
+    EXPECT_EQ(fl::test::runFlarelab({"reference", "ghosts", "--lens", lens, "--sun-deg", "95,0", "--rays", "10", "--out", dir + "/x.exr"}).exitCode, 1);
+    EXPECT_FALSE(std::filesystem::exists(dir + "/x.exr"));
 }
 
 } // namespace
