@@ -2,6 +2,7 @@
 // Options shared by `capture`, `view` (and later `render`): one definition so they never drift apart.
 
 #include "render/renderer.h"
+#include "render/scene_setup.h"
 
 #include <CLI/CLI.hpp>
 #include <string>
@@ -16,9 +17,23 @@ struct FrameOptions {
     bool validate = false;
     double ev100 = 15.0;         // sunny 16: f/16, 1/125 s, ISO 100
     std::string tonemap = "pbr-neutral";
+    std::string scene;              // positional: a .gltf/.glb scene ("" : the built-in demo scene)
+    int camera = -1;                // --camera N
+    std::string environment;        // --environment FILE.hdr|.exr
+    float environmentNits = 1.0f;
+    std::string ambient = "auto";   // auto: the sky when the scene has a sun or an environment is given
+    std::string falloff = "physical";
+    double clampedEpsilonMeters = 1.0;
+    bool noShadows = false;
+    std::string multiscatter = "on";
+    bool timings = false;
+    CLI::Option* ev100Option = nullptr; // to tell a given --exposure-ev100 from the default
 };
 
 void addFrameOptions(CLI::App* cmd, FrameOptions& options);
 render::Tonemapper parseTonemapper(const std::string& name);
+// FrameSettings from the options (after the scene set its camera and sun).
+// The scene's suggested EV100 (scenes[].extras.flarelab_ev100) applies unless --exposure-ev100 was given.
+void applyFrameOptions(const FrameOptions& options, const render::LoadedScene& scene, render::FrameSettings& settings);
 
 } // namespace fl::app

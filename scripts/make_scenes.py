@@ -200,6 +200,10 @@ class Gltf:
         if not self.doc["materials"]:
             del self.doc["materials"]
 
+    def exposure(self, ev100):
+        """The scene's suggested camera exposure: scenes[0].extras.flarelab_ev100."""
+        self.doc["scenes"][0].setdefault("extras", {})["flarelab_ev100"] = ev100
+
     def write(self, folder, name):
         self.finish()
         self.doc["buffers"] = [{"byteLength": len(self.bin), "uri": name + ".bin"}]
@@ -248,6 +252,7 @@ def validation():
            extensions=g.light("Spot", "spot", 3000.0, inner=math.radians(15), outer=math.radians(30)))
     g.node("Camera", camera=g.camera("Camera", 45.0), translation=[0.0, 4.5, 7.5],
            rotation=look_rotation((0, -4.1, -7.5)))
+    g.exposure(9.0)
     g.write(SCENES, "validation")
 
 
@@ -291,6 +296,7 @@ def light_room():
     g.node("Camera", camera=g.camera("Camera", 70.0), translation=[0.0, 1.6, 2.8],
            rotation=look_rotation((0, -0.35, -1)))
     g.doc["extensions"] = {"EXT_lights_ies": {"lights": [{"uri": "ies/downlight.ies"}]}}
+    g.exposure(5.0)
     g.write(SCENES, "light_room")
 
 
@@ -337,6 +343,7 @@ def outdoor():
     for n in g.doc["nodes"]:
         if n.get("rotation") is None:
             n.pop("rotation", None)
+    g.exposure(15.0)
     g.write(SCENES, "outdoor")
 
 

@@ -5,6 +5,10 @@ set(FLARELAB_SHADERS
     mesh.vert
     mesh.frag
     tonemap.frag
+    pbr.vert
+    pbr.frag
+    shadow.vert
+    shadow.frag
     test_flat.vert
     test_flat.frag)
 

@@ -232,6 +232,8 @@ void createContext(Context& ctx, const ContextOptions& options) {
     features.pNext = &f12;
     features.features.fillModeNonSolid = supported.fillModeNonSolid;
     features.features.samplerAnisotropy = supported.samplerAnisotropy;
+    features.features.depthClamp = supported.depthClamp;
+    ctx.depthClampSupported = supported.depthClamp;
 
     std::vector<const char*> deviceExtensions = {VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME};
     if (options.presentation)

@@ -51,6 +51,7 @@ struct Context {
     std::unique_ptr<ValidationCounter> validation = std::make_unique<ValidationCounter>();
     float timestampPeriodNs = 1.0f;
     bool timestampsSupported = false;
+    bool depthClampSupported = false;
 };
 
 // True when --validate was not given but FLARELAB_VALIDATE=1 is set.

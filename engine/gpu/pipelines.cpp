@@ -37,16 +37,19 @@ VkShaderModule loadShaderModule(const Context& ctx, const std::string& name, std
 namespace {
 
 void createLayout(const Context& ctx, const std::vector<VkDescriptorSetLayoutBinding>& bindings,
-                  uint32_t pushBytes, VkShaderStageFlags pushStages, Pipeline& out) {
+                  uint32_t pushBytes, VkShaderStageFlags pushStages, Pipeline& out,
+                  const std::vector<VkDescriptorSetLayout>& extraSets = {}) {
     VkDescriptorSetLayoutCreateInfo setInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
     setInfo.flags = VK_DESCRIPTOR_SET_LAYOUT_CREATE_PUSH_DESCRIPTOR_BIT_KHR;
     setInfo.bindingCount = uint32_t(bindings.size());
     setInfo.pBindings = bindings.data();
     VK_CHECK(vkCreateDescriptorSetLayout(ctx.device, &setInfo, nullptr, &out.setLayout));
     VkPushConstantRange range{pushStages, 0, pushBytes};
+    std::vector<VkDescriptorSetLayout> sets = {out.setLayout};
+    sets.insert(sets.end(), extraSets.begin(), extraSets.end());
     VkPipelineLayoutCreateInfo layoutInfo{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-    layoutInfo.setLayoutCount = 1;
-    layoutInfo.pSetLayouts = &out.setLayout;
+    layoutInfo.setLayoutCount = uint32_t(sets.size());
+    layoutInfo.pSetLayouts = sets.data();
     layoutInfo.pushConstantRangeCount = pushBytes ? 1 : 0;
     layoutInfo.pPushConstantRanges = &range;
     VK_CHECK(vkCreatePipelineLayout(ctx.device, &layoutInfo, nullptr, &out.layout));
@@ -67,7 +70,7 @@ bool createGraphicsPipeline(const Context& ctx, const GraphicsPipelineDesc& desc
     Pipeline p;
     p.bindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
     createLayout(ctx, desc.bindings, desc.pushConstantBytes,
-                 VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, p);
+                 VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, p, desc.extraSetLayouts);
 
     std::array<VkPipelineShaderStageCreateInfo, 2> stages{};
     stages[0] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_VERTEX_BIT, vs,
@@ -75,6 +78,13 @@ bool createGraphicsPipeline(const Context& ctx, const GraphicsPipelineDesc& desc
     stages[1] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_FRAGMENT_BIT, fs,
                  "main", nullptr};
     VkPipelineVertexInputStateCreateInfo vertexInput{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+    VkVertexInputBindingDescription vertexBinding{0, desc.vertexStride, VK_VERTEX_INPUT_RATE_VERTEX};
+    if (desc.vertexStride) {
+        vertexInput.vertexBindingDescriptionCount = 1;
+        vertexInput.pVertexBindingDescriptions = &vertexBinding;
+        vertexInput.vertexAttributeDescriptionCount = uint32_t(desc.vertexAttributes.size());
+        vertexInput.pVertexAttributeDescriptions = desc.vertexAttributes.data();
+    }
     VkPipelineInputAssemblyStateCreateInfo assembly{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
     assembly.topology = desc.topology;
     VkPipelineViewportStateCreateInfo viewport{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
@@ -85,6 +95,10 @@ bool createGraphicsPipeline(const Context& ctx, const GraphicsPipelineDesc& desc
     raster.cullMode = desc.cullMode;
     raster.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
     raster.lineWidth = 1.0f;
+    raster.depthBiasEnable = desc.depthBias;
+    raster.depthBiasConstantFactor = desc.depthBias ? 1.5f : 0.0f;
+    raster.depthBiasSlopeFactor = desc.depthBias ? 2.0f : 0.0f;
+    raster.depthClampEnable = desc.depthClamp;
     VkPipelineMultisampleStateCreateInfo multisample{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
     multisample.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
     VkPipelineDepthStencilStateCreateInfo depth{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
@@ -116,7 +130,9 @@ bool createGraphicsPipeline(const Context& ctx, const GraphicsPipelineDesc& desc
     VkPipelineColorBlendStateCreateInfo blend{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
     blend.attachmentCount = uint32_t(blends.size());
     blend.pAttachments = blends.data();
-    std::array<VkDynamicState, 2> dynamicStates = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+    std::vector<VkDynamicState> dynamicStates = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+    if (desc.dynamicCullMode)
+        dynamicStates.push_back(VK_DYNAMIC_STATE_CULL_MODE);
     VkPipelineDynamicStateCreateInfo dynamic{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
     dynamic.dynamicStateCount = uint32_t(dynamicStates.size());
     dynamic.pDynamicStates = dynamicStates.data();

@@ -33,6 +33,12 @@ struct GraphicsPipelineDesc {
     VkPolygonMode polygonMode = VK_POLYGON_MODE_FILL;
     uint32_t pushConstantBytes = 0;
     std::vector<VkDescriptorSetLayoutBinding> bindings; // one push-descriptor set (set 0)
+    std::vector<VkDescriptorSetLayout> extraSetLayouts; // sets 1.. (not owned by the pipeline)
+    uint32_t vertexStride = 0;                          // 0: no vertex buffer (vertex pulling)
+    std::vector<VkVertexInputAttributeDescription> vertexAttributes;
+    bool depthBias = false;                             // slope-scaled bias (shadow maps)
+    bool depthClamp = false;
+    bool dynamicCullMode = false;                       // vkCmdSetCullMode before each draw
 };
 
 // Reads <shaderDir>/<name>.spv. Returns VK_NULL_HANDLE and sets `error` when missing or invalid.

@@ -2,6 +2,7 @@
 
 #include "gpu/vk_check.h"
 
+#include <algorithm>
 #include <cstring>
 #include <stdexcept>
 
@@ -46,6 +47,17 @@ void destroyBuffer(const Context& ctx, Buffer& b) {
 }
 
 Image createImage2D(const Context& ctx, VkExtent2D extent, VkFormat format, VkImageUsageFlags usage) {
+    ImageDesc desc;
+    desc.extent = extent;
+    desc.format = format;
+    desc.usage = usage;
+    return createImage(ctx, desc);
+}
+
+Image createImage(const Context& ctx, const ImageDesc& desc) {
+    const VkExtent2D extent = desc.extent;
+    const VkFormat format = desc.format;
+    const VkImageUsageFlags usage = desc.usage;
     Image img;
     img.format = format;
     img.extent = extent;
@@ -56,8 +68,8 @@ Image createImage2D(const Context& ctx, VkExtent2D extent, VkFormat format, VkIm
     info.imageType = VK_IMAGE_TYPE_2D;
     info.format = format;
     info.extent = {extent.width, extent.height, 1};
-    info.mipLevels = 1;
-    info.arrayLayers = 1;
+    info.mipLevels = desc.mipLevels;
+    info.arrayLayers = desc.layers;
     info.samples = VK_SAMPLE_COUNT_1_BIT;
     info.tiling = VK_IMAGE_TILING_OPTIMAL;
     info.usage = usage;
@@ -72,9 +84,9 @@ Image createImage2D(const Context& ctx, VkExtent2D extent, VkFormat format, VkIm
     VK_CHECK(vkBindImageMemory(ctx.device, img.image, img.memory, 0));
     VkImageViewCreateInfo view{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
     view.image = img.image;
-    view.viewType = VK_IMAGE_VIEW_TYPE_2D;
+    view.viewType = desc.viewType;
     view.format = format;
-    view.subresourceRange = {img.aspect, 0, 1, 0, 1};
+    view.subresourceRange = {img.aspect, 0, desc.mipLevels, 0, desc.layers};
     VK_CHECK(vkCreateImageView(ctx.device, &view, nullptr, &img.view));
     return img;
 }
@@ -87,6 +99,40 @@ void destroyImage(const Context& ctx, Image& img) {
     if (img.memory)
         vkFreeMemory(ctx.device, img.memory, nullptr);
     img = Image{};
+}
+
+Image createTextureWithData(const Context& ctx, ImageDesc desc, const std::vector<std::vector<uint8_t>>& levels,
+                            uint32_t bytesPerTexel) {
+    desc.mipLevels = uint32_t(levels.size());
+    desc.usage |= VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    Image img = createImage(ctx, desc);
+    VkDeviceSize total = 0;
+    for (const std::vector<uint8_t>& l : levels)
+        total += l.size();
+    Buffer staging = createBuffer(ctx, std::max<VkDeviceSize>(total, 4), VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                                  MemoryKind::HostVisible);
+    std::vector<VkBufferImageCopy> regions;
+    VkDeviceSize offset = 0;
+    for (uint32_t m = 0; m < levels.size(); ++m) {
+        std::memcpy(static_cast<uint8_t*>(staging.mapped) + offset, levels[m].data(), levels[m].size());
+        uint32_t w = std::max(1u, desc.extent.width >> m), h = std::max(1u, desc.extent.height >> m);
+        for (uint32_t layer = 0; layer < desc.layers; ++layer) {
+            VkBufferImageCopy region{};
+            region.bufferOffset = offset + VkDeviceSize(layer) * w * h * bytesPerTexel;
+            region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, m, layer, 1};
+            region.imageExtent = {w, h, 1};
+            regions.push_back(region);
+        }
+        offset += levels[m].size();
+    }
+    submitNow(ctx, [&](VkCommandBuffer cmd) {
+        transitionImage(cmd, img.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+        vkCmdCopyBufferToImage(cmd, staging.buffer, img.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                               uint32_t(regions.size()), regions.data());
+        transitionImage(cmd, img.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    });
+    destroyBuffer(ctx, staging);
+    return img;
 }
 
 void submitNow(const Context& ctx, const std::function<void(VkCommandBuffer)>& record) {

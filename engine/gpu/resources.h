@@ -33,6 +33,20 @@ Buffer createBuffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags us
 void destroyBuffer(const Context& ctx, Buffer& buffer);
 
 Image createImage2D(const Context& ctx, VkExtent2D extent, VkFormat format, VkImageUsageFlags usage);
+
+struct ImageDesc {
+    VkExtent2D extent{};
+    VkFormat format = VK_FORMAT_UNDEFINED;
+    VkImageUsageFlags usage = VK_IMAGE_USAGE_SAMPLED_BIT;
+    uint32_t mipLevels = 1;
+    uint32_t layers = 1;
+    VkImageViewType viewType = VK_IMAGE_VIEW_TYPE_2D;
+};
+Image createImage(const Context& ctx, const ImageDesc& desc);
+// A sampled texture filled from host data: levels[m] holds mip m of every layer, tightly packed, layer after
+// layer. Leaves the image in SHADER_READ_ONLY_OPTIMAL.
+Image createTextureWithData(const Context& ctx, ImageDesc desc, const std::vector<std::vector<uint8_t>>& levels,
+                            uint32_t bytesPerTexel);
 void destroyImage(const Context& ctx, Image& image);
 
 // Records with `record`, submits on the context's queue and waits for completion.

@@ -1,7 +1,8 @@
 target_sources(flarelab_engine PRIVATE
     camera.cpp
-    exposure.cpp
     mesh.cpp
+    gpu_scene.cpp
     renderer.cpp
     demo_scene.cpp
+    scene_setup.cpp
     session.cpp)

@@ -2,7 +2,10 @@
 
 #include "gpu/vk_check.h"
 
+#include <algorithm>
 #include <cmath>
+
+#include <glm/gtc/matrix_transform.hpp>
 #include <cstring>
 #include <stdexcept>
 
@@ -13,9 +16,25 @@ namespace fl::render {
 void Renderer::init(gpu::Context& ctx, VkFormat outputFormat) {
     ctx_ = &ctx;
     outputFormat_ = outputFormat;
+    textureSetLayout_ = createTextureSetLayout(ctx);
     std::string error;
     if (!buildPipelines(pipelines_, error))
         throw std::runtime_error(error);
+    gpu::ImageDesc shadowDesc;
+    shadowDesc.extent = {kShadowMapSize, kShadowMapSize};
+    shadowDesc.format = kDepthFormat;
+    shadowDesc.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
+    shadowMap_ = gpu::createImage(ctx, shadowDesc);
+    gpu::submitNow(ctx, [&](VkCommandBuffer cmd) {
+        gpu::transitionImage(cmd, shadowMap_.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                             VK_IMAGE_ASPECT_DEPTH_BIT);
+    });
+    VkSamplerCreateInfo shadowInfo{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+    shadowInfo.magFilter = shadowInfo.minFilter = VK_FILTER_LINEAR;
+    shadowInfo.addressModeU = shadowInfo.addressModeV = shadowInfo.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+    shadowInfo.compareEnable = VK_TRUE;
+    shadowInfo.compareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
+    VK_CHECK(vkCreateSampler(ctx.device, &shadowInfo, nullptr, &shadowSampler_));
     VkSamplerCreateInfo samplerInfo{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
     samplerInfo.magFilter = VK_FILTER_NEAREST;
     samplerInfo.minFilter = VK_FILTER_NEAREST;
@@ -37,9 +56,12 @@ void Renderer::destroy() {
     for (gpu::Buffer& b : frameUniforms_)
         gpu::destroyBuffer(*ctx_, b);
     vkDestroySampler(ctx_->device, sampler_, nullptr);
+    vkDestroySampler(ctx_->device, shadowSampler_, nullptr);
+    gpu::destroyImage(*ctx_, shadowMap_);
     gpu::destroyImage(*ctx_, hdr_);
     gpu::destroyImage(*ctx_, depth_);
     destroyPipelines(pipelines_);
+    vkDestroyDescriptorSetLayout(ctx_->device, textureSetLayout_, nullptr);
     ctx_ = nullptr;
 }
 
@@ -68,9 +90,51 @@ bool Renderer::buildPipelines(Pipelines& out, std::string& error) {
     tonemap.colorFormats = {outputFormat_};
     tonemap.bindings = {binding(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, both),
                         binding(1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT)};
+    GraphicsPipelineDesc pbr;
+    pbr.vertexShader = "pbr.vert";
+    pbr.fragmentShader = "pbr.frag";
+    pbr.colorFormats = {kHdrFormat};
+    pbr.depthFormat = kDepthFormat;
+    pbr.depthTest = pbr.depthWrite = true;
+    pbr.dynamicCullMode = true;
+    pbr.pushConstantBytes = sizeof(ScenePush);
+    pbr.vertexStride = sizeof(scene::Vertex);
+    pbr.vertexAttributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
+                            {1, 0, VK_FORMAT_R32G32B32_SFLOAT, 12},
+                            {2, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 24},
+                            {3, 0, VK_FORMAT_R32G32_SFLOAT, 40}};
+    pbr.bindings = {binding(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, both),
+                    binding(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT),
+                    binding(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT),
+                    binding(3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT),
+                    binding(4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT),
+                    binding(5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT),
+                    binding(6, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT),
+                    binding(7, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT),
+                    binding(8, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT)};
+    pbr.extraSetLayouts = {textureSetLayout_};
+    GraphicsPipelineDesc pbrBlend = pbr;
+    pbrBlend.depthWrite = false;
+    pbrBlend.blend = BlendMode::Alpha;
+    GraphicsPipelineDesc shadow;
+    shadow.vertexShader = "shadow.vert";
+    shadow.fragmentShader = "shadow.frag";
+    shadow.depthFormat = kDepthFormat;
+    shadow.depthTest = shadow.depthWrite = true;
+    shadow.depthCompare = VK_COMPARE_OP_LESS_OR_EQUAL;
+    shadow.depthBias = true;
+    shadow.depthClamp = ctx_->depthClampSupported;
+    shadow.pushConstantBytes = sizeof(ScenePush);
+    shadow.vertexStride = sizeof(scene::Vertex);
+    shadow.vertexAttributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0}};
+    shadow.bindings = {binding(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, both),
+                       binding(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT)};
     Pipelines p;
     bool ok = createGraphicsPipeline(*ctx_, sky, p.sky, error) && createGraphicsPipeline(*ctx_, mesh, p.mesh, error) &&
-              createGraphicsPipeline(*ctx_, tonemap, p.tonemap, error);
+              createGraphicsPipeline(*ctx_, tonemap, p.tonemap, error) &&
+              createGraphicsPipeline(*ctx_, pbr, p.pbr, error) &&
+              createGraphicsPipeline(*ctx_, pbrBlend, p.pbrBlend, error) &&
+              createGraphicsPipeline(*ctx_, shadow, p.shadow, error);
     if (!ok) {
         destroyPipelines(p);
         return false;
@@ -83,6 +147,9 @@ void Renderer::destroyPipelines(Pipelines& p) {
     gpu::destroyPipeline(*ctx_, p.sky);
     gpu::destroyPipeline(*ctx_, p.mesh);
     gpu::destroyPipeline(*ctx_, p.tonemap);
+    gpu::destroyPipeline(*ctx_, p.pbr);
+    gpu::destroyPipeline(*ctx_, p.pbrBlend);
+    gpu::destroyPipeline(*ctx_, p.shadow);
 }
 
 bool Renderer::reloadPipelines(std::string& error) {
@@ -123,8 +190,142 @@ gpu::FrameConstants Renderer::frameConstants(const FrameSettings& s, VkExtent2D 
     fc.sunDiscRadiance = glm::vec4(s.sun.colorLinear * float(s.sun.illuminanceLux / solidAngleSr * e), 0.0f);
     fc.skyZenithRadiance = glm::vec4(s.sun.zenithRadianceNits * float(e), 0.0f);
     fc.skyHorizonRadiance = glm::vec4(s.sun.horizonRadianceNits * float(e), 0.0f);
-    fc.display = glm::vec4(float(e), float(int(s.tonemapper)), 1.0f, 0.0f);
+    fc.display = glm::vec4(float(e), float(int(s.tonemapper)), float(int(s.layer)), 0.0f);
+    if (!s.sky) {
+        fc.sunDiscRadiance = fc.skyZenithRadiance = fc.skyHorizonRadiance = glm::vec4(0.0f);
+    }
+    fc.lighting = glm::vec4(0.0f, float(int(s.falloff)), float(s.clampedEpsilonMeters),
+                            (s.shadows && s.sunLight >= 0) ? 1.0f : 0.0f);
+    fc.ambient = glm::vec4(float(e), scene_ ? float(scene_->prefilteredLevels) : 1.0f, s.multiscatter ? 1.0f : 0.0f,
+                           s.ambient ? 1.0f : 0.0f);
+    // The sun's shadow map: an orthographic view along the sun over the scene's bounding sphere.
+    if (scene_ && !scene_->bounds.empty()) {
+        glm::vec3 c = scene_->bounds.center();
+        float r = std::max(0.5f * glm::length(scene_->bounds.max - scene_->bounds.min), 0.01f);
+        glm::vec3 up = std::abs(dir.y) > 0.99f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+        if (s.sunLight >= 0 && size_t(s.sunLight) < scene_->lights.size())
+            dir = -scene_->lights[s.sunLight].directionWorld;
+        glm::mat4 view = glm::lookAtRH(c + dir * (2.0f * r), c, up);
+        glm::mat4 proj = glm::orthoRH_ZO(-r, r, -r, r, 0.0f, 4.0f * r);
+        fc.shadowClipFromWorld = proj * view;
+    }
     return fc;
+}
+
+void Renderer::fillLights(const FrameSettings& s, gpu::FrameConstants& fc) {
+    if (!scene_)
+        return;
+    gpu::Buffer& buffer = scene_->lightBuffers[lightBufferIndex_];
+    lightBufferIndex_ = (lightBufferIndex_ + 1) % scene_->lightBuffers.size();
+    auto* out = static_cast<gpu::GpuLight*>(buffer.mapped);
+    for (size_t i = 0; i < scene_->lights.size(); ++i) {
+        const scene::Light& l = scene_->lights[i];
+        // Pre-exposure in double: candela or lux times exposure (NOTES-shading.md).
+        double value = (l.ies >= 0 ? double(l.iesScale) : double(l.intensity)) * s.exposure;
+        gpu::GpuLight g{};
+        g.positionType = glm::vec4(l.positionWorld, float(uint32_t(l.type)));
+        g.directionRange = glm::vec4(glm::normalize(l.directionWorld), l.rangeMeters);
+        g.intensity = glm::vec4(glm::dvec3(l.colorLinear) * value, float(l.ies));
+        double cosOuter = std::cos(double(l.outerConeRad));
+        double scale = 1.0 / std::max(0.001, std::cos(double(l.innerConeRad)) - cosOuter);
+        g.cone = glm::vec4(float(scale), float(-cosOuter * scale), int(i) == s.sunLight ? 1.0f : 0.0f, 0.0f);
+        g.axisXWorld = glm::vec4(scene_->lightAxisX[i], 0.0f);
+        out[i] = g;
+    }
+    fc.lighting.x = float(scene_->lights.size());
+    currentLights_ = buffer.buffer;
+}
+
+void Renderer::recordShadows(VkCommandBuffer cmd, VkDescriptorBufferInfo& uboInfo) {
+    gpu::transitionImage(cmd, shadowMap_.image, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                         VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_IMAGE_ASPECT_DEPTH_BIT);
+    VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    depth.imageView = shadowMap_.view;
+    depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+    depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    depth.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    depth.clearValue.depthStencil = {1.0f, 0};
+    VkRenderingInfo rendering{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    rendering.renderArea = {{0, 0}, {kShadowMapSize, kShadowMapSize}};
+    rendering.layerCount = 1;
+    rendering.pDepthAttachment = &depth;
+    vkCmdBeginRendering(cmd, &rendering);
+    VkViewport viewport{0, 0, float(kShadowMapSize), float(kShadowMapSize), 0.0f, 1.0f};
+    VkRect2D scissor{{0, 0}, {kShadowMapSize, kShadowMapSize}};
+    vkCmdSetViewport(cmd, 0, 1, &viewport);
+    vkCmdSetScissor(cmd, 0, 1, &scissor);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_.shadow.pipeline);
+    VkDescriptorBufferInfo drawInfo{scene_->drawData.buffer, 0, VK_WHOLE_SIZE};
+    gpu::pushDescriptors(*ctx_, cmd, pipelines_.shadow,
+                         {gpu::writeBuffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, &uboInfo),
+                          gpu::writeBuffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &drawInfo)});
+    VkDeviceSize offset = 0;
+    vkCmdBindVertexBuffers(cmd, 0, 1, &scene_->vertices.buffer, &offset);
+    vkCmdBindIndexBuffer(cmd, scene_->indices.buffer, 0, VK_INDEX_TYPE_UINT32);
+    for (const SceneDraw& d : scene_->draws) {
+        if (d.blend)
+            continue;
+        gpu::ScenePush push{glm::uvec4(d.drawIndex, d.material, 0, 0)};
+        vkCmdPushConstants(cmd, pipelines_.shadow.layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                           sizeof(push), &push);
+        vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, int32_t(d.firstVertex), 0);
+    }
+    vkCmdEndRendering(cmd);
+    gpu::transitionImage(cmd, shadowMap_.image, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                         VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_IMAGE_ASPECT_DEPTH_BIT);
+}
+
+void Renderer::recordSceneDraws(VkCommandBuffer cmd, VkDescriptorBufferInfo& uboInfo, const FrameSettings& settings) {
+    VkDescriptorBufferInfo materialInfo{scene_->materials.buffer, 0, VK_WHOLE_SIZE};
+    VkDescriptorBufferInfo lightInfo{currentLights_, 0, VK_WHOLE_SIZE};
+    VkDescriptorImageInfo shadowInfo{shadowSampler_, shadowMap_.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    VkDescriptorImageInfo dfgInfo{scene_->linearClamp, scene_->dfgLut.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    VkDescriptorImageInfo envInfo{scene_->linearRepeatMip, scene_->prefiltered.view,
+                                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    VkDescriptorBufferInfo shInfo{scene_->irradianceSh.buffer, 0, VK_WHOLE_SIZE};
+    VkDescriptorImageInfo iesInfo{scene_->linearClamp, scene_->iesArray.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    VkDescriptorBufferInfo drawInfo{scene_->drawData.buffer, 0, VK_WHOLE_SIZE};
+    std::vector<VkWriteDescriptorSet> writes = {
+        gpu::writeBuffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, &uboInfo),
+        gpu::writeBuffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &materialInfo),
+        gpu::writeBuffer(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &lightInfo),
+        gpu::writeImage(3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, &shadowInfo),
+        gpu::writeImage(4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, &dfgInfo),
+        gpu::writeImage(5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, &envInfo),
+        gpu::writeBuffer(6, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, &shInfo),
+        gpu::writeImage(7, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, &iesInfo),
+        gpu::writeBuffer(8, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &drawInfo)};
+    VkDeviceSize offset = 0;
+    vkCmdBindVertexBuffers(cmd, 0, 1, &scene_->vertices.buffer, &offset);
+    vkCmdBindIndexBuffer(cmd, scene_->indices.buffer, 0, VK_INDEX_TYPE_UINT32);
+    // Opaque and masked first, then blended ones back to front.
+    std::vector<const SceneDraw*> blended;
+    for (int pass = 0; pass < 2; ++pass) {
+        const gpu::Pipeline& pipeline = pass == 0 ? pipelines_.pbr : pipelines_.pbrBlend;
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline.pipeline);
+        gpu::pushDescriptors(*ctx_, cmd, pipeline, writes);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline.layout, 1, 1, &scene_->textureSet, 0,
+                                nullptr);
+        std::vector<const SceneDraw*> draws;
+        for (const SceneDraw& d : scene_->draws)
+            if (d.blend == (pass == 1))
+                draws.push_back(&d);
+        if (pass == 1) {
+            glm::vec3 eye = settings.camera.positionWorld;
+            std::sort(draws.begin(), draws.end(), [&](const SceneDraw* a, const SceneDraw* b) {
+                return glm::length(a->centerWorld - eye) > glm::length(b->centerWorld - eye);
+            });
+        }
+        for (const SceneDraw* d : draws) {
+            // Vulkan clip space flips y, so counter-clockwise glTF faces arrive clockwise; mirrored
+            // instances flip again. Culling follows the material's doubleSided flag.
+            vkCmdSetCullMode(cmd, d->doubleSided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT);
+            gpu::ScenePush push{glm::uvec4(d->drawIndex, d->material, 0, 0)};
+            vkCmdPushConstants(cmd, pipeline.layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                               sizeof(push), &push);
+            vkCmdDrawIndexed(cmd, d->indexCount, 1, d->firstIndex, int32_t(d->firstVertex), 0);
+        }
+    }
 }
 
 void Renderer::record(VkCommandBuffer cmd, const gpu::PresentTarget& target, gpu::GpuTimer& timer,
@@ -133,8 +334,14 @@ void Renderer::record(VkCommandBuffer cmd, const gpu::PresentTarget& target, gpu
     gpu::Buffer& ubo = frameUniforms_[uniformIndex_];
     uniformIndex_ = (uniformIndex_ + 1) % frameUniforms_.size();
     gpu::FrameConstants fc = frameConstants(settings, target.extent);
+    fillLights(settings, fc);
     std::memcpy(ubo.mapped, &fc, sizeof(fc));
     VkDescriptorBufferInfo uboInfo{ubo.buffer, 0, sizeof(gpu::FrameConstants)};
+    if (scene_ && fc.lighting.w > 0.5f) {
+        timer.begin(cmd, "shadow");
+        recordShadows(cmd, uboInfo);
+        timer.end(cmd);
+    }
 
     VkViewport viewport{0, 0, float(target.extent.width), float(target.extent.height), 0.0f, 1.0f};
     VkRect2D scissor{{0, 0}, target.extent};
@@ -180,8 +387,16 @@ void Renderer::record(VkCommandBuffer cmd, const gpu::PresentTarget& target, gpu
                            sizeof(push), &push);
         vkCmdDraw(cmd, m.vertexCount, 1, 0, 0);
     }
+    if (scene_ && !scene_->draws.empty())
+        recordSceneDraws(cmd, uboInfo, settings);
     vkCmdEndRendering(cmd);
     timer.end(cmd);
+
+    if (!hdrPasses_.empty()) {
+        HdrPassInfo info{hdr_.image, hdr_.view, depth_.view, target.extent, ubo.buffer, &fc};
+        for (const HdrPass& pass : hdrPasses_)
+            pass(cmd, info, timer);
+    }
 
     timer.begin(cmd, "tonemap");
     gpu::transitionImage(cmd, hdr_.image, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,

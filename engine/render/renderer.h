@@ -7,10 +7,12 @@
 #include "gpu/pipelines.h"
 #include "gpu/resources.h"
 #include "render/camera.h"
+#include "render/gpu_scene.h"
 #include "render/mesh.h"
 #include "shared.h"
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -27,12 +29,41 @@ struct SunSky {
     glm::vec3 horizonRadianceNits{9000.0f, 10000.0f, 11000.0f};
 };
 
+enum class Falloff { Physical = FL_FALLOFF_PHYSICAL, Clamped = FL_FALLOFF_CLAMPED };
+enum class SceneLayer {
+    Beauty = FL_LAYER_BEAUTY,
+    DirectDiffuse = FL_LAYER_DIRECT_DIFFUSE,
+    DirectSpecular = FL_LAYER_DIRECT_SPECULAR,
+    Emission = FL_LAYER_EMISSION,
+    Ambient = FL_LAYER_AMBIENT,
+};
+
 struct FrameSettings {
     Camera camera;
     SunSky sun;
+    double ev100 = 15.0;
     double exposure = 1.0;   // scale from luminance to display-referred values (1 / (1.2 * 2^EV100))
     Tonemapper tonemapper = Tonemapper::PbrNeutral;
+    Falloff falloff = Falloff::Physical;
+    double clampedEpsilonMeters = 1.0; // the blog's 1 / (d + e)^2
+    SceneLayer layer = SceneLayer::Beauty;
+    bool multiscatter = true;
+    bool ambient = true;
+    bool shadows = true;
+    bool sky = true;          // false: a black background (light-unit tests)
+    int sunLight = -1;        // index into the scene's lights that casts the shadow map (-1: none)
 };
+
+// What a pass drawn over the scene (the lens flare) gets: the HDR target as a colour attachment.
+struct HdrPassInfo {
+    VkImage hdrImage;
+    VkImageView hdrView;     // in COLOR_ATTACHMENT_OPTIMAL
+    VkImageView depthView;   // in DEPTH_ATTACHMENT_OPTIMAL (reverse Z)
+    VkExtent2D extent;
+    VkBuffer frameUniform;   // FrameConstants
+    const gpu::FrameConstants* frame;
+};
+using HdrPass = std::function<void(VkCommandBuffer, const HdrPassInfo&, gpu::GpuTimer&)>;
 
 class Renderer {
 public:
@@ -46,6 +77,11 @@ public:
     bool reloadPipelines(std::string& error);
 
     std::vector<GpuMesh>& meshes() { return meshes_; }
+    // The glTF scene to draw (not owned; nullptr: only the demo meshes).
+    void setScene(GpuScene* scene) { scene_ = scene; }
+    VkDescriptorSetLayout textureSetLayout() const { return textureSetLayout_; }
+    // Passes drawn into the HDR target after the scene, before tone mapping (lens flare).
+    void setHdrPasses(std::vector<HdrPass> passes) { hdrPasses_ = std::move(passes); }
     // Records the whole frame into `cmd`, leaving target.image in target.finalLayout.
     void record(VkCommandBuffer cmd, const gpu::PresentTarget& target, gpu::GpuTimer& timer,
                 const FrameSettings& settings);
@@ -56,8 +92,11 @@ public:
 
 private:
     struct Pipelines {
-        gpu::Pipeline sky, mesh, tonemap;
+        gpu::Pipeline sky, mesh, tonemap, pbr, pbrBlend, shadow;
     };
+    void recordShadows(VkCommandBuffer cmd, VkDescriptorBufferInfo& uboInfo);
+    void recordSceneDraws(VkCommandBuffer cmd, VkDescriptorBufferInfo& uboInfo, const FrameSettings& settings);
+    void fillLights(const FrameSettings& settings, gpu::FrameConstants& fc);
     bool buildPipelines(Pipelines& out, std::string& error);
     void destroyPipelines(Pipelines& p);
     void ensureTargets(VkExtent2D extent);
@@ -71,6 +110,14 @@ private:
     std::array<gpu::Buffer, gpu::FrameLoop::kFramesInFlight> frameUniforms_;
     uint32_t uniformIndex_ = 0;
     std::vector<GpuMesh> meshes_;
+    GpuScene* scene_ = nullptr;
+    VkDescriptorSetLayout textureSetLayout_ = VK_NULL_HANDLE;
+    gpu::Image shadowMap_;
+    VkSampler shadowSampler_ = VK_NULL_HANDLE;
+    std::vector<HdrPass> hdrPasses_;
+    uint32_t lightBufferIndex_ = 0;
+    VkBuffer currentLights_ = VK_NULL_HANDLE;
+    static constexpr uint32_t kShadowMapSize = 2048;
 };
 
 } // namespace fl::render

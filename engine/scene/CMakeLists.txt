@@ -11,6 +11,7 @@ target_sources(flarelab_scene PRIVATE
     gltf_loader.cpp
     gltf_materials.cpp
     gltf_meshes.cpp
+    ibl.cpp
     ies.cpp
     mesh_geometry.cpp
     sun.cpp)

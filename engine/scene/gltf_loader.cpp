@@ -4,6 +4,7 @@
 #include "core/error.h"
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 #include <stb_image.h>
@@ -144,6 +145,14 @@ void loadNodes(Context& c) {
     int sceneIndex = c.model.defaultScene >= 0 ? c.model.defaultScene : 0;
     if (!c.model.scenes.empty()) {
         checkIndex(c, "scene", "scene", sceneIndex, c.model.scenes.size());
+        const tinygltf::Value& extras = c.model.scenes[size_t(sceneIndex)].extras;
+        if (extras.IsObject() && extras.Has("flarelab_ev100")) {
+            const tinygltf::Value& ev = extras.Get("flarelab_ev100");
+            if (!ev.IsNumber() || !std::isfinite(ev.GetNumberAsDouble()))
+                fail(c, "scenes[" + std::to_string(sceneIndex) + "].extras.flarelab_ev100", "must be a finite number");
+            c.scene.hasSuggestedEv100 = true;
+            c.scene.suggestedEv100 = float(ev.GetNumberAsDouble());
+        }
         for (int r : c.model.scenes[size_t(sceneIndex)].nodes) {
             checkIndex(c, "scenes[" + std::to_string(sceneIndex) + "].nodes", "node", r, nodes.size());
             if (c.scene.nodes[size_t(r)].parent >= 0)

@@ -168,6 +168,8 @@ struct Scene {
     std::vector<IesProfile> iesProfiles;
     Bounds bounds;                     // world bounds of all instances
     int32_t activeCamera = -1;         // -1: none, frame `bounds` with an orbit camera
+    bool hasSuggestedEv100 = false;    // scenes[i].extras.flarelab_ev100: the exposure the scene is lit for
+    float suggestedEv100 = 15.0f;
     std::vector<std::string> warnings; // for the app to print
 };
 
