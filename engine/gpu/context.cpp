@@ -250,6 +250,8 @@ void createContext(Context& ctx, const ContextOptions& options) {
         throw std::runtime_error(std::string("cannot create the Vulkan device on ") + ctx.properties.deviceName +
                                  ": " + vkResultName(result));
     vkGetDeviceQueue(ctx.device, ctx.queueFamily, 0, &ctx.queue);
+    ctx.cmdPushDescriptorSet = reinterpret_cast<PFN_vkCmdPushDescriptorSetKHR>(
+        vkGetDeviceProcAddr(ctx.device, "vkCmdPushDescriptorSetKHR"));
 
     VkCommandPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     poolInfo.flags = VK_COMMAND_POOL_CREATE_TRANSIENT_BIT | VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;

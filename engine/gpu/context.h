@@ -52,6 +52,7 @@ struct Context {
     float timestampPeriodNs = 1.0f;
     bool timestampsSupported = false;
     bool depthClampSupported = false;
+    PFN_vkCmdPushDescriptorSetKHR cmdPushDescriptorSet = nullptr; // device-level: one per device
 };
 
 // True when --validate was not given but FLARELAB_VALIDATE=1 is set.

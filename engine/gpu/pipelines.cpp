@@ -202,11 +202,7 @@ void destroyPipeline(const Context& ctx, Pipeline& p) {
 
 void pushDescriptors(const Context& ctx, VkCommandBuffer cmd, const Pipeline& pipeline,
                      const std::vector<VkWriteDescriptorSet>& writes) {
-    static PFN_vkCmdPushDescriptorSetKHR push = nullptr;
-    if (!push)
-        push = reinterpret_cast<PFN_vkCmdPushDescriptorSetKHR>(
-            vkGetDeviceProcAddr(ctx.device, "vkCmdPushDescriptorSetKHR"));
-    push(cmd, pipeline.bindPoint, pipeline.layout, 0, uint32_t(writes.size()), writes.data());
+    ctx.cmdPushDescriptorSet(cmd, pipeline.bindPoint, pipeline.layout, 0, uint32_t(writes.size()), writes.data());
 }
 
 VkDescriptorSetLayoutBinding binding(uint32_t index, VkDescriptorType type, VkShaderStageFlags stages) {

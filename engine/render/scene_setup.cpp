@@ -6,6 +6,7 @@
 #include "scene/environment.h"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 namespace fl::render {
@@ -76,6 +77,20 @@ std::unique_ptr<LoadedScene> setUpScene(const gpu::Context& ctx, Renderer& rende
     loadOptions.cameraIndex = o.cameraIndex;
     loaded->cpu = scene::loadGltf(o.scenePath, loadOptions);
     loaded->name = o.scenePath;
+    if (loaded->cpu.lights.empty() && o.defaultLightWhenNone) {
+        // A file without lights would render black: light it as a viewer does, with a 100,000 lx sun from
+        // above, behind the camera's left shoulder, and say so.
+        scene::Light sun;
+        sun.name = "flarelab default sun";
+        sun.type = scene::LightType::Directional;
+        sun.intensity = 100000.0f;
+        sun.directionWorld = glm::normalize(glm::vec3(0.4f, -0.8f, -0.45f));
+        sun.markedSun = true;
+        loaded->cpu.lights.push_back(sun);
+        loaded->cpu.warnings.push_back("the scene has no lights: added a 100000 lx default sun");
+    }
+    for (const std::string& w : loaded->cpu.warnings)
+        std::fprintf(stderr, "flarelab: warning: %s: %s\n", o.scenePath.c_str(), w.c_str());
     cameraFromScene(loaded->cpu, settings, *loaded);
     loaded->sun = scene::findSun(loaded->cpu, float(settings.sun.angularDiameterDeg));
     if (loaded->sun.present) {

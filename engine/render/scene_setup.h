@@ -17,6 +17,7 @@ struct SceneSetupOptions {
     int cameraIndex = -1;         // -1: the scene's first camera, else an index into its cameras
     std::string environmentPath;  // "" : the procedural sky; else an equirectangular .hdr or .exr
     float environmentNits = 1.0f; // nits per unit of the environment map
+    bool defaultLightWhenNone = true; // a file without lights gets a default sun (with a warning)
 };
 
 struct LoadedScene {

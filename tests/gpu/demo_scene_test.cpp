@@ -1,7 +1,7 @@
 // The demo scene rendered headless: pixels of the HDR target against values computed here from the scene's
 // definition (ray-sphere hit, Lambert with the sun's illuminance, the sky-ambient term, the sky gradient).
 #include "render/demo_scene.h"
-#include "render/exposure.h"
+#include "scene/exposure.h"
 #include "render/session.h"
 
 #include <gtest/gtest.h>
@@ -27,7 +27,7 @@ Rendered renderDemo(uint32_t width, uint32_t height) {
     options.validate = true;
     session.init(options);
     r.info = render::buildDemoScene(session.context(), session.renderer(), r.settings);
-    r.settings.exposure = render::exposureFromEv100(15.0);
+    r.settings.exposure = scene::exposureFromEv100(15.0f);
     session.frameLoop().runFrame([&](VkCommandBuffer cmd, const gpu::PresentTarget& t, gpu::GpuTimer& timer) {
         session.renderer().record(cmd, t, timer, r.settings);
     });
