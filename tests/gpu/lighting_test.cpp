@@ -74,7 +74,7 @@ void expectRadiance(const Rendered& img, const std::function<double(const PlaneH
 
 TEST(LightUnits, PointLightOnLambertPlaneFollowsInverseSquareAndCosine) {
     const double candela = 100.0;
-    std::string path = writeScene(overheadScene({{"type", "point"}, {"intensity", candela}}, "point");
+    std::string path = writeScene(overheadScene({{"type", "point"}, {"intensity", candela}}), "point");
     Rendered img = renderScene(path, 96, 64, nullptr);
     ASSERT_EQ(img.validationMessages, 0u);
     int checked = 0;
@@ -89,7 +89,7 @@ TEST(LightUnits, PointLightOnLambertPlaneFollowsInverseSquareAndCosine) {
 TEST(LightUnits, RangeWindowAsTheExtensionSpecifies) {
     const double candela = 100.0, range = 3.0;
     std::string path =
-        writeScene(overheadScene({{"type", "point"}, {"intensity", candela}, {"range", range}}, "range");
+        writeScene(overheadScene({{"type", "point"}, {"intensity", candela}, {"range", range}}), "range");
     Rendered img = renderScene(path, 96, 64, nullptr);
     expectRadiance(img, [&](const PlaneHit& h) {
         return kAlbedo / M_PI * candela * h.cosTheta * scene::rangeAttenuation(h.r, range);
@@ -98,7 +98,7 @@ TEST(LightUnits, RangeWindowAsTheExtensionSpecifies) {
 
 TEST(LightUnits, DirectionalLightGivesAlbedoTimesLuxOverPi) {
     const double lux = 10.0;
-    std::string path = writeScene(overheadScene({{"type", "directional"}, {"intensity", lux}}, "sun");
+    std::string path = writeScene(overheadScene({{"type", "directional"}, {"intensity", lux}}), "sun");
     Rendered img = renderScene(path, 96, 64, [](render::FrameSettings& s) { s.shadows = false; });
     ASSERT_EQ(img.validationMessages, 0u);
     expectRadiance(img, [&](const PlaneHit&) { return kAlbedo * lux / M_PI; }, 0.01);
@@ -108,8 +108,7 @@ TEST(LightUnits, SpotConeEdgesFollowTheExtension) {
     const double candela = 200.0, inner = 20.0 * M_PI / 180.0, outer = 30.0 * M_PI / 180.0;
     std::string path = writeScene(
         overheadScene({{"type", "spot"}, {"intensity", candela},
-                       {"spot", {{"innerConeAngle", inner}, {"outerConeAngle", outer}}}},
-),
+                       {"spot", {{"innerConeAngle", inner}, {"outerConeAngle", outer}}}}),
         "spot");
     Rendered img = renderScene(path, 128, 96, nullptr);
     ASSERT_EQ(img.validationMessages, 0u);
@@ -139,7 +138,7 @@ TEST(LightUnits, SpotConeEdgesFollowTheExtension) {
 
 TEST(LightUnits, ClampedFalloffDiffersExactlyAsOneOverDPlusEpsilonSquared) {
     const double candela = 100.0, epsilon = 0.5;
-    std::string path = writeScene(overheadScene({{"type", "point"}, {"intensity", candela}}, "clamped");
+    std::string path = writeScene(overheadScene({{"type", "point"}, {"intensity", candela}}), "clamped");
     Rendered physical = renderScene(path, 96, 64, nullptr);
     Rendered clamped = renderScene(path, 96, 64, [&](render::FrameSettings& s) {
         s.falloff = render::Falloff::Clamped;
