@@ -67,7 +67,7 @@ float iesCandelaScale(GpuLight light, vec3 toLight) {
     vec3 axis = light.directionRange.xyz;
     float verticalDeg = degrees(acos(clamp(dot(fromLight, axis), -1.0, 1.0)));
     vec3 x = light.axisXWorld.xyz;
-    vec3 y = cross(axis, x);
+    vec3 y = cross(x, axis); // the node's +Y: horizontal 90 degrees (engine/scene/ies.h)
     float horizontalDeg = degrees(atan(dot(fromLight, y), dot(fromLight, x)));
     if (horizontalDeg < 0.0)
         horizontalDeg += 360.0;
