@@ -1,4 +1,5 @@
 target_sources(flarelab_core PRIVATE
+    colorimetry.cpp
     error.cpp
     paths.cpp
     text_file.cpp)

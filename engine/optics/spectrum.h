@@ -1,7 +1,8 @@
 #pragma once
-// Spectral to colour: the CIE 1931 2-degree observer (5 nm table, linear interpolation), XYZ to linear
-// Rec.709 (sRGB primaries, D65), and the per-wavelength weights the ghost reference (and the GPU ghosts)
+// Spectral to colour: the per-wavelength weights the ghost reference (and the GPU ghosts)
 // use to turn a few traced wavelengths into RGB.
+
+#include "core/colorimetry.h"
 
 #include <glm/glm.hpp>
 
@@ -9,14 +10,8 @@
 
 namespace fl::optics {
 
-inline constexpr double kCieMinNm = 360.0;
-inline constexpr double kCieMaxNm = 830.0;
-inline constexpr double kCieStepNm = 5.0;
-inline constexpr int kCieSamples = 95;
-
-// (x-bar, y-bar, z-bar) at the wavelength; zero outside 360-830 nm.
-glm::dvec3 cieXyzAt(double wavelengthNm);
-glm::dvec3 linearRec709FromXyz(const glm::dvec3& xyz);
+using fl::cieXyzAt; // the CIE tables live in core/colorimetry.h
+inline glm::dvec3 linearRec709FromXyz(const glm::dvec3& xyz) { return fl::rec709FromXyz(xyz); }
 
 // Centres of `count` equal bins over [minNm, maxNm].
 std::vector<double> wavelengthBinsNm(int count, double minNm = 380.0, double maxNm = 780.0);

@@ -2,7 +2,6 @@
 add_library(flarelab_scene STATIC)
 target_link_libraries(flarelab_scene PUBLIC flarelab_core)
 target_sources(flarelab_scene PRIVATE
-    cie1931.cpp
     color_temperature.cpp
     dfg.cpp
     environment.cpp

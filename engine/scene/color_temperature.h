@@ -1,7 +1,9 @@
 #pragma once
 // Light colour from a colour temperature: Planck's law integrated against the CIE 1931 2-degree
-// colour-matching functions (cie1931.h), converted to linear Rec.709 primaries (D65 white, the sRGB
+// colour-matching functions (core/colorimetry.h), converted to linear Rec.709 primaries (D65 white, the sRGB
 // matrix of IEC 61966-2-1) and normalised to luminance Y = 1. Valid for roughly 1000-40000 K.
+
+#include "core/colorimetry.h"
 
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
@@ -20,7 +22,7 @@ double planckRadiance(double wavelengthNm, double kelvin);
 BlackbodyColor blackbodyColor(double kelvin);
 
 // CIE XYZ (any scale) to linear Rec.709 and back (D65 white).
-glm::dvec3 rec709FromXyz(const glm::dvec3& xyz);
-glm::dvec3 xyzFromRec709(const glm::dvec3& rgb);
+using fl::rec709FromXyz; // core/colorimetry.h
+using fl::xyzFromRec709;
 
 } // namespace fl::scene

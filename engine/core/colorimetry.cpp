@@ -1,8 +1,8 @@
-#include "scene/cie1931.h"
+#include "core/colorimetry.h"
 
 #include <cmath>
 
-namespace fl::scene {
+namespace fl {
 
 // clang-format off
 const std::array<double, kCieSamples> kCieX = {
@@ -48,9 +48,9 @@ const std::array<double, kCieSamples> kCieZ = {
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
 // clang-format on
 
-CieXyz cieColorMatching(double wavelengthNm) {
-    if (!(wavelengthNm >= kCieLambdaMinNm && wavelengthNm <= kCieLambdaMaxNm)) return {0.0, 0.0, 0.0};
-    double t = (wavelengthNm - kCieLambdaMinNm) / kCieStepNm;
+glm::dvec3 cieXyzAt(double wavelengthNm) {
+    if (!(wavelengthNm >= kCieMinNm && wavelengthNm <= kCieMaxNm)) return glm::dvec3(0.0);
+    double t = (wavelengthNm - kCieMinNm) / kCieStepNm;
     int i = int(std::floor(t));
     if (i >= kCieSamples - 1) i = kCieSamples - 2;
     double w = t - i;
@@ -58,4 +58,17 @@ CieXyz cieColorMatching(double wavelengthNm) {
     return {lerp(kCieX), lerp(kCieY), lerp(kCieZ)};
 }
 
-} // namespace fl::scene
+glm::dvec3 rec709FromXyz(const glm::dvec3& xyz) {
+    // IEC 61966-2-1 (sRGB) matrix, D65 white.
+    return {3.2404542 * xyz.x - 1.5371385 * xyz.y - 0.4985314 * xyz.z,
+            -0.9692660 * xyz.x + 1.8760108 * xyz.y + 0.0415560 * xyz.z,
+            0.0556434 * xyz.x - 0.2040259 * xyz.y + 1.0572252 * xyz.z};
+}
+
+glm::dvec3 xyzFromRec709(const glm::dvec3& rgb) {
+    return {0.4124564 * rgb.x + 0.3575761 * rgb.y + 0.1804375 * rgb.z,
+            0.2126729 * rgb.x + 0.7151522 * rgb.y + 0.0721750 * rgb.z,
+            0.0193339 * rgb.x + 0.1191920 * rgb.y + 0.9503041 * rgb.z};
+}
+
+} // namespace fl
