@@ -31,7 +31,8 @@ struct FrameConstants {
     vec4 sunDiscRadiance;        // rgb: pre-exposed disc radiance (nits * exposure)
     vec4 skyZenithRadiance;      // rgb: pre-exposed
     vec4 skyHorizonRadiance;     // rgb: pre-exposed
-    vec4 display;                // x: exposure (for reference), y: tone mapper, z: debug layer (FL_LAYER_*)
+    vec4 display;                // x: exposure, y: tone mapper, z: debug layer (FL_LAYER_*),
+                                 // w: 1 = the environment map is the background
     mat4 shadowClipFromWorld;    // the sun's shadow map projection
     vec4 lighting;               // x: light count, y: falloff (FL_FALLOFF_*), z: clamped epsilon (m), w: shadows on
     vec4 ambient;                // x: environment scale (exposure), y: prefiltered mip count, z: multiscatter on,

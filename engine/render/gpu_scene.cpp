@@ -137,6 +137,7 @@ void uploadAmbient(const gpu::Context& ctx, const EnvironmentSource& source, Gpu
     preDesc.format = VK_FORMAT_R32G32B32A32_SFLOAT;
     out.prefiltered = gpu::createTextureWithData(ctx, preDesc, levels, 16);
     out.prefilteredLevels = uint32_t(levels.size());
+    out.environmentFromMap = source.map != nullptr;
 
     std::array<glm::vec3, 9> sh = scene::irradianceSh9(*env);
     std::array<glm::vec4, 9> sh4;

@@ -37,6 +37,7 @@ struct GpuScene {
     gpu::Image dfgLut;
     gpu::Image prefiltered;
     uint32_t prefilteredLevels = 0;
+    bool environmentFromMap = false; // an environment file was given: it is also the background
     gpu::Buffer irradianceSh;
     VkSampler linearClamp = VK_NULL_HANDLE;
     VkSampler linearRepeatMip = VK_NULL_HANDLE;

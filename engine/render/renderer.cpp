@@ -29,6 +29,10 @@ void Renderer::init(gpu::Context& ctx, VkFormat outputFormat) {
         gpu::transitionImage(cmd, shadowMap_.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
                              VK_IMAGE_ASPECT_DEPTH_BIT);
     });
+    gpu::ImageDesc blackDesc;
+    blackDesc.extent = {1, 1};
+    blackDesc.format = VK_FORMAT_R32G32B32A32_SFLOAT;
+    blackEnvironment_ = gpu::createTextureWithData(ctx, blackDesc, {std::vector<uint8_t>(16, 0)}, 16);
     VkSamplerCreateInfo shadowInfo{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
     shadowInfo.magFilter = shadowInfo.minFilter = VK_FILTER_LINEAR;
     shadowInfo.addressModeU = shadowInfo.addressModeV = shadowInfo.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
@@ -58,6 +62,7 @@ void Renderer::destroy() {
     vkDestroySampler(ctx_->device, sampler_, nullptr);
     vkDestroySampler(ctx_->device, shadowSampler_, nullptr);
     gpu::destroyImage(*ctx_, shadowMap_);
+    gpu::destroyImage(*ctx_, blackEnvironment_);
     gpu::destroyImage(*ctx_, hdr_);
     gpu::destroyImage(*ctx_, depth_);
     destroyPipelines(pipelines_);
@@ -73,7 +78,8 @@ bool Renderer::buildPipelines(Pipelines& out, std::string& error) {
     sky.fragmentShader = "sky.frag";
     sky.colorFormats = {kHdrFormat};
     sky.depthFormat = kDepthFormat;
-    sky.bindings = {binding(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, both)};
+    sky.bindings = {binding(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, both),
+                    binding(1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT)};
     GraphicsPipelineDesc mesh;
     mesh.vertexShader = "mesh.vert";
     mesh.fragmentShader = "mesh.frag";
@@ -190,7 +196,8 @@ gpu::FrameConstants Renderer::frameConstants(const FrameSettings& s, VkExtent2D 
     fc.sunDiscRadiance = glm::vec4(s.sun.colorLinear * float(s.sun.illuminanceLux / solidAngleSr * e), 0.0f);
     fc.skyZenithRadiance = glm::vec4(s.sun.zenithRadianceNits * float(e), 0.0f);
     fc.skyHorizonRadiance = glm::vec4(s.sun.horizonRadianceNits * float(e), 0.0f);
-    fc.display = glm::vec4(float(e), float(int(s.tonemapper)), float(int(s.layer)), 0.0f);
+    fc.display = glm::vec4(float(e), float(int(s.tonemapper)), float(int(s.layer)),
+                           scene_ && scene_->environmentFromMap && s.sky ? 1.0f : 0.0f);
     if (!s.sky) {
         fc.sunDiscRadiance = fc.skyZenithRadiance = fc.skyHorizonRadiance = glm::vec4(0.0f);
     }
@@ -372,7 +379,13 @@ void Renderer::record(VkCommandBuffer cmd, const gpu::PresentTarget& target, gpu
     vkCmdSetScissor(cmd, 0, 1, &scissor);
 
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_.sky.pipeline);
-    gpu::pushDescriptors(*ctx_, cmd, pipelines_.sky, {gpu::writeBuffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, &uboInfo)});
+    const bool envBackground = scene_ && scene_->environmentFromMap;
+    VkDescriptorImageInfo envInfo{envBackground ? scene_->linearRepeatMip : sampler_,
+                                  envBackground ? scene_->prefiltered.view : blackEnvironment_.view,
+                                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    gpu::pushDescriptors(*ctx_, cmd, pipelines_.sky,
+                         {gpu::writeBuffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, &uboInfo),
+                          gpu::writeImage(1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, &envInfo)});
     vkCmdDraw(cmd, 3, 1, 0, 0);
 
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_.mesh.pipeline);

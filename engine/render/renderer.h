@@ -113,6 +113,7 @@ private:
     GpuScene* scene_ = nullptr;
     VkDescriptorSetLayout textureSetLayout_ = VK_NULL_HANDLE;
     gpu::Image shadowMap_;
+    gpu::Image blackEnvironment_; // bound to the sky pass when there is no environment map
     VkSampler shadowSampler_ = VK_NULL_HANDLE;
     std::vector<HdrPass> hdrPasses_;
     uint32_t lightBufferIndex_ = 0;

@@ -85,9 +85,11 @@ INSTANTIATE_TEST_SUITE_P(Roughness, WhiteFurnace, ::testing::Values(0.0f, 0.5f, 
 TEST(WhiteFurnaceDielectric, WhiteDiffuseAndSpecularSumToOne) {
     Rendered img = furnace(glm::vec3(1.0f), 0.0f, 0.5f, false);
     for (uint32_t y = 4; y < img.height; y += 6)
-        for (uint32_t x = 4; x < img.width; x += 6)
-            if (sphereNdotV(img, x, y) > 0.25)
+        for (uint32_t x = 4; x < img.width; x += 6) {
+            if (sphereNdotV(img, x, y) > 0.25) {
                 ASSERT_NEAR(img.at(x, y, 1), 1.0, 0.01) << x << "," << y;
+            }
+        }
 }
 
 TEST(MetalFresnel, GrazingReflectionIsUntinted) {
