@@ -3,7 +3,8 @@ add_executable(flarelab
     cmd_devices.cpp
     cmd_frame.cpp
     cmd_lens.cpp
-    cmd_reference.cpp)
+    cmd_reference.cpp
+    cmd_validation.cpp)
 target_link_libraries(flarelab PRIVATE flarelab_engine CLI11::CLI11)
 target_compile_options(flarelab PRIVATE -Wno-deprecated-declarations)
 add_dependencies(flarelab flarelab_shaders)

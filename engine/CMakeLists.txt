@@ -20,4 +20,5 @@ target_link_libraries(flarelab_engine PUBLIC
     Vulkan::Vulkan PkgConfig::GLFW3 OpenEXR::OpenEXR PkgConfig::STB)
 add_subdirectory(gpu)
 add_subdirectory(capture)
+add_subdirectory(validation)
 add_subdirectory(render)

@@ -1,0 +1,19 @@
+# Validation against Blender Cycles:
+#   unit   - the exporter's conversions and the image comparison, without Blender
+#   cycles - one small end-to-end Blender render compared with flarelab render (needs blender and a Vulkan
+#            device, llvmpipe will do)
+add_executable(flarelab_validation_tests exporter_test.cpp compare_test.cpp)
+target_link_libraries(flarelab_validation_tests PRIVATE flarelab_engine flarelab_test_support GTest::gtest_main)
+gtest_discover_tests(flarelab_validation_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+add_executable(flarelab_cycles_tests cycles_test.cpp)
+target_link_libraries(flarelab_cycles_tests PRIVATE flarelab_engine flarelab_test_support GTest::gtest_main)
+target_compile_definitions(flarelab_cycles_tests PRIVATE
+    FLARELAB_VALIDATION_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+add_dependencies(flarelab_cycles_tests flarelab)
+gtest_discover_tests(flarelab_cycles_tests PROPERTIES LABELS cycles TIMEOUT 300 DISCOVERY_TIMEOUT 60)
+
+# Not a test: prints luminance grids and ratios of EXR layers (used to chase the differences in
+# docs/VALIDATION.md).
+add_executable(flarelab_exr_probe exr_probe.cpp)
+target_link_libraries(flarelab_exr_probe PRIVATE flarelab_engine)
