@@ -6,6 +6,11 @@
 
 #include "capture/image_io.h"
 #include "core/error.h"
+#include "core/text_file.h"
+#include "flare/compare.h"
+#include "flare/flare_camera.h"
+#include "optics/lens_io.h"
+#include "optics/paraxial.h"
 #include "render/scene_setup.h"
 #include "render/session.h"
 #include "scene/exposure.h"
@@ -13,8 +18,10 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <cstdio>
 #include <filesystem>
 
@@ -53,7 +60,41 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
     cmd->add_flag("--no-shadows", o.noShadows, "Turn off the sun's shadow map");
     cmd->add_option("--multiscatter", o.multiscatter, "GGX multiple-scattering energy compensation: on or off")
         ->check(CLI::IsMember({"on", "off"}));
-    cmd->add_flag("--timings", o.timings, "Print GPU timings per pass");
+    cmd->add_flag("--timings", o.timings, "Print GPU timings per pass (median of 5 frames after a warm-up)");
+    FlareOptions& f = o.flare;
+    cmd->add_option("--lens", f.lens, "Lens file (.lens, .zmx, .dat, .csv): draw its ray-traced ghosts over the "
+                                      "scene; the camera's field of view follows the lens")
+        ->check(CLI::ExistingFile);
+    cmd->add_option("--config", f.config, "Zemax configuration of the lens")->check(CLI::PositiveNumber);
+    cmd->add_option("--sun-deg", f.sunDeg, "Sun angles X,Y in degrees from the optical axis (default: the scene's sun)");
+    cmd->add_option("--grid", f.grid, "Fixed ray grid N x N per ghost (0: adaptive)")->check(CLI::Range(0, 256));
+    cmd->add_option("--adaptive-grid", f.adaptiveGrid, "Grid per ghost from its deformation: on or off (off: 64)")
+        ->check(CLI::IsMember({"on", "off"}));
+    cmd->add_option("--wavelengths", f.wavelengths, "Wavelengths traced (0: 1 for a lens without dispersion data and "
+                                                    "coatings, else 3)")
+        ->check(CLI::Range(0, FL_FLARE_MAX_WAVELENGTHS));
+    cmd->add_option("--view", f.view, "beauty, flare, reldist, area, aperture, grid or ghost:A,B");
+    cmd->add_option("--aperture-blades", f.apertureBlades, "Aperture blades (0: circular, else 3..64)")
+        ->check(CLI::Range(0, 64));
+    cmd->add_option("--aperture-rotation", f.apertureRotationDeg, "Rotation of the first blade corner, degrees")
+        ->check(finiteNumber());
+    cmd->add_option("--aperture-rounding", f.apertureRounding, "Corner rounding 0 (sharp) .. 1")->check(finiteNumber());
+    cmd->add_option("--aperture-curvature", f.apertureCurvature, "Blade bulge in stop radii (-0.5..0.5)")
+        ->check(finiteNumber());
+    cmd->add_option("--aperture-ripple", f.apertureRipple, "Sine ripple along each blade in stop radii (-0.2..0.2)")
+        ->check(finiteNumber());
+    cmd->add_option("--aperture-softness", f.apertureSoftness, "Soft aperture edge in stop radii (0..0.5)")
+        ->check(finiteNumber());
+    cmd->add_option("--aperture-image", f.apertureImage, "PNG replacing the procedural aperture (white = open)")
+        ->check(CLI::ExistingFile);
+    cmd->add_option("--f-number", f.fNumber, "Open or close the stop to this f-number (0: the lens's own)")
+        ->check(finiteNumber());
+    cmd->add_option("--cull-threshold", f.cullThreshold, "Skip the dimmest ghosts whose peaks sum below this "
+                                                         "(display white = 1; 0: off)")
+        ->check(finiteNumber())
+        ->check(CLI::Range(0.0, 1.0));
+    cmd->add_flag("--flare-layers", f.layers, "EXR: also write the flare, reldist, area, aperture and grid views");
+    cmd->add_flag("--flare-stats", f.stats, "Print the plan of every ghost (grid, energy, peak, culled)");
 }
 
 render::Tonemapper parseTonemapper(const std::string& name) {
@@ -77,7 +118,7 @@ void applyFrameOptions(const FrameOptions& o, const render::LoadedScene& loaded,
     s.shadows = !o.noShadows;
     s.multiscatter = o.multiscatter == "on";
     s.ambient = o.ambient == "on" || (o.ambient == "auto" && (sceneHasSun || !o.environment.empty()));
-    s.sky = sceneHasSun || o.scene.empty();
+    s.sky = sceneHasSun || o.scene.empty() || !o.environment.empty();
 }
 
 namespace {
@@ -119,12 +160,97 @@ std::map<std::string, std::string> frameAttributes(const FrameOptions& o, const 
             {"flarelab.tonemap", o.tonemap}};
 }
 
+void parseSunPair(const std::string& text, double& x, double& y) {
+    const size_t comma = text.find(',');
+    if (comma == std::string::npos || !parseDouble(trim(text.substr(0, comma)), x) ||
+        !parseDouble(trim(text.substr(comma + 1)), y))
+        throwUserError("--sun-deg '" + text + "': expected two angles X,Y in degrees (e.g. 10,0)");
+    if (std::abs(x) >= 89.0 || std::abs(y) >= 89.0) throwUserError("--sun-deg: angles must be below 89 degrees");
+}
+
+// The lens flare of a frame: reads the lens, fits the camera to it, and draws its ghosts as an HDR pass.
+struct FlareHook {
+    flare::FlareRenderer renderer;
+    flare::LensCamera camera;
+    flare::FlareView view = flare::FlareView::Beauty;
+    int solo = -1;
+    bool enabled = false;
+
+    void init(const FrameOptions& o, render::Session& session, render::FrameSettings& settings) {
+        const FlareOptions& f = o.flare;
+        if (f.lens.empty())
+            return;
+        const optics::Lens lens = optics::readLens(f.lens, {f.config});
+        flare::FlareConfig config;
+        config.wavelengths = f.wavelengths;
+        config.fixedGrid = f.grid > 0 ? f.grid : (f.adaptiveGrid == "off" ? 64 : 0);
+        config.cullThreshold = f.cullThreshold;
+        config.fNumber = f.fNumber;
+        config.aperture.blades = f.apertureBlades;
+        config.aperture.rotationDeg = f.apertureRotationDeg;
+        config.aperture.cornerRounding = f.apertureRounding;
+        config.aperture.bladeCurvature = f.apertureCurvature;
+        config.aperture.rippleAmplitude = f.apertureRipple;
+        config.aperture.softness = f.apertureSoftness;
+        config.aperture.imagePath = f.apertureImage;
+        config.targetFormat = render::Renderer::kHdrFormat;
+        std::string ghostText;
+        view = flare::parseFlareView(f.view, ghostText);
+        renderer.init(session.context(), lens, config);
+        if (view == flare::FlareView::Ghost) {
+            const optics::Ghost g = optics::parseGhost(renderer.lens(), ghostText);
+            const auto& list = renderer.upload().ghostList;
+            solo = int(std::find(list.begin(), list.end(), g) - list.begin());
+            std::printf("flare: ghost %s: reflections at surface %d then %d%s\n", optics::ghostLabel(g).c_str(),
+                        g.a + 1, g.b + 1, optics::crossesStopThrice(renderer.lens(), g) ? " (crosses the stop thrice)" : "");
+        }
+        camera = flare::lensCamera(renderer.lens(), o.width, o.height);
+        settings.camera.verticalFovDeg = float(camera.verticalFovDeg);
+        if (!f.sunDeg.empty()) {
+            double x = 0.0, y = 0.0;
+            parseSunPair(f.sunDeg, x, y);
+            settings.sun.directionToSunWorld = flare::sunWorldFromAngles(settings.camera, x, y);
+        }
+        enabled = true;
+        session.renderer().setHdrPasses({[this, &settings](VkCommandBuffer cmd, const render::HdrPassInfo& info,
+                                                           gpu::GpuTimer& timer) {
+            flare::FlareFrameInput in = flare::flareFrameInput(camera, settings);
+            in.view = view;
+            in.soloGhost = solo;
+            in.clearTarget = view != flare::FlareView::Beauty;
+            renderer.record(cmd, info.hdrView, info.extent, in, timer);
+        }});
+    }
+    void printSummary(const render::FrameSettings& settings, bool perGhost) const {
+        if (!enabled)
+            return;
+        const flare::FlareStats st = renderer.readStats();
+        const glm::dvec2 sun = flare::sunAnglesDeg(flare::lightDirectionLens(settings));
+        std::printf("flare: %s, EFL %.2f mm, N %.2f, vfov %.2f deg, sun %.2f,%.2f deg, %d wavelength(s)\n",
+                    renderer.lens().name.c_str(), camera.eflMm, camera.workingFNumber, camera.verticalFovDeg, sun.x,
+                    sun.y, renderer.wavelengthCount());
+        std::printf("flare: %zu ghosts, %u traced and drawn, %u culled (cut %.3g, culled peaks sum %.3g), %u "
+                    "vertices, %u grids lowered, %u fold vertices\n",
+                    st.ghosts.size(), st.drawn, st.culled, st.cutLevel, st.culledPeakSum, st.vertices, st.lowered,
+                    st.folds);
+        if (!perGhost)
+            return;
+        std::printf("%8s %5s %6s %12s %12s %10s %8s\n", "ghost", "grid", "drawn", "energy_mm2", "peak_display",
+                    "variation", "folds");
+        for (const flare::GhostPlanInfo& g : st.ghosts)
+            std::printf("%8s %5d %6s %12.4g %12.4g %10.3f %8u\n", optics::ghostLabel(g.ghost).c_str(), g.grid,
+                        g.drawn ? "yes" : "no", g.energyMm2, g.peakDisplay, g.variation, g.folds);
+    }
+    void destroy() { renderer.destroy(); }
+};
+
 // A headless session with the scene of `o` loaded and settings ready.
 struct HeadlessFrame {
     render::Session session;
     std::unique_ptr<render::LoadedScene> scene;
     render::FrameSettings settings;
     gpu::PresentTarget target;
+    FlareHook flare;
 
     explicit HeadlessFrame(const FrameOptions& o) {
         session.init(sessionOptions(o, false));
@@ -135,6 +261,7 @@ struct HeadlessFrame {
         so.environmentNits = o.environmentNits;
         scene = render::setUpScene(session.context(), session.renderer(), so, settings);
         applyFrameOptions(o, *scene, settings);
+        flare.init(o, session, settings);
     }
     void draw() {
         session.frameLoop().runFrame(
@@ -145,6 +272,8 @@ struct HeadlessFrame {
         session.frameLoop().waitIdle();
     }
     int finish() {
+        session.frameLoop().waitIdle();
+        flare.destroy();
         render::tearDownScene(session.context(), session.renderer(), *scene);
         return app::finish(session);
     }
@@ -153,6 +282,26 @@ struct HeadlessFrame {
 void printTimings(const gpu::FrameLoop& loop) {
     for (const gpu::GpuTimer::Scope& s : loop.lastTimings())
         std::printf("  gpu %-10s %8.3f ms\n", s.name.c_str(), s.milliseconds);
+}
+
+// Medians per pass over a few frames after the first (warm-up) frame, for stable numbers.
+void printMedianTimings(HeadlessFrame& frame, int frames) {
+    std::vector<std::string> order;
+    std::map<std::string, std::vector<double>> samples;
+    for (int i = 0; i < frames; ++i) {
+        frame.draw();
+        for (const gpu::GpuTimer::Scope& s : frame.session.frameLoop().lastTimings()) {
+            if (!samples.count(s.name))
+                order.push_back(s.name);
+            samples[s.name].push_back(s.milliseconds);
+        }
+    }
+    std::printf("gpu timings, median of %d frames:\n", frames);
+    for (const std::string& name : order) {
+        std::vector<double>& v = samples[name];
+        std::sort(v.begin(), v.end());
+        std::printf("  gpu %-14s %9.3f ms\n", name.c_str(), v[v.size() / 2]);
+    }
 }
 
 void checkFinite(const std::vector<float>& pixels, const std::string& what) {
@@ -192,10 +341,11 @@ void runRender(const FrameOptions& o, bool termLayers) {
         throwUserError(o.out, 0, "--out must end in .exr or .png");
     HeadlessFrame frame(o);
     frame.draw();
+    if (o.timings)
+        printMedianTimings(frame, 5);
     std::vector<float> beauty = frame.session.renderer().readbackHdr();
     checkFinite(beauty, o.out);
-    if (o.timings)
-        printTimings(frame.session.frameLoop());
+    frame.flare.printSummary(frame.settings, o.flare.stats);
     if (ext == ".png") {
         writePng(o.out, int(o.width), int(o.height), frame.session.presenter().readbackRgba8(frame.target));
     } else {
@@ -213,6 +363,18 @@ void runRender(const FrameOptions& o, bool termLayers) {
                 checkFinite(layers.back().second, o.out);
             }
         }
+        if (frame.flare.enabled && o.flare.layers) {
+            const flare::FlareView keep = frame.flare.view;
+            for (flare::FlareView v : {flare::FlareView::Flare, flare::FlareView::Reldist, flare::FlareView::Area,
+                                       flare::FlareView::Aperture, flare::FlareView::Grid}) {
+                frame.flare.view = v;
+                frame.draw();
+                layers.emplace_back(std::string("flare_") + flare::flareViewName(v),
+                                    frame.session.renderer().readbackHdr());
+                checkFinite(layers.back().second, o.out);
+            }
+            frame.flare.view = keep;
+        }
         std::vector<ExrLayer> exrLayers{{"", beauty.data()}};
         for (const auto& [name, pixels] : layers)
             exrLayers.push_back({name, pixels.data()});
@@ -221,6 +383,56 @@ void runRender(const FrameOptions& o, bool termLayers) {
     }
     std::printf("wrote %s\n", o.out.c_str());
     commandExitCode() = frame.finish();
+}
+
+struct CompareArgs {
+    std::string lens, sun = "5,0", device;
+    std::vector<std::string> ghosts;
+    int config = 1, blades = 0;
+    bool validate = false;
+    flare::CompareSettings settings;
+};
+
+// flarelab flare compare: each of the brightest ghosts on the GPU (sensor mode) against the reference.
+void runCompare(const CompareArgs& a) {
+    const optics::Lens lens = optics::readLens(a.lens, {a.config});
+    flare::CompareSettings s = a.settings;
+    parseSunPair(a.sun, s.sunXDeg, s.sunYDeg);
+    s.aperture.blades = a.blades;
+    for (const std::string& g : a.ghosts)
+        s.ghosts.push_back(optics::parseGhost(lens, g));
+    gpu::Context ctx;
+    gpu::ContextOptions co;
+    co.validate = a.validate || gpu::validationRequestedByEnvironment();
+    co.deviceSelector = a.device;
+    gpu::createContext(ctx, co);
+    const auto start = std::chrono::steady_clock::now();
+    std::vector<flare::GhostComparison> rows;
+    try {
+        rows = flare::compareWithReference(ctx, lens, s);
+    } catch (...) {
+        destroyContext(ctx);
+        throw;
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::printf("lens %s, sun %g,%g deg, grid %d, %d wavelengths, reference %ld rays/ghost, %dpx wide (%.1f s)\n",
+                lens.name.c_str(), s.sunXDeg, s.sunYDeg, s.grid, s.wavelengths, s.rays, s.width, seconds);
+    std::printf("%8s %14s %14s %10s %10s %10s\n", "ghost", "reference_mm2", "gpu_mm2", "ref_stderr", "energy_err",
+                "l1");
+    double worstEnergy = 0.0, worstL1 = 0.0;
+    for (const flare::GhostComparison& c : rows) {
+        std::printf("%8s %14.6g %14.6g %9.2f%% %9.2f%% %9.2f%%\n", optics::ghostLabel(c.ghost).c_str(),
+                    c.referenceMm2, c.gpuMm2, 100.0 * c.referenceRelativeError, 100.0 * c.energyError, 100.0 * c.l1);
+        worstEnergy = std::max(worstEnergy, std::abs(c.energyError));
+        worstL1 = std::max(worstL1, c.l1);
+    }
+    std::printf("worst: energy %.2f%%, L1 %.2f%%\n", 100.0 * worstEnergy, 100.0 * worstL1);
+    const uint32_t messages = ctx.validation->total();
+    destroyContext(ctx);
+    if (messages > 0) {
+        std::fprintf(stderr, "flarelab: %u validation message(s): failing\n", messages);
+        commandExitCode() = kExitValidation;
+    }
 }
 
 struct ViewState {
@@ -242,6 +454,8 @@ void runView(const FrameOptions& o, uint32_t maxFrames, bool noVsync, const std:
     std::unique_ptr<render::LoadedScene> scene =
         render::setUpScene(session.context(), session.renderer(), setup, settings);
     applyFrameOptions(o, *scene, settings);
+    FlareHook flareHook;
+    flareHook.init(o, session, settings);
 
     ViewState state;
     glfwSetWindowUserPointer(session.window(), &state);
@@ -300,6 +514,7 @@ void runView(const FrameOptions& o, uint32_t maxFrames, bool noVsync, const std:
         writePng(screenshot, int(last.extent.width), int(last.extent.height), pixels);
         std::printf("wrote %s after %u frames\n", screenshot.c_str(), frames);
     }
+    flareHook.destroy();
     render::tearDownScene(session.context(), session.renderer(), *scene);
     commandExitCode() = finish(session);
 }
@@ -332,6 +547,34 @@ void registerFrameCommands(CLI::App& app) {
     view->add_flag("--no-vsync", noVsync, "Present without waiting for vertical sync");
     view->add_option("--screenshot", screenshot, "Write the last frame as PNG when the viewer quits");
     view->callback([] { runView(viewOptions, maxFrames, noVsync, screenshot); });
+
+    CLI::App* flareCmd = app.add_subcommand("flare", "GPU lens-flare ghosts: checks against the optics reference");
+    flareCmd->require_subcommand(1);
+    static CompareArgs compare;
+    CLI::App* cmp = flareCmd->add_subcommand("compare", "Each of the brightest ghosts rendered by the GPU (sensor "
+                                                        "image) against the Monte Carlo reference: energy and L1");
+    cmp->add_option("--lens", compare.lens, "Lens file")->required()->check(CLI::ExistingFile);
+    cmp->add_option("--config", compare.config, "Zemax configuration")->check(CLI::PositiveNumber);
+    cmp->add_option("--sun-deg", compare.sun, "Sun angles X,Y from the axis, degrees");
+    cmp->add_option("--grid", compare.settings.grid, "GPU grid N x N per ghost")->check(CLI::Range(4, 256));
+    cmp->add_option("--rays", compare.settings.rays, "Reference rays per ghost")->check(CLI::Range(1000L, 1000000000L));
+    cmp->add_option("--selection-rays", compare.settings.selectionRays, "Reference rays per ghost to find the "
+                                                                         "brightest")
+        ->check(CLI::Range(100L, 100000000L));
+    cmp->add_option("--top", compare.settings.top, "How many of the brightest ghosts")->check(CLI::Range(1, 1000));
+    cmp->add_option("--ghost", compare.ghosts, "Compare this ghost A,B instead (repeatable)");
+    cmp->add_option("--width", compare.settings.width, "Comparison image width")->check(CLI::Range(8, 4096));
+    cmp->add_option("--wavelengths", compare.settings.wavelengths, "Wavelengths (both sides)")
+        ->check(CLI::Range(1, FL_FLARE_MAX_WAVELENGTHS));
+    cmp->add_option("--sun-diameter-deg", compare.settings.sunDiameterDeg, "The reference's sun disc (0: a point "
+                                                                            "sun, as the GPU)")
+        ->check(CLI::Range(0.0, 5.0));
+    cmp->add_option("--blades", compare.blades, "Aperture blades (0: circular)")->check(CLI::Range(0, 64));
+    cmp->add_option("--seed", compare.settings.seed, "Reference seed");
+    cmp->add_option("--threads", compare.settings.threads, "Reference threads")->check(CLI::Range(0, 256));
+    cmp->add_option("--device", compare.device, "Vulkan device");
+    cmp->add_flag("--validate", compare.validate, "Enable the validation layer");
+    cmp->callback([] { runCompare(compare); });
 }
 
 } // namespace fl::app

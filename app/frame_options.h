@@ -9,6 +9,25 @@
 
 namespace fl::app {
 
+// Lens-flare options (engine/flare): active when --lens is given.
+struct FlareOptions {
+    std::string lens;               // --lens FILE
+    int config = 1;                 // --config N (Zemax multi-configuration)
+    std::string sunDeg;             // --sun-deg X,Y: the sun's angles from the optical axis (overrides the scene)
+    int grid = 0;                   // --grid N: fixed grid (0: adaptive)
+    std::string adaptiveGrid = "on";
+    int wavelengths = 0;            // 0: one without dispersion data and coatings, else 3
+    std::string view = "beauty";
+    int apertureBlades = 0;
+    double apertureRotationDeg = 0.0, apertureRounding = 0.0, apertureCurvature = 0.0, apertureRipple = 0.0,
+           apertureSoftness = 0.0;
+    std::string apertureImage;
+    double fNumber = 0.0;
+    double cullThreshold = 1e-3;    // display units; 0: off
+    bool layers = false;            // --flare-layers: EXR layers flare, reldist, area, aperture, grid
+    bool stats = false;             // --flare-stats: per-ghost plan table
+};
+
 struct FrameOptions {
     uint32_t width = 1280;
     uint32_t height = 720;
@@ -27,6 +46,7 @@ struct FrameOptions {
     bool noShadows = false;
     std::string multiscatter = "on";
     bool timings = false;
+    FlareOptions flare;
     CLI::Option* ev100Option = nullptr; // to tell a given --exposure-ev100 from the default
 };
 

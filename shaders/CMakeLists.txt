@@ -10,16 +10,27 @@ set(FLARELAB_SHADERS
     shadow.vert
     shadow.frag
     test_flat.vert
-    test_flat.frag)
+    test_flat.frag
+    flare_trace.comp
+    flare_plan.comp
+    flare_alloc.comp
+    flare_area.comp
+    flare_ghost.vert
+    flare_ghost.frag)
 
 set(spirv_outputs)
 foreach(shader ${FLARELAB_SHADERS})
     set(source ${CMAKE_CURRENT_SOURCE_DIR}/${shader})
     set(output ${FLARELAB_SHADER_DIR}/${shader}.spv)
+    # Compute shaders as SPIR-V 1.5: glslang's SPIR-V 1.6 uses LocalSizeId, which needs maintenance4.
+    set(target_env vulkan1.3)
+    if(shader MATCHES "\\.comp$")
+        set(target_env vulkan1.2)
+    endif()
     add_custom_command(
         OUTPUT ${output}
         COMMAND ${CMAKE_COMMAND} -E make_directory ${FLARELAB_SHADER_DIR}
-        COMMAND ${GLSLANG_VALIDATOR} --target-env vulkan1.3 -I${CMAKE_CURRENT_SOURCE_DIR}
+        COMMAND ${GLSLANG_VALIDATOR} --target-env ${target_env} -I${CMAKE_CURRENT_SOURCE_DIR}
                 --depfile ${output}.d -o ${output} ${source}
         DEPENDS ${source}
         DEPFILE ${output}.d

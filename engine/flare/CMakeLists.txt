@@ -1,0 +1,7 @@
+target_sources(flarelab_engine PRIVATE
+    flare_lens.cpp
+    flare_camera.cpp
+    aperture.cpp
+    flare_renderer.cpp
+    sensor_image.cpp
+    compare.cpp)

@@ -1,0 +1,46 @@
+#include "flare/flare_camera.h"
+
+#include "optics/paraxial.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace fl::flare {
+
+LensCamera lensCamera(const optics::Lens& lens, uint32_t width, uint32_t height) {
+    const optics::ParaxialResult p = optics::analyseParaxial(lens);
+    LensCamera c;
+    c.eflMm = p.eflMm;
+    c.workingFNumber = p.workingFNumber > 0.0 ? p.workingFNumber : p.fNumber;
+    c.frameWidthMm = lens.sensorWidthMm;
+    c.frameHeightMm = lens.sensorWidthMm * double(height) / double(width);
+    c.verticalFovDeg = 2.0 * std::atan(0.5 * c.frameHeightMm / std::abs(p.eflMm)) * 180.0 / std::numbers::pi;
+    return c;
+}
+
+double radiancePerIrradiance(double n) { return 4.0 * n * n / std::numbers::pi; }
+
+glm::dvec3 lightDirectionLens(const render::FrameSettings& s) {
+    const glm::dmat3 viewFromWorld3 = glm::dmat3(glm::mat3(render::viewFromWorld(s.camera)));
+    const glm::dvec3 toSun = viewFromWorld3 * glm::dvec3(s.sun.directionToSunWorld);
+    return -glm::normalize(toSun);
+}
+
+glm::vec3 sunWorldFromAngles(const render::Camera& camera, double x, double y) {
+    const double r = std::numbers::pi / 180.0;
+    const glm::dvec3 toSunView = glm::normalize(glm::dvec3(std::tan(x * r), std::tan(y * r), -1.0));
+    const glm::dmat3 worldFromView = glm::transpose(glm::dmat3(glm::mat3(render::viewFromWorld(camera))));
+    return glm::vec3(glm::normalize(worldFromView * toSunView));
+}
+
+FlareFrameInput flareFrameInput(const LensCamera& camera, const render::FrameSettings& s) {
+    FlareFrameInput in;
+    in.lightDirection = lightDirectionLens(s);
+    in.sunScale = glm::dvec3(s.sun.colorLinear) * (s.sun.illuminanceLux * s.exposure *
+                                                  radiancePerIrradiance(camera.workingFNumber));
+    in.frameWidthMm = camera.frameWidthMm;
+    in.frameHeightMm = camera.frameHeightMm;
+    return in;
+}
+
+} // namespace fl::flare

@@ -1,0 +1,140 @@
+#include "flare/flare_lens.h"
+
+#include "core/error.h"
+#include "optics/coating.h"
+#include "optics/paraxial.h"
+#include "optics/reference.h"
+#include "optics/spectrum.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace fl::flare {
+
+bool lensHasCoatings(const optics::Lens& lens) {
+    for (const optics::Surface& s : lens.surfaces)
+        if (s.coating.kind != optics::CoatingKind::None) return true;
+    return false;
+}
+
+int chooseWavelengthCount(const optics::Lens& lens, int requested) {
+    if (requested > 0) return requested;
+    return lens.hasDispersionData() || lensHasCoatings(lens) ? 3 : 1;
+}
+
+optics::Lens lensAtFNumber(const optics::Lens& lens, double fNumber) {
+    if (fNumber <= 0.0) return lens;
+    const int stop = lens.stopIndex();
+    if (stop < 0) throwUserError("--f-number: the lens has no aperture stop to open or close");
+    const double nominal = optics::analyseParaxial(lens).fNumber;
+    optics::Lens out = lens;
+    out.surfaces[static_cast<size_t>(stop)].semiApertureMm *= nominal / fNumber;
+    return out;
+}
+
+double entrancePlaneZMm(const optics::Lens& lens) {
+    // The reference's plane: 1 mm in front of the front surface's sag at its clear aperture.
+    const optics::Surface& front = lens.surfaces.front();
+    const double frontSag = optics::surfaceSagMm(front, front.semiApertureMm);
+    return std::min(0.0, std::isfinite(frontSag) ? frontSag : -front.semiApertureMm) - 1.0;
+}
+
+glm::dvec4 fullEntranceBox(const optics::Lens& lens, double entranceZMm, const glm::dvec3& light) {
+    const double shiftX = -entranceZMm * light.x / light.z, shiftY = -entranceZMm * light.y / light.z;
+    const double half = lens.surfaces.front().semiApertureMm * 1.02 + 0.01;
+    return {-shiftX - half, -shiftY - half, -shiftX + half, -shiftY + half};
+}
+
+glm::dvec3 lightFromSunAngles(double sunXDeg, double sunYDeg) { return optics::sunLightDirection(sunXDeg, sunYDeg); }
+
+glm::dvec2 sunAnglesDeg(const glm::dvec3& light) {
+    const double toDeg = 180.0 / std::numbers::pi;
+    return {std::atan2(-light.x, light.z) * toDeg, std::atan2(-light.y, light.z) * toDeg};
+}
+
+namespace {
+
+uint32_t surfaceKind(const optics::Surface& s) {
+    switch (s.kind) {
+    case optics::SurfaceKind::Spherical: return s.radiusMm == 0.0 ? FL_SURFACE_FLAT : FL_SURFACE_SPHERICAL;
+    case optics::SurfaceKind::Flat: return FL_SURFACE_FLAT;
+    case optics::SurfaceKind::Asphere: return FL_SURFACE_ASPHERE;
+    case optics::SurfaceKind::Stop: return FL_SURFACE_STOP;
+    }
+    return FL_SURFACE_FLAT;
+}
+
+void appendGrid(std::vector<uint32_t>& indices, uint32_t n) {
+    for (uint32_t j = 0; j + 1 < n; ++j)
+        for (uint32_t i = 0; i + 1 < n; ++i) {
+            const uint32_t v = j * n + i;
+            indices.insert(indices.end(), {v, v + 1, v + n, v + 1, v + n + 1, v + n});
+        }
+}
+
+} // namespace
+
+LensUpload buildLensUpload(const optics::Lens& lens, const std::vector<optics::Ghost>& ghosts, int wavelengths,
+                           const std::vector<int>& gridSizes, double maxAreaScale) {
+    if (wavelengths < 1 || wavelengths > FL_FLARE_MAX_WAVELENGTHS)
+        throwUserError("--wavelengths must be 1.." + std::to_string(FL_FLARE_MAX_WAVELENGTHS));
+    if (gridSizes.size() > FL_FLARE_GRID_SIZES) throwUserError("too many grid sizes");
+    LensUpload up;
+    const size_t count = lens.surfaces.size();
+    const std::vector<double> z = lens.vertexZMm();
+    for (size_t i = 0; i < count; ++i) {
+        const optics::Surface& s = lens.surfaces[i];
+        gpu::FlareSurface g{};
+        const uint32_t kind = surfaceKind(s);
+        g.geometry = glm::vec4(float(z[i]), kind == FL_SURFACE_FLAT ? 0.0f : float(s.curvature()), float(s.conic),
+                               float(s.semiApertureMm));
+        for (int k = 0; k < 4; ++k) {
+            g.asphere0[k] = float(s.asphereCoefficients[size_t(k)]);
+            g.asphere1[k] = float(s.asphereCoefficients[size_t(k + 4)]);
+        }
+        g.kind = glm::vec4(float(kind), s.coating.kind != optics::CoatingKind::None ? 1.0f : 0.0f, 0.0f, 0.0f);
+        up.surfaces.push_back(g);
+    }
+    up.wavelengthsNm = optics::wavelengthBinsNm(wavelengths);
+    const std::vector<glm::dvec3> weights = optics::spectralRgbWeights(up.wavelengthsNm);
+    constexpr int kSamples = FL_FLARE_REFLECTANCE_SAMPLES;
+    for (double lambda : up.wavelengthsNm)
+        for (size_t i = 0; i < count; ++i) {
+            up.iors.emplace_back(float(lens.mediumBefore(int(i)).iorAt(lambda)),
+                                 float(lens.surfaces[i].mediumAfter.iorAt(lambda)), 0.0f, 0.0f);
+            for (int side = 0; side < 2; ++side)
+                for (int j = 0; j < kSamples; ++j) {
+                    const double cosI = double(j) / (kSamples - 1);
+                    const double r = lens.surfaces[i].isStop()
+                                         ? 0.0
+                                         : optics::surfaceReflectance(lens, int(i), side == 1, cosI, lambda);
+                    up.reflectance.push_back(std::isfinite(r) ? float(std::clamp(r, 0.0, 1.0)) : 1.0f);
+                }
+        }
+    up.ghostList = ghosts;
+    for (const optics::Ghost& g : ghosts)
+        up.ghosts.push_back({glm::uvec4(uint32_t(g.a), uint32_t(g.b), optics::crossesStopThrice(lens, g) ? 1u : 0u, 0u)});
+
+    gpu::FlareLensHeader& h = up.header;
+    const int stop = lens.stopIndex();
+    h.counts = glm::uvec4(uint32_t(count), uint32_t(ghosts.size()), uint32_t(wavelengths),
+                          stop < 0 ? 0xffffffffu : uint32_t(stop));
+    const double entranceZ = entrancePlaneZMm(lens);
+    h.sensor = glm::vec4(float(z.back() + lens.sensorGapMm()), float(lens.sensorWidthMm), float(lens.sensorHeightMm),
+                         float(entranceZ));
+    h.entrance = glm::vec4(float(lens.surfaces.front().semiApertureMm * 1.02 + 0.01), float(maxAreaScale), 0.0f, 0.0f);
+    for (size_t k = 0; k < gridSizes.size(); ++k) {
+        const uint32_t n = uint32_t(gridSizes[k]);
+        h.gridN[k / 4][int(k % 4)] = n;
+        h.gridFirstIndex[k / 4][int(k % 4)] = uint32_t(up.indices.size());
+        appendGrid(up.indices, n);
+    }
+    for (int w = 0; w < wavelengths; ++w) {
+        h.wavelengthNm[w / 4][w % 4] = float(up.wavelengthsNm[size_t(w)]);
+        h.rgbWeight[w] = glm::vec4(glm::vec3(weights[size_t(w)]), 0.0f);
+    }
+    return up;
+}
+
+} // namespace fl::flare

@@ -1,0 +1,50 @@
+#pragma once
+// CPU side of the GPU ghosts, no Vulkan: what the flare passes upload for a lens (surfaces, per-wavelength
+// indices, reflectance tables of every coating, the ghost list) and the per-frame geometry (the sun's light
+// direction in lens space, the entrance box). Reuses the optics definitions (optics/*.h) throughout.
+
+#include "optics/ghosts.h"
+#include "optics/lens.h"
+#include "flare_shared.h"
+
+#include <glm/glm.hpp>
+
+#include <vector>
+
+namespace fl::flare {
+
+// Wavelengths the GPU traces: `requested` equal bins over 380-780 nm (as the reference), or, when 0, one
+// (the d line's bin centre, 580 nm) for a lens without dispersion data and coatings, else 3.
+int chooseWavelengthCount(const optics::Lens& lens, int requested);
+bool lensHasCoatings(const optics::Lens& lens);
+
+// The lens with its stop opened or closed to the f-number (the stop's semi-aperture scales with
+// nominal / requested; the paraxial f-number is inversely proportional to it). fNumber 0: unchanged.
+optics::Lens lensAtFNumber(const optics::Lens& lens, double fNumber);
+
+struct LensUpload {
+    gpu::FlareLensHeader header{};
+    std::vector<gpu::FlareSurface> surfaces;
+    std::vector<glm::vec4> iors;         // [w * S + s]: (n before, n after)
+    std::vector<float> reflectance;      // [((w * S + s) * 2 + side) * samples + j], side 1: from the image side
+    std::vector<gpu::FlareGhost> ghosts;
+    std::vector<optics::Ghost> ghostList;
+    std::vector<uint32_t> indices;       // the shared index buffer: one triangle grid per size in the header
+    std::vector<double> wavelengthsNm;
+};
+
+// maxAreaScale: fold clamp of the irradiance scale. gridSizes: sizes that get an index range (at most 6).
+LensUpload buildLensUpload(const optics::Lens& lens, const std::vector<optics::Ghost>& ghosts, int wavelengths,
+                           const std::vector<int>& gridSizes, double maxAreaScale);
+
+// The full entrance box (x0, y0, x1, y1) in the entrance plane: every ray of direction `light` that meets
+// the front surface's clear aperture starts in it (as the reference's).
+glm::dvec4 fullEntranceBox(const optics::Lens& lens, double entranceZMm, const glm::dvec3& light);
+double entrancePlaneZMm(const optics::Lens& lens);
+
+// Light direction of a sun at angles (x, y) from the axis (the reference's convention).
+glm::dvec3 lightFromSunAngles(double sunXDeg, double sunYDeg);
+// The sun's angles from a light direction in lens space (z > 0), for reports.
+glm::dvec2 sunAnglesDeg(const glm::dvec3& light);
+
+} // namespace fl::flare

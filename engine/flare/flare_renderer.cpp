@@ -1,0 +1,367 @@
+#include "flare/flare_renderer.h"
+
+#include "core/error.h"
+#include "gpu/vk_check.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+namespace fl::flare {
+
+FlareView parseFlareView(const std::string& text, std::string& ghostLabel) {
+    ghostLabel.clear();
+    if (text == "beauty") return FlareView::Beauty;
+    if (text == "flare") return FlareView::Flare;
+    if (text == "reldist") return FlareView::Reldist;
+    if (text == "area") return FlareView::Area;
+    if (text == "aperture") return FlareView::Aperture;
+    if (text == "grid") return FlareView::Grid;
+    if (text.rfind("ghost:", 0) == 0 && text.size() > 6) {
+        ghostLabel = text.substr(6);
+        return FlareView::Ghost;
+    }
+    throwUserError("--view '" + text + "': expected beauty, flare, reldist, area, aperture, grid or ghost:A,B");
+}
+
+const char* flareViewName(FlareView v) {
+    switch (v) {
+    case FlareView::Beauty: return "beauty";
+    case FlareView::Flare: return "flare";
+    case FlareView::Reldist: return "reldist";
+    case FlareView::Area: return "area";
+    case FlareView::Aperture: return "aperture";
+    case FlareView::Ghost: return "ghost";
+    case FlareView::Grid: return "grid";
+    }
+    return "beauty";
+}
+
+namespace {
+
+constexpr uint32_t kComputeBindings = 13;
+constexpr VkBufferUsageFlags kStorage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT;
+
+template <class T> gpu::Buffer uploadBuffer(const gpu::Context& ctx, const std::vector<T>& data, VkBufferUsageFlags usage) {
+    std::vector<T> copy = data;
+    if (copy.empty()) copy.resize(1);
+    return gpu::createDeviceBufferWithData(ctx, copy.data(), copy.size() * sizeof(T), usage);
+}
+
+uint32_t groupsFor(uint64_t invocations) { return uint32_t((invocations + FL_FLARE_GROUP - 1) / FL_FLARE_GROUP); }
+
+} // namespace
+
+void FlareRenderer::init(const gpu::Context& ctx, const optics::Lens& lens, const FlareConfig& config) {
+    validateAperture(config.aperture);
+    if (config.fixedGrid != 0 && (config.fixedGrid < 4 || config.fixedGrid > 256))
+        throwUserError("--grid must be 4..256 (or 0: adaptive)");
+    if (config.coarseGrid < 4 || config.coarseGrid > 64) throwUserError("the coarse grid must be 4..64");
+    if (!(config.cullThreshold < 1e6)) throwUserError("--cull-threshold must be a finite number");
+    if (config.fNumber != 0.0 && !(config.fNumber >= 0.5 && config.fNumber <= 256.0))
+        throwUserError("--f-number must be 0.5..256");
+    ctx_ = &ctx;
+    config_ = config;
+    lens_ = lensAtFNumber(lens, config.fNumber);
+    std::vector<optics::Ghost> ghosts = config.ghosts.empty() ? optics::enumerateGhosts(lens_) : config.ghosts;
+    if (ghosts.empty()) throwUserError(lens.name + ": the lens has no two-reflection ghosts");
+    std::vector<int> sizes = {8, 16, 32, 64, 128};
+    if (config.fixedGrid > 0 && std::find(sizes.begin(), sizes.end(), config.fixedGrid) == sizes.end())
+        sizes.push_back(config.fixedGrid);
+    const int wavelengths = chooseWavelengthCount(lens_, config.wavelengths);
+    upload_ = buildLensUpload(lens_, ghosts, wavelengths, sizes, config.maxAreaScale);
+    const uint64_t maxGrid = uint64_t(config.fixedGrid > 0 ? config.fixedGrid : config.maxAdaptiveGrid);
+    const uint64_t worst = uint64_t(ghosts.size()) * uint64_t(wavelengths) * maxGrid * maxGrid;
+    capacity_ = uint32_t(std::min<uint64_t>(worst, config.maxVertices));
+    createBuffers();
+    createPipelines();
+}
+
+void FlareRenderer::createBuffers() {
+    const gpu::Context& ctx = *ctx_;
+    const size_t ghosts = upload_.ghosts.size(), k = upload_.wavelengthsNm.size();
+    header_ = uploadBuffer(ctx, std::vector<gpu::FlareLensHeader>{upload_.header}, kStorage);
+    surfaces_ = uploadBuffer(ctx, upload_.surfaces, kStorage);
+    iors_ = uploadBuffer(ctx, upload_.iors, kStorage);
+    reflectance_ = uploadBuffer(ctx, upload_.reflectance, kStorage);
+    ghosts_ = uploadBuffer(ctx, upload_.ghosts, kStorage);
+    indices_ = uploadBuffer(ctx, upload_.indices, VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+    auto storage = [&](VkDeviceSize bytes, VkBufferUsageFlags extra = 0) {
+        return gpu::createBuffer(ctx, std::max<VkDeviceSize>(bytes, 64),
+                                 kStorage | VK_BUFFER_USAGE_TRANSFER_DST_BIT | extra, gpu::MemoryKind::DeviceLocal);
+    };
+    frame_ = storage(sizeof(gpu::FlareFrame));
+    items_ = storage(ghosts * k * sizeof(gpu::FlareItem));
+    counters_ = storage(sizeof(gpu::FlareCounters), VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT);
+    const uint64_t g = uint64_t(config_.coarseGrid);
+    coarse_ = storage(ghosts * k * g * g * sizeof(gpu::FlareVertex));
+    vertices_ = storage(uint64_t(capacity_) * sizeof(gpu::FlareVertex));
+    areas_ = storage(uint64_t(capacity_) * sizeof(gpu::FlareAreaOut));
+    plans_ = storage(ghosts * sizeof(gpu::FlareGhostPlan));
+    draws_ = storage(ghosts * 5 * sizeof(uint32_t), VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT);
+    // Cleared once so that a read before the first full frame sees zeros, never garbage.
+    gpu::submitNow(ctx, [&](VkCommandBuffer cmd) {
+        for (gpu::Buffer* b : {&frame_, &items_, &counters_, &coarse_, &vertices_, &areas_, &plans_, &draws_})
+            vkCmdFillBuffer(cmd, b->buffer, 0, VK_WHOLE_SIZE, 0);
+    });
+
+    const int size = config_.apertureTextureSize;
+    const std::vector<float> field = apertureField(config_.aperture, size);
+    std::vector<uint8_t> bytes(field.size() * sizeof(float));
+    std::memcpy(bytes.data(), field.data(), bytes.size());
+    gpu::ImageDesc desc;
+    desc.extent = {uint32_t(size), uint32_t(size)};
+    desc.format = VK_FORMAT_R32_SFLOAT;
+    desc.usage = VK_IMAGE_USAGE_SAMPLED_BIT;
+    aperture_ = gpu::createTextureWithData(ctx, desc, {bytes}, 4);
+    VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+    si.magFilter = si.minFilter = VK_FILTER_LINEAR;
+    si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+    si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+    si.maxLod = 0.0f;
+    VK_CHECK(vkCreateSampler(ctx.device, &si, nullptr, &sampler_));
+}
+
+void FlareRenderer::createPipelines() {
+    const gpu::Context& ctx = *ctx_;
+    std::vector<VkDescriptorSetLayoutBinding> cb;
+    for (uint32_t i = 0; i < kComputeBindings - 1; ++i)
+        cb.push_back(gpu::binding(i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT));
+    cb.push_back(gpu::binding(12, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_COMPUTE_BIT));
+    std::string error;
+    auto compute = [&](const char* name, gpu::Pipeline& out) {
+        if (!gpu::createComputePipeline(ctx, name, cb, sizeof(gpu::FlarePush), out, error))
+            throw std::runtime_error(std::string("flare: ") + error);
+    };
+    compute("flare_trace.comp", trace_);
+    compute("flare_plan.comp", plan_);
+    compute("flare_alloc.comp", alloc_);
+    compute("flare_area.comp", area_);
+
+    const VkShaderStageFlags vf = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+    gpu::GraphicsPipelineDesc d;
+    d.vertexShader = "flare_ghost.vert";
+    d.fragmentShader = "flare_ghost.frag";
+    d.colorFormats = {config_.targetFormat};
+    d.pushConstantBytes = sizeof(gpu::FlarePush);
+    d.bindings = {gpu::binding(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT),
+                  gpu::binding(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vf),
+                  gpu::binding(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT),
+                  gpu::binding(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT),
+                  gpu::binding(4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT),
+                  gpu::binding(5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT)};
+    auto graphics = [&](gpu::BlendMode blend, VkPolygonMode mode, gpu::Pipeline& out) {
+        d.blend = blend;
+        d.polygonMode = mode;
+        if (!gpu::createGraphicsPipeline(ctx, d, out, error)) throw std::runtime_error(std::string("flare: ") + error);
+    };
+    graphics(gpu::BlendMode::Additive, VK_POLYGON_MODE_FILL, rasterAdd_);
+    graphics(gpu::BlendMode::None, VK_POLYGON_MODE_FILL, rasterDebug_);
+    graphics(gpu::BlendMode::Additive, VK_POLYGON_MODE_LINE, rasterGrid_);
+}
+
+void FlareRenderer::destroy() {
+    if (!ctx_) return;
+    const gpu::Context& ctx = *ctx_;
+    for (gpu::Pipeline* p : {&trace_, &plan_, &alloc_, &area_, &rasterAdd_, &rasterDebug_, &rasterGrid_})
+        gpu::destroyPipeline(ctx, *p);
+    for (gpu::Buffer* b : {&header_, &frame_, &surfaces_, &iors_, &reflectance_, &ghosts_, &items_, &counters_,
+                           &coarse_, &vertices_, &plans_, &areas_, &draws_, &indices_})
+        gpu::destroyBuffer(ctx, *b);
+    gpu::destroyImage(ctx, aperture_);
+    if (sampler_) vkDestroySampler(ctx.device, sampler_, nullptr);
+    sampler_ = VK_NULL_HANDLE;
+    ctx_ = nullptr;
+}
+
+void FlareRenderer::barrier(VkCommandBuffer cmd, VkPipelineStageFlags2 src, VkAccessFlags2 srcAccess,
+                            VkPipelineStageFlags2 dst, VkAccessFlags2 dstAccess) {
+    VkMemoryBarrier2 b{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+    b.srcStageMask = src;
+    b.srcAccessMask = srcAccess;
+    b.dstStageMask = dst;
+    b.dstAccessMask = dstAccess;
+    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    dep.memoryBarrierCount = 1;
+    dep.pMemoryBarriers = &b;
+    vkCmdPipelineBarrier2(cmd, &dep);
+}
+
+void FlareRenderer::dispatchCompute(VkCommandBuffer cmd, const gpu::Pipeline& p, uint32_t mode, uint32_t groups,
+                                    const gpu::Buffer& vertexBuffer, bool indirect) {
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
+    const gpu::Buffer* buffers[kComputeBindings - 1] = {&header_, &frame_,    &surfaces_, &iors_,  &reflectance_,
+                                                        &ghosts_, &items_,    &counters_, &vertexBuffer,
+                                                        &plans_,  &areas_,    &draws_};
+    VkDescriptorBufferInfo infos[kComputeBindings - 1];
+    std::vector<VkWriteDescriptorSet> writes;
+    for (uint32_t i = 0; i < kComputeBindings - 1; ++i) {
+        infos[i] = {buffers[i]->buffer, 0, VK_WHOLE_SIZE};
+        writes.push_back(gpu::writeBuffer(i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &infos[i]));
+    }
+    VkDescriptorImageInfo image{sampler_, aperture_.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    writes.push_back(gpu::writeImage(12, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, &image));
+    gpu::pushDescriptors(*ctx_, cmd, p, writes);
+    gpu::FlarePush push{glm::uvec4(mode, 0u, 0u, 0u)};
+    vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
+    if (indirect) {
+        vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(gpu::FlareCounters, dispatch));
+        return;
+    }
+    const uint32_t gx = std::min(groups, 65535u), gy = gx ? (groups + gx - 1) / gx : 0;
+    if (gx) vkCmdDispatch(cmd, gx, gy, 1);
+}
+
+void FlareRenderer::record(VkCommandBuffer cmd, VkImageView target, VkExtent2D extent, const FlareFrameInput& in,
+                           gpu::GpuTimer& timer) {
+    const uint32_t ghostCount = uint32_t(upload_.ghosts.size()), k = uint32_t(upload_.wavelengthsNm.size());
+    const glm::dvec3 light = glm::length(in.lightDirection) > 0.0 ? glm::normalize(in.lightDirection) : glm::dvec3(0, 0, -1);
+    // Below ~1 degree of grazing incidence on the entrance plane nothing meaningful enters the lens.
+    const bool active = light.z > 0.02 && std::isfinite(light.x) && std::isfinite(light.y);
+    gpu::FlareFrame f{};
+    const glm::dvec3 l = active ? light : glm::dvec3(0.0, 0.0, 1.0);
+    f.lightDirection = glm::vec4(glm::vec3(l), float(l.z));
+    f.fullBox = glm::vec4(fullEntranceBox(lens_, upload_.header.sensor.w, l));
+    f.sunScale = glm::vec4(glm::vec3(in.sunScale), 0.0f);
+    f.ndcFromSensorMm = glm::vec4(float(-2.0 / in.frameWidthMm), float(2.0 / in.frameHeightMm),
+                                  float(config_.reldistSoftness), float(config_.aperture.softness));
+    uint32_t view = FL_FLARE_VIEW_BEAUTY;
+    if (in.view == FlareView::Reldist) view = FL_FLARE_VIEW_RELDIST;
+    if (in.view == FlareView::Area) view = FL_FLARE_VIEW_AREA;
+    if (in.view == FlareView::Aperture) view = FL_FLARE_VIEW_APERTURE;
+    if (in.view == FlareView::Grid) view = FL_FLARE_VIEW_GRID;
+    f.config = glm::uvec4(uint32_t(config_.coarseGrid), uint32_t(std::max(0, config_.fixedGrid)),
+                          config_.cullThreshold > 0.0 ? 1u : 0u, view);
+    f.cull = glm::vec4(float(std::max(0.0, config_.cullThreshold)), float(capacity_), config_.boxFromCoarse ? 1.0f : 0.0f, 0.0f);
+    f.select = glm::uvec4(in.soloGhost >= 0 ? uint32_t(in.soloGhost) : 0xffffffffu,
+                          uint32_t(config_.maxAdaptiveGrid), active ? 1u : 0u, 0u);
+
+    // The previous frame's draws and reads are done before this frame's writes (one queue, in order).
+    barrier(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT,
+            VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+            VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT);
+    vkCmdUpdateBuffer(cmd, frame_.buffer, 0, sizeof(f), &f);
+    barrier(cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+            VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+    const VkPipelineStageFlags2 cs = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+    const VkAccessFlags2 rw = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+
+    timer.begin(cmd, "flare.coarse");
+    const uint64_t g = uint64_t(config_.coarseGrid);
+    dispatchCompute(cmd, trace_, 0, groupsFor(uint64_t(ghostCount) * k * g * g), coarse_, false);
+    barrier(cmd, cs, rw, cs, rw);
+    dispatchCompute(cmd, plan_, 0, groupsFor(ghostCount), coarse_, false);
+    barrier(cmd, cs, rw, cs, rw);
+    dispatchCompute(cmd, alloc_, 0, 1, coarse_, false);
+    barrier(cmd, cs, rw, cs | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT, rw | VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT);
+    timer.end(cmd);
+
+    timer.begin(cmd, "flare.trace");
+    dispatchCompute(cmd, trace_, 1, 0, vertices_, true);
+    barrier(cmd, cs, rw, cs, rw);
+    timer.end(cmd);
+    timer.begin(cmd, "flare.area");
+    dispatchCompute(cmd, area_, 0, 0, vertices_, true);
+    barrier(cmd, cs, rw, VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+            VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+    timer.end(cmd);
+
+    timer.begin(cmd, "flare.raster");
+    VkRenderingAttachmentInfo colour{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    colour.imageView = target;
+    colour.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    colour.loadOp = in.clearTarget ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_LOAD;
+    colour.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    colour.clearValue.color = {{0.0f, 0.0f, 0.0f, 1.0f}};
+    VkRenderingInfo rendering{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    rendering.renderArea = {{0, 0}, extent};
+    rendering.layerCount = 1;
+    rendering.colorAttachmentCount = 1;
+    rendering.pColorAttachments = &colour;
+    vkCmdBeginRendering(cmd, &rendering);
+    VkViewport viewport{0.0f, 0.0f, float(extent.width), float(extent.height), 0.0f, 1.0f};
+    VkRect2D scissor{{0, 0}, extent};
+    vkCmdSetViewport(cmd, 0, 1, &viewport);
+    vkCmdSetScissor(cmd, 0, 1, &scissor);
+    const gpu::Pipeline& p = view == FL_FLARE_VIEW_GRID ? rasterGrid_ : view == FL_FLARE_VIEW_BEAUTY ? rasterAdd_ : rasterDebug_;
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.pipeline);
+    VkDescriptorBufferInfo bi[5] = {{header_.buffer, 0, VK_WHOLE_SIZE},
+                                    {frame_.buffer, 0, VK_WHOLE_SIZE},
+                                    {plans_.buffer, 0, VK_WHOLE_SIZE},
+                                    {vertices_.buffer, 0, VK_WHOLE_SIZE},
+                                    {areas_.buffer, 0, VK_WHOLE_SIZE}};
+    std::vector<VkWriteDescriptorSet> writes;
+    for (uint32_t i = 0; i < 5; ++i) writes.push_back(gpu::writeBuffer(i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &bi[i]));
+    VkDescriptorImageInfo image{sampler_, aperture_.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    writes.push_back(gpu::writeImage(5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, &image));
+    gpu::pushDescriptors(*ctx_, cmd, p, writes);
+    vkCmdBindIndexBuffer(cmd, indices_.buffer, 0, VK_INDEX_TYPE_UINT32);
+    if (active)
+        for (uint32_t gi = 0; gi < ghostCount; ++gi) {
+            if (in.soloGhost >= 0 && gi != uint32_t(in.soloGhost)) continue;
+            gpu::FlarePush push{glm::uvec4(gi, 0u, 0u, 0u)};
+            vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                               sizeof(push), &push);
+            vkCmdDrawIndexedIndirect(cmd, draws_.buffer, VkDeviceSize(gi) * 5 * sizeof(uint32_t), 1, 0);
+        }
+    vkCmdEndRendering(cmd);
+    timer.end(cmd);
+}
+
+std::vector<uint8_t> FlareRenderer::readBuffer(const gpu::Buffer& buffer) const {
+    gpu::Buffer staging = gpu::createBuffer(*ctx_, buffer.size, VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::MemoryKind::HostVisible);
+    gpu::submitNow(*ctx_, [&](VkCommandBuffer cmd) {
+        VkBufferCopy copy{0, 0, buffer.size};
+        vkCmdCopyBuffer(cmd, buffer.buffer, staging.buffer, 1, &copy);
+    });
+    std::vector<uint8_t> out(buffer.size);
+    std::memcpy(out.data(), staging.mapped, out.size());
+    gpu::destroyBuffer(*ctx_, staging);
+    return out;
+}
+
+FlareStats FlareRenderer::readStats() const {
+    FlareStats s;
+    const std::vector<uint8_t> c = readBuffer(counters_);
+    gpu::FlareCounters counters;
+    std::memcpy(&counters, c.data(), sizeof(counters));
+    s.items = counters.counts.x, s.vertices = counters.counts.y, s.drawn = counters.counts.z;
+    s.culled = counters.counts.w, s.lowered = counters.misc.x, s.folds = counters.misc.y;
+    s.cutLevel = counters.cull.x, s.culledPeakSum = counters.cull.y;
+    const std::vector<uint8_t> p = readBuffer(plans_);
+    for (size_t i = 0; i < upload_.ghostList.size(); ++i) {
+        gpu::FlareGhostPlan plan;
+        std::memcpy(&plan, p.data() + i * sizeof(plan), sizeof(plan));
+        GhostPlanInfo g;
+        g.ghost = upload_.ghostList[i];
+        g.grid = int(plan.grid.x);
+        g.drawn = plan.grid.z != 0;
+        g.folds = plan.grid.w;
+        g.lowered = plan.misc.z != 0;
+        g.energyMm2 = plan.stats.x, g.peakRatio = plan.stats.y, g.variation = plan.stats.z, g.peakDisplay = plan.stats.w;
+        s.ghosts.push_back(g);
+    }
+    return s;
+}
+
+std::vector<float> FlareRenderer::readOutputs() const {
+    std::vector<float> out;
+    auto append = [&](const std::vector<uint8_t>& bytes, size_t offset, size_t count) {
+        const size_t start = out.size();
+        out.resize(start + count);
+        std::memcpy(out.data() + start, bytes.data() + offset, count * sizeof(float));
+    };
+    for (const gpu::Buffer* b : {&coarse_, &vertices_, &areas_}) {
+        const std::vector<uint8_t> bytes = readBuffer(*b);
+        append(bytes, 0, bytes.size() / sizeof(float));
+    }
+    const std::vector<uint8_t> plans = readBuffer(plans_); // the float members: box and stats
+    for (size_t i = 0; i < upload_.ghostList.size(); ++i)
+        append(plans, i * sizeof(gpu::FlareGhostPlan) + offsetof(gpu::FlareGhostPlan, box), 8);
+    const std::vector<uint8_t> counters = readBuffer(counters_);
+    append(counters, offsetof(gpu::FlareCounters, cull), 4);
+    return out;
+}
+
+} // namespace fl::flare

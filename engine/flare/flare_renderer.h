@@ -1,0 +1,108 @@
+#pragma once
+// The GPU ghosts (Hullin et al. 2011) as one pass over an HDR colour target:
+//   coarse  - every ghost and wavelength on a small grid over the full entrance box (flare_trace.comp, mode 0)
+//   plan    - per ghost: energy, peak, deformation, entrance box (flare_plan.comp); then culling, grid sizes,
+//             vertex allocation, indirect dispatch and draw arguments (flare_alloc.comp, one invocation)
+//   trace   - the compacted (ghost, wavelength) grids (flare_trace.comp, mode 1, vkCmdDispatchIndirect)
+//   area    - irradiance scale per vertex from exact quad areas (flare_area.comp, its own dispatch)
+//   raster  - each ghost's grids as triangle meshes, additively (flare_ghost.vert/.frag, one
+//             vkCmdDrawIndexedIndirect per ghost; a culled ghost's command has no instances)
+// Units: the target receives the sensor irradiance ratio g (sensor irradiance / sun irradiance, as
+// optics/reference.h) times FlareFrameInput::sunScale per channel (docs/FLARE.md).
+
+#include "flare/aperture.h"
+#include "flare/flare_lens.h"
+#include "gpu/pipelines.h"
+#include "gpu/resources.h"
+#include "gpu/timestamps.h"
+
+#include <string>
+#include <vector>
+
+namespace fl::flare {
+
+enum class FlareView { Beauty, Flare, Reldist, Area, Aperture, Ghost, Grid };
+// "beauty", "flare", "reldist", "area", "aperture", "grid", "ghost:A,B" (ghostLabel filled); UserError else.
+FlareView parseFlareView(const std::string& text, std::string& ghostLabel);
+const char* flareViewName(FlareView view);
+
+struct FlareConfig {
+    int wavelengths = 0;          // 0: chooseWavelengthCount
+    int fixedGrid = 0;            // > 0: every ghost on this grid (adaptive off)
+    int maxAdaptiveGrid = 128;    // adaptive grids from {8, 16, 32, 64, 128} up to this
+    int coarseGrid = 16;
+    double cullThreshold = 1e-3;  // display units (1 = display white); <= 0: no culling
+    bool boxFromCoarse = true;    // fine grid over the coarse pass's surviving box (else the full box)
+    std::vector<optics::Ghost> ghosts; // empty: all ghosts of the lens
+    ApertureSettings aperture;
+    double fNumber = 0.0;         // 0: the lens's own stop
+    double maxAreaScale = 1e5;    // fold clamp of the irradiance scale
+    double reldistSoftness = 0.002; // smooth edge of the clear apertures (relative radius)
+    uint32_t maxVertices = 1u << 22;
+    VkFormat targetFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+    int apertureTextureSize = 512;
+};
+
+struct FlareFrameInput {
+    glm::dvec3 lightDirection{0.0, 0.0, 1.0}; // lens space, toward the sensor; z <= ~0: nothing to draw
+    glm::dvec3 sunScale{1.0};                  // target value of a unit irradiance ratio, per channel
+    double frameWidthMm = 36.0, frameHeightMm = 24.0; // sensor area the target covers (centred)
+    FlareView view = FlareView::Beauty;
+    int soloGhost = -1;                        // index into ghosts(): only that ghost
+    bool clearTarget = false;                  // draw over black (the flare and debug views)
+};
+
+struct GhostPlanInfo {
+    optics::Ghost ghost;
+    int grid = 0;
+    bool drawn = false, lowered = false;
+    uint32_t folds = 0;
+    double energyMm2 = 0.0, peakRatio = 0.0, variation = 0.0, peakDisplay = 0.0;
+};
+struct FlareStats {
+    uint32_t items = 0, vertices = 0, drawn = 0, culled = 0, lowered = 0, folds = 0;
+    double cutLevel = 0.0, culledPeakSum = 0.0;
+    std::vector<GhostPlanInfo> ghosts;
+};
+
+class FlareRenderer {
+public:
+    // Throws UserError for bad settings (wavelengths, aperture, f-number); std::runtime_error for shaders.
+    void init(const gpu::Context& ctx, const optics::Lens& lens, const FlareConfig& config);
+    void destroy();
+    bool initialised() const { return ctx_ != nullptr; }
+    // Records the pass; `target` in COLOR_ATTACHMENT_OPTIMAL, left so.
+    void record(VkCommandBuffer cmd, VkImageView target, VkExtent2D extent, const FlareFrameInput& input,
+                gpu::GpuTimer& timer);
+    // After the recorded frame completed (the queue idle).
+    FlareStats readStats() const;
+    // Every output buffer of the last frame as floats (vertices, areas, plans, counters), for NaN checks.
+    std::vector<float> readOutputs() const;
+
+    const optics::Lens& lens() const { return lens_; } // at the configured f-number
+    const LensUpload& upload() const { return upload_; }
+    const FlareConfig& config() const { return config_; }
+    int wavelengthCount() const { return int(upload_.wavelengthsNm.size()); }
+
+private:
+    void createBuffers();
+    void createPipelines();
+    void barrier(VkCommandBuffer cmd, VkPipelineStageFlags2 src, VkAccessFlags2 srcAccess, VkPipelineStageFlags2 dst,
+                 VkAccessFlags2 dstAccess);
+    void dispatchCompute(VkCommandBuffer cmd, const gpu::Pipeline& p, uint32_t mode, uint32_t groups,
+                         const gpu::Buffer& vertexBuffer, bool indirect);
+    std::vector<uint8_t> readBuffer(const gpu::Buffer& buffer) const;
+
+    const gpu::Context* ctx_ = nullptr;
+    optics::Lens lens_;
+    FlareConfig config_;
+    LensUpload upload_;
+    uint32_t capacity_ = 0;
+    gpu::Buffer header_, frame_, surfaces_, iors_, reflectance_, ghosts_, items_, counters_, coarse_, vertices_,
+        plans_, areas_, draws_, indices_;
+    gpu::Image aperture_;
+    VkSampler sampler_ = VK_NULL_HANDLE;
+    gpu::Pipeline trace_, plan_, alloc_, area_, rasterAdd_, rasterDebug_, rasterGrid_;
+};
+
+} // namespace fl::flare

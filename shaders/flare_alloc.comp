@@ -1,0 +1,86 @@
+#version 460
+// Plan pass, part 2 (one invocation, serial and so deterministic): culling, vertex allocation, the
+// compacted item list, the indirect dispatch of the fine trace and area passes, and the indirect draws.
+// Culling keeps the promise the threshold makes: the ghosts culled are the dimmest ones whose peaks
+// (estimated in display units) sum to at most the threshold, so no pixel changes by more than that.
+#extension GL_GOOGLE_include_directive : require
+#include "flare_common.h"
+
+layout(local_size_x = 1) in;
+
+uint lowerGrid(uint n) {
+    uint best = 0u;
+    for (uint k = 0u; k < FL_FLARE_GRID_SIZES; ++k) {
+        uint s = header.gridN[k / 4u][k % 4u];
+        if (s != 0u && s < n && s > best) best = s;
+    }
+    return best;
+}
+
+uvec2 indexRange(uint n) {
+    for (uint k = 0u; k < FL_FLARE_GRID_SIZES; ++k)
+        if (header.gridN[k / 4u][k % 4u] == n)
+            return uvec2(6u * (n - 1u) * (n - 1u), header.gridFirstIndex[k / 4u][k % 4u]);
+    return uvec2(0u);
+}
+
+void main() {
+    uint ghostCount = header.counts.y, K = header.counts.z;
+    bool cullOn = frame.config.z != 0u;
+    float threshold = frame.cull.x;
+    // Largest cut level c with sum(peak < c) <= threshold, by bisection.
+    float cut = 0.0, culledSum = 0.0;
+    if (cullOn) {
+        float top = 0.0;
+        for (uint g = 0u; g < ghostCount; ++g) top = max(top, plans[g].stats.w);
+        float lo = 0.0, hi = top * 1.0001 + 1e-30;
+        for (int it = 0; it < 48; ++it) {
+            float mid = 0.5 * (lo + hi), s = 0.0;
+            for (uint g = 0u; g < ghostCount; ++g)
+                if (plans[g].stats.w < mid) s += plans[g].stats.w;
+            if (s <= threshold) lo = mid; else hi = mid;
+        }
+        cut = lo;
+    }
+    uint capacity = uint(frame.cull.y);
+    uint vertexCount = 0u, itemCount = 0u, drawn = 0u, culled = 0u, lowered = 0u;
+    for (uint g = 0u; g < ghostCount; ++g) {
+        bool keep = frame.select.z != 0u && (frame.select.x == kNone || frame.select.x == g);
+        bool energyless = plans[g].stats.x <= 0.0;
+        if (keep && cullOn && (plans[g].stats.w < cut || energyless)) {
+            keep = false;
+            culledSum += plans[g].stats.w;
+            culled++;
+        }
+        uint n = plans[g].grid.x;
+        while (keep && vertexCount + n * n * K > capacity) {
+            n = lowerGrid(n);
+            plans[g].misc.z = 1u;
+            if (n == 0u) keep = false;
+        }
+        if (plans[g].misc.z != 0u) lowered++;
+        uvec2 range = keep ? indexRange(n) : uvec2(0u);
+        plans[g].grid = uvec4(n, vertexCount, keep ? 1u : 0u, 0u);
+        plans[g].misc.xy = range;
+        draws[g * 5u + 0u] = range.x;
+        draws[g * 5u + 1u] = keep ? K : 0u;
+        draws[g * 5u + 2u] = range.y;
+        draws[g * 5u + 3u] = 0u;
+        draws[g * 5u + 4u] = 0u;
+        if (!keep) continue;
+        for (uint w = 0u; w < K; ++w) {
+            items[itemCount].ids = uvec4(g, w, n, vertexCount);
+            items[itemCount].box = plans[g].box;
+            itemCount++;
+            vertexCount += n * n;
+        }
+        drawn++;
+    }
+    uint groups = (vertexCount + FL_FLARE_GROUP - 1u) / FL_FLARE_GROUP;
+    uint gx = min(groups, 65535u);
+    uint gy = gx == 0u ? 0u : (groups + gx - 1u) / gx;
+    counters.counts = uvec4(itemCount, vertexCount, drawn, culled);
+    counters.dispatch = uvec4(gx, gy, 1u, 0u);
+    counters.misc = uvec4(lowered, 0u, 0u, 0u);
+    counters.cull = vec4(cut, culledSum, 0.0, 0.0);
+}

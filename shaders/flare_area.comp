@@ -1,0 +1,63 @@
+#version 460
+// Area pass (its own dispatch after the trace, so no vertex is read while it is written): each vertex's
+// irradiance scale = entrance area * cos(sun) / sensor area over its valid neighbouring quads, with the
+// exact quad area (half the cross product of the diagonals). Mixed orientations around a vertex mark a
+// fold (a caustic); the scale is clamped there (FlareLensHeader.entrance.y).
+#extension GL_GOOGLE_include_directive : require
+#include "flare_common.h"
+
+layout(local_size_x = FL_FLARE_GROUP) in;
+
+bool valid(uint v) { return vertices[v].sensor.w > 0.5; }
+
+void main() {
+    uint v = globalInvocation();
+    if (v >= counters.counts.y) return;
+    uint lo = 0u, hi = counters.counts.x - 1u;
+    while (lo < hi) {
+        uint mid = (lo + hi + 1u) / 2u;
+        if (items[mid].ids.w <= v) lo = mid; else hi = mid - 1u;
+    }
+    FlareItem it = items[lo];
+    uint n = it.ids.z, first = it.ids.w;
+    int i = int((v - first) % n), j = int((v - first) / n);
+    vec2 cell = (it.box.zw - it.box.xy) / float(n - 1u);
+    float entranceArea = abs(cell.x * cell.y) * frame.lightDirection.w;
+    float sensorSum = 0.0, quads = 0.0;
+    bool positive = false, negative = false;
+    for (int dj = -1; dj <= 0; ++dj)
+        for (int di = -1; di <= 0; ++di) {
+            int qi = i + di, qj = j + dj;
+            if (qi < 0 || qj < 0 || qi + 1 >= int(n) || qj + 1 >= int(n)) continue;
+            uint q00 = first + uint(qj) * n + uint(qi);
+            uint q10 = q00 + 1u, q01 = q00 + n, q11 = q00 + n + 1u;
+            if (!valid(q00) || !valid(q10) || !valid(q01) || !valid(q11)) continue;
+            vec2 d1 = vertices[q11].sensor.xy - vertices[q00].sensor.xy;
+            vec2 d2 = vertices[q01].sensor.xy - vertices[q10].sensor.xy;
+            float a = 0.5 * (d1.x * d2.y - d1.y * d2.x);
+            positive = positive || a > 0.0;
+            negative = negative || a < 0.0;
+            sensorSum += abs(a);
+            quads += 1.0;
+        }
+    float scale = 0.0;
+    if (quads > 0.0) {
+        float maxScale = header.entrance.y;
+        scale = quads * entranceArea / max(sensorSum, quads * entranceArea / maxScale);
+    }
+    bool fold = positive && negative;
+    if (fold) {
+        atomicAdd(plans[it.ids.x].grid.w, 1u);
+        atomicAdd(counters.misc.y, 1u);
+    }
+    vec2 position = vertices[v].sensor.xy;
+    if (!valid(v)) { // collapse onto a valid neighbour so that dead triangles cover few pixels
+        for (int k = 0; k < 4; ++k) {
+            int ni = i + (k == 0 ? 1 : k == 1 ? -1 : 0), nj = j + (k == 2 ? 1 : k == 3 ? -1 : 0);
+            if (ni < 0 || nj < 0 || ni >= int(n) || nj >= int(n)) continue;
+            uint q = first + uint(nj) * n + uint(ni);
+            if (valid(q)) { position = vertices[q].sensor.xy; break; }
+        }
+    }
+    areas[v].value = vec4(scale, fold ? 1.0 : 0.0, position);
+}

@@ -1,0 +1,217 @@
+// GLSL side of the flare compute passes: the one descriptor layout every flare compute shader shares
+// (engine/flare/flare_renderer.cpp pushes all bindings), and the sequential ghost tracer.
+// The tracer follows optics/trace.cpp step for step, in float: the cap nearest the vertex, Snell, TIR ends
+// the ray, a miss ends the ray, leaving a clear aperture only raises the max relative radius; every stop
+// crossing is recorded (a ghost with b < stop < a crosses it three times, NOTES-optics).
+#ifndef FLARELAB_FLARE_COMMON_H
+#define FLARELAB_FLARE_COMMON_H
+
+#include "flare_shared.h"
+
+layout(std430, set = 0, binding = 0) buffer HeaderBuf { FlareLensHeader header; };
+layout(std430, set = 0, binding = 1) buffer FrameBuf { FlareFrame frame; };
+layout(std430, set = 0, binding = 2) buffer SurfaceBuf { FlareSurface surfaces[]; };
+layout(std430, set = 0, binding = 3) buffer IorBuf { vec4 iors[]; };          // [w * S + s]: before, after
+layout(std430, set = 0, binding = 4) buffer ReflBuf { float reflectance[]; }; // [((w * S + s) * 2 + side) * K + j]
+layout(std430, set = 0, binding = 5) buffer GhostBuf { FlareGhost ghosts[]; };
+layout(std430, set = 0, binding = 6) buffer ItemBuf { FlareItem items[]; };
+layout(std430, set = 0, binding = 7) buffer CounterBuf { FlareCounters counters; };
+layout(std430, set = 0, binding = 8) buffer VertexBuf { FlareVertex vertices[]; };
+layout(std430, set = 0, binding = 9) buffer PlanBuf { FlareGhostPlan plans[]; };
+layout(std430, set = 0, binding = 10) buffer AreaBuf { FlareAreaOut areas[]; };
+layout(std430, set = 0, binding = 11) buffer DrawBuf { uint draws[]; };       // 5 uints per ghost
+layout(set = 0, binding = 12) uniform sampler2D apertureSdf;
+
+const uint kNone = 0xffffffffu;
+const float kApertureDomain = 1.25; // the SDF texture covers [-1.25, 1.25]^2 stop radii
+
+uint globalInvocation() {
+    return (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * FL_FLARE_GROUP + gl_LocalInvocationIndex;
+}
+
+float apertureValue(vec2 stopCoord) {
+    return textureLod(apertureSdf, stopCoord / (2.0 * kApertureDomain) + 0.5, 0.0).r;
+}
+
+float sagOf(FlareSurface s, float r2) {
+    float c = s.geometry.y;
+    float k = s.kind.x == FL_SURFACE_ASPHERE ? s.geometry.z : 0.0;
+    float root = 1.0 - (1.0 + k) * c * c * r2;
+    if (root < 0.0) return 1e30;
+    float z = c * r2 / (1.0 + sqrt(root));
+    if (s.kind.x == FL_SURFACE_ASPHERE) {
+        float p = r2;
+        for (int i = 0; i < 4; ++i, p *= r2) z += s.asphere0[i] * p;
+        for (int i = 0; i < 4; ++i, p *= r2) z += s.asphere1[i] * p;
+    }
+    return z;
+}
+
+// d sag / d r, divided by r (finite at r = 0).
+float sagSlopeOverR(FlareSurface s, float r2) {
+    float c = s.geometry.y;
+    float k = s.kind.x == FL_SURFACE_ASPHERE ? s.geometry.z : 0.0;
+    float root = 1.0 - (1.0 + k) * c * c * r2;
+    float slope = root > 0.0 ? c / sqrt(root) : 1e30;
+    if (s.kind.x == FL_SURFACE_ASPHERE) {
+        float p = 1.0; // d/dr a_i r^(2i) / r = 2i a_i r^(2i-2)
+        for (int i = 0; i < 4; ++i, p *= r2) slope += 2.0 * float(i + 1) * s.asphere0[i] * p;
+        for (int i = 0; i < 4; ++i, p *= r2) slope += 2.0 * float(i + 5) * s.asphere1[i] * p;
+    }
+    return slope;
+}
+
+// Ray against the sphere of curvature c through the local origin; the root of optics/trace.cpp's rule.
+// In curvature form (c |p + t d|^2 - 2 (p_z + t d_z) = 0) so that flat-ish surfaces stay exact in float.
+bool intersectSphere(float c, vec3 p, vec3 d, out float t) {
+    if (abs(c) < 1e-9) {
+        if (d.z == 0.0) return false;
+        t = -p.z / d.z;
+        return true;
+    }
+    float B = c * dot(p, d) - d.z;
+    float C = c * dot(p, p) - 2.0 * p.z;
+    float disc = B * B - c * C;
+    if (disc < 0.0) return false;
+    float q = -B - (B >= 0.0 ? 1.0 : -1.0) * sqrt(disc);
+    // Roots: C / q (finite as c -> 0: the vertex cap) and q / c.
+    float tNear = q != 0.0 ? C / q : 0.0;
+    float tFar = q / c;
+    float t0 = min(tNear, tFar), t1 = max(tNear, tFar);
+    bool closer = (d.z > 0.0) != (c < 0.0);
+    t = closer ? t0 : t1;
+    return true;
+}
+
+bool intersectSurface(FlareSurface s, vec3 pWorld, vec3 d, out float t, out vec3 normal) {
+    vec3 p = pWorld - vec3(0.0, 0.0, s.geometry.x);
+    normal = vec3(0.0, 0.0, 1.0);
+    uint kind = uint(s.kind.x);
+    if (kind == FL_SURFACE_FLAT || kind == FL_SURFACE_STOP) {
+        if (d.z == 0.0) return false;
+        t = -p.z / d.z;
+        return true;
+    }
+    float c = s.geometry.y;
+    if (kind == FL_SURFACE_SPHERICAL) {
+        if (!intersectSphere(c, p, d, t)) return false;
+        vec3 h = p + t * d;
+        normal = normalize(vec3(-c * h.x, -c * h.y, 1.0 - c * h.z));
+        return true;
+    }
+    // Even asphere: Newton on z(t) - sag(r(t)) from the base sphere (bounded iterations, as the CPU tracer).
+    if (!intersectSphere(c, p, d, t)) {
+        if (d.z == 0.0) return false;
+        t = -p.z / d.z;
+    }
+    for (int i = 0; i < 24; ++i) {
+        vec3 q = p + t * d;
+        float r2 = dot(q.xy, q.xy);
+        float sag = sagOf(s, r2);
+        if (sag > 1e29) return false;
+        float f = q.z - sag;
+        float slopeOverR = sagSlopeOverR(s, r2);
+        float df = d.z - slopeOverR * dot(q.xy, d.xy);
+        if (df == 0.0 || isnan(df) || isinf(df)) return false;
+        float step = f / df;
+        t -= step;
+        if (abs(step) < 1e-6 * max(1.0, abs(t))) {
+            vec3 h = p + t * d;
+            float k = sagSlopeOverR(s, dot(h.xy, h.xy));
+            normal = normalize(vec3(-k * h.x, -k * h.y, 1.0));
+            return true;
+        }
+    }
+    return false;
+}
+
+bool refractRay(vec3 d, vec3 nIn, float n1, float n2, out vec3 o) {
+    vec3 n = nIn;
+    float cosI = -dot(n, d);
+    if (cosI < 0.0) { n = -n; cosI = -cosI; }
+    float eta = n1 / n2;
+    float sin2T = eta * eta * (1.0 - cosI * cosI);
+    if (sin2T > 1.0) return false;
+    o = normalize(eta * d + (eta * cosI - sqrt(1.0 - sin2T)) * n);
+    return true;
+}
+
+float surfaceReflectance(uint w, uint s, bool fromImageSide, float cosI) {
+    const uint K = FL_FLARE_REFLECTANCE_SAMPLES;
+    uint base = ((w * header.counts.x + s) * 2u + (fromImageSide ? 1u : 0u)) * K;
+    float f = clamp(cosI, 0.0, 1.0) * float(K - 1);
+    uint i = min(uint(f), K - 2u);
+    return mix(reflectance[base + i], reflectance[base + i + 1u], f - float(i));
+}
+
+struct TraceState {
+    vec3 p, d;
+    float reldist, throughput, apertureWorst;
+    vec2 stop[3];
+    uint crossings;
+    bool alive;
+};
+
+void traceStep(inout TraceState st, uint w, uint si, bool reflectHere) {
+    if (!st.alive) return;
+    FlareSurface s = surfaces[si];
+    float t;
+    vec3 n;
+    if (!intersectSurface(s, st.p, st.d, t, n) || isnan(t)) { st.alive = false; return; }
+    st.p += t * st.d;
+    if (uint(s.kind.x) == FL_SURFACE_STOP) {
+        vec2 c = st.p.xy / s.geometry.w;
+        if (st.crossings < 3u) st.stop[st.crossings] = c;
+        st.crossings++;
+        st.apertureWorst = max(st.apertureWorst, apertureValue(c));
+        return;
+    }
+    st.reldist = max(st.reldist, length(st.p.xy) / s.geometry.w);
+    bool forward = st.d.z > 0.0;
+    vec4 ior = iors[w * header.counts.x + si];
+    float n1 = forward ? ior.x : ior.y;
+    float n2 = forward ? ior.y : ior.x;
+    float cosI = abs(dot(n, st.d));
+    if (reflectHere) {
+        st.throughput *= surfaceReflectance(w, si, !forward, cosI);
+        st.d = normalize(reflect(st.d, n));
+        return;
+    }
+    if (n1 == n2 && s.kind.y == 0.0) return;
+    vec3 o;
+    if (!refractRay(st.d, n, n1, n2, o)) { st.alive = false; return; }
+    st.throughput *= 1.0 - surfaceReflectance(w, si, !forward, cosI);
+    st.d = o;
+}
+
+// Traces the ghost's path 0..a (reflect at a), a-1..b (reflect at b), b+1..last, then to the sensor.
+FlareVertex traceGhost(uint ghost, uint w, vec2 entrance) {
+    TraceState st;
+    st.p = vec3(entrance, header.sensor.w);
+    st.d = frame.lightDirection.xyz;
+    st.reldist = 0.0;
+    st.throughput = 1.0;
+    st.apertureWorst = -1e3;
+    st.stop[0] = st.stop[1] = st.stop[2] = vec2(0.0);
+    st.crossings = 0u;
+    st.alive = true;
+    uint a = ghosts[ghost].ids.x, b = ghosts[ghost].ids.y, last = header.counts.x - 1u;
+    for (uint s = 0u; s <= a; ++s) traceStep(st, w, s, s == a);
+    for (int s = int(a) - 1; s >= int(b); --s) traceStep(st, w, uint(s), uint(s) == b);
+    for (uint s = b + 1u; s <= last; ++s) traceStep(st, w, s, false);
+    if (st.alive && st.d.z > 0.0) st.p += ((header.sensor.x - st.p.z) / st.d.z) * st.d;
+    else st.alive = false;
+    if (st.crossings == 1u) st.stop[1] = st.stop[2] = st.stop[0];
+    if (st.crossings == 0u) st.apertureWorst = -1.0;
+    FlareVertex v;
+    bool ok = st.alive && !isnan(st.p.x) && !isnan(st.p.y) && !isinf(st.p.x) && !isinf(st.p.y) &&
+              !isnan(st.throughput) && abs(st.p.x) < 1e6 && abs(st.p.y) < 1e6;
+    v.sensor = ok ? vec4(st.p.xy, st.reldist, 1.0) : vec4(0.0);
+    v.stopA = ok ? vec4(st.stop[0], st.stop[1]) : vec4(0.0);
+    v.stopB = ok ? vec4(st.stop[2], st.throughput, st.apertureWorst) : vec4(0.0, 0.0, 0.0, 1e3);
+    return v;
+}
+
+bool vertexPasses(FlareVertex v) { return v.sensor.w > 0.5 && v.sensor.z < 1.0 && v.stopB.w < 0.0; }
+
+#endif

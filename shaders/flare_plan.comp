@@ -1,0 +1,76 @@
+#version 460
+// Plan pass, part 1: one invocation per ghost reads its coarse grids (all wavelengths) and estimates what
+// the full computation would give: the entrance box of the rays that pass every aperture (plus one coarse
+// cell), the energy on the sensor, the peak irradiance ratio (from the exact quad areas), and how much the
+// bundle deforms (coefficient of variation of the area scale), which picks the fine grid.
+#extension GL_GOOGLE_include_directive : require
+#include "flare_common.h"
+
+layout(local_size_x = FL_FLARE_GROUP) in;
+
+float signedQuadArea(vec2 p00, vec2 p10, vec2 p01, vec2 p11) {
+    vec2 d1 = p11 - p00, d2 = p01 - p10;
+    return 0.5 * (d1.x * d2.y - d1.y * d2.x); // half the cross product of the diagonals: exact
+}
+
+void main() {
+    uint g = globalInvocation();
+    if (g >= header.counts.y) return;
+    uint G = frame.config.x, K = header.counts.z;
+    vec4 full = frame.fullBox;
+    vec2 cell = (full.zw - full.xy) / float(G - 1u);
+    float entranceArea = cell.x * cell.y * frame.lightDirection.w;
+    vec2 lo = vec2(1e30), hi = vec2(-1e30);
+    float energy = 0.0, peakDisplay = 0.0, peakRatio = 0.0;
+    float sum = 0.0, sumSq = 0.0, count = 0.0;
+    for (uint w = 0u; w < K; ++w) {
+        uint base = (g * K + w) * G * G;
+        float peakW = 0.0;
+        for (uint j = 0u; j < G; ++j)
+            for (uint i = 0u; i < G; ++i) {
+                FlareVertex v = vertices[base + j * G + i];
+                if (vertexPasses(v)) {
+                    vec2 e = full.xy + cell * vec2(float(i), float(j));
+                    lo = min(lo, e);
+                    hi = max(hi, e);
+                }
+                if (i + 1u >= G || j + 1u >= G) continue;
+                FlareVertex v10 = vertices[base + j * G + i + 1u];
+                FlareVertex v01 = vertices[base + (j + 1u) * G + i];
+                FlareVertex v11 = vertices[base + (j + 1u) * G + i + 1u];
+                if (v.sensor.w < 0.5 || v10.sensor.w < 0.5 || v01.sensor.w < 0.5 || v11.sensor.w < 0.5) continue;
+                float passing = float(vertexPasses(v)) + float(vertexPasses(v10)) + float(vertexPasses(v01)) +
+                                float(vertexPasses(v11));
+                if (passing == 0.0) continue;
+                float t = 0.25 * (v.stopB.z + v10.stopB.z + v01.stopB.z + v11.stopB.z);
+                energy += entranceArea * t * passing * 0.25 / float(K);
+                if (passing < 4.0) continue;
+                float a = abs(signedQuadArea(v.sensor.xy, v10.sensor.xy, v01.sensor.xy, v11.sensor.xy));
+                float scale = min(entranceArea / max(a, 1e-20), header.entrance.y);
+                peakW = max(peakW, scale * t);
+                sum += scale;
+                sumSq += scale * scale;
+                count += 1.0;
+            }
+        vec3 colour = abs(header.rgbWeight[w].rgb * frame.sunScale.rgb);
+        peakDisplay += peakW * max(colour.r, max(colour.g, colour.b));
+        peakRatio = max(peakRatio, peakW);
+    }
+    float mean = count > 0.0 ? sum / count : 0.0;
+    float variation = count > 1.0 ? sqrt(max(0.0, sumSq / count - mean * mean)) / max(mean, 1e-30) : 0.0;
+
+    vec4 box = full;
+    if (frame.cull.z > 0.5 && lo.x <= hi.x) {
+        box.xy = max(full.xy, lo - cell);
+        box.zw = min(full.zw, hi + cell);
+    }
+    uint n = frame.config.y;
+    if (n == 0u) {
+        n = variation < 0.03 ? 8u : variation < 0.1 ? 16u : variation < 0.3 ? 32u : variation < 0.8 ? 64u : 128u;
+        n = min(n, frame.select.y);
+    }
+    plans[g].grid = uvec4(n, 0u, 0u, 0u);
+    plans[g].box = box;
+    plans[g].stats = vec4(energy, peakRatio, variation, peakDisplay);
+    plans[g].misc = uvec4(0u);
+}

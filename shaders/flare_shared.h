@@ -1,0 +1,124 @@
+// GPU structs of the lens-flare ghosts (engine/flare), shared by C++ and GLSL. Same rules as shared.h:
+// vec4/uvec4 members only, so std430 and C++ agree without padding; sizes checked on the C++ side.
+// Lens space: mm, z along the optical axis toward the sensor, first vertex at z = 0 (optics/lens.h).
+#ifndef FLARELAB_FLARE_SHARED_H
+#define FLARELAB_FLARE_SHARED_H
+
+#ifdef __cplusplus
+#include <glm/glm.hpp>
+#include <cstdint>
+namespace fl::gpu {
+using vec4 = glm::vec4;
+using uvec4 = glm::uvec4;
+#ifndef FL_CHECK_SIZE
+#define FL_CHECK_SIZE(T, bytes) static_assert(sizeof(T) == (bytes), #T " size differs from the GLSL layout")
+#endif
+#else
+#ifndef FL_CHECK_SIZE
+#define FL_CHECK_SIZE(T, bytes)
+#endif
+#endif
+
+#define FL_FLARE_MAX_WAVELENGTHS 16
+#define FL_FLARE_GRID_SIZES 6      // entries of FlareLensHeader.gridN / gridFirstIndex
+#define FL_FLARE_REFLECTANCE_SAMPLES 128 // per (wavelength, surface, side): R at cos = j / (samples - 1)
+#define FL_FLARE_GROUP 64
+
+#define FL_SURFACE_SPHERICAL 0
+#define FL_SURFACE_FLAT 1
+#define FL_SURFACE_ASPHERE 2
+#define FL_SURFACE_STOP 3
+
+// Debug views (FlareFrame.config.w).
+#define FL_FLARE_VIEW_BEAUTY 0   // physical light (also `flare` and `ghost:A,B`, which differ in what is drawn)
+#define FL_FLARE_VIEW_RELDIST 1
+#define FL_FLARE_VIEW_AREA 2
+#define FL_FLARE_VIEW_APERTURE 3
+#define FL_FLARE_VIEW_GRID 4
+
+struct FlareSurface {
+    vec4 geometry;   // x: vertex z, y: curvature (1/mm), z: conic, w: clear semi-aperture (stop: opening radius)
+    vec4 asphere0;   // coefficients of r^2, r^4, r^6, r^8
+    vec4 asphere1;   // r^10 .. r^16
+    vec4 kind;       // x: FL_SURFACE_*, y: 1 when coated (a refraction between equal media still counts)
+};
+FL_CHECK_SIZE(FlareSurface, 64);
+
+struct FlareLensHeader {
+    uvec4 counts;            // x: surfaces, y: ghosts, z: wavelengths, w: stop index (0xffffffff: none)
+    vec4 sensor;             // x: sensor plane z, y: width mm, z: height mm, w: entrance plane z
+    vec4 entrance;           // x: half size of the full entrance box (mm), y: max irradiance scale (fold clamp)
+    uvec4 gridN[2];          // grid sizes with an index range in the shared index buffer (0: unused)
+    uvec4 gridFirstIndex[2];
+    vec4 wavelengthNm[FL_FLARE_MAX_WAVELENGTHS / 4];
+    vec4 rgbWeight[FL_FLARE_MAX_WAVELENGTHS]; // spectralRgbWeights of the wavelengths (sum (1,1,1))
+};
+FL_CHECK_SIZE(FlareLensHeader, 16 * 7 + 16 * 4 + 16 * 16);
+
+struct FlareGhost {
+    uvec4 ids;               // x: a, y: b (indices into the surfaces), z: 1 when it crosses the stop thrice
+};
+FL_CHECK_SIZE(FlareGhost, 16);
+
+// Per frame, written with vkCmdUpdateBuffer at the start of the flare pass.
+struct FlareFrame {
+    vec4 lightDirection;     // xyz: direction the sun's light travels, lens space (unit); w: its z (cos)
+    vec4 fullBox;            // entrance box every ray reaching the front aperture starts in: x0, y0, x1, y1
+    vec4 sunScale;           // rgb: value of a unit irradiance ratio in the target (1 for sensor images)
+    vec4 ndcFromSensorMm;    // x, y: NDC per sensor mm (x flips: photograph orientation); z: reldist edge
+                             // softness; w: aperture edge softness (SDF units)
+    uvec4 config;            // x: coarse grid, y: fixed grid (0: adaptive), z: culling on, w: view
+    vec4 cull;               // x: threshold (display units), y: fine vertex capacity, z: box from coarse (1)
+    uvec4 select;            // x: solo ghost index (0xffffffff: all), y: max adaptive grid, z: active (0: skip)
+};
+FL_CHECK_SIZE(FlareFrame, 7 * 16);
+
+// One traced grid vertex.
+struct FlareVertex {
+    vec4 sensor;             // xy: sensor position (mm), z: max relative radius, w: 1 valid, 0 missed / TIR
+    vec4 stopA;              // stop coordinates (position / stop radius) at crossing 1 (xy) and 2 (zw)
+    vec4 stopB;              // xy: crossing 3; z: throughput (R and T product); w: worst aperture SDF
+};
+FL_CHECK_SIZE(FlareVertex, 48);
+
+// Written by the area pass for each FlareVertex (a separate buffer: no read-write race).
+struct FlareAreaOut {
+    vec4 value;              // x: irradiance scale (entrance area * cos / sensor area), y: 1 at a fold,
+                             // zw: draw position (sensor mm; a missed vertex takes a valid neighbour's)
+};
+FL_CHECK_SIZE(FlareAreaOut, 16);
+
+// A (ghost, wavelength) grid of the fine pass.
+struct FlareItem {
+    uvec4 ids;               // x: ghost, y: wavelength, z: grid N, w: first vertex
+    vec4 box;                // entrance box x0, y0, x1, y1
+};
+FL_CHECK_SIZE(FlareItem, 32);
+
+struct FlareGhostPlan {
+    uvec4 grid;              // x: N, y: first vertex (wavelength 0), z: 1 drawn / 0 culled, w: fold count
+    vec4 box;                // entrance box of the fine grid
+    vec4 stats;              // x: energy estimate (mm^2, all wavelengths), y: peak irradiance ratio,
+                             // z: area-scale variation (coefficient of variation), w: peak in display units
+    uvec4 misc;              // x: index count, y: first index, z: 1 when the grid was lowered to fit
+};
+FL_CHECK_SIZE(FlareGhostPlan, 64);
+
+struct FlareCounters {
+    uvec4 counts;            // x: items, y: vertices, z: ghosts drawn, w: ghosts culled
+    uvec4 dispatch;          // xyz: workgroups of the fine trace and area passes (vkCmdDispatchIndirect)
+    uvec4 misc;              // x: grids lowered to fit the vertex capacity, y: folds
+    vec4 cull;               // x: cut level (display units), y: sum of the culled ghosts' peaks
+};
+FL_CHECK_SIZE(FlareCounters, 64);
+
+struct FlarePush {
+    uvec4 args;              // compute: x mode (0 coarse, 1 fine); draw: x ghost index, y wireframe
+};
+FL_CHECK_SIZE(FlarePush, 16);
+
+#ifdef __cplusplus
+} // namespace fl::gpu
+#endif
+
+#endif

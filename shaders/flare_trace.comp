@@ -1,0 +1,43 @@
+#version 460
+// Trace pass: one invocation per grid vertex. Mode 0 (coarse): every (ghost, wavelength) on a G x G grid
+// over the full entrance box. Mode 1 (fine): the compacted items of the plan pass, each on its own box and
+// grid, found by binary search on their first vertex.
+#extension GL_GOOGLE_include_directive : require
+#include "flare_common.h"
+
+layout(local_size_x = FL_FLARE_GROUP) in;
+layout(push_constant) uniform Push { FlarePush push; };
+
+void main() {
+    uint v = globalInvocation();
+    uint ghost, w, n, first;
+    vec4 box;
+    if (push.args.x == 0u) {
+        n = frame.config.x;
+        uint perItem = n * n;
+        uint item = v / perItem;
+        if (item >= header.counts.y * header.counts.z) return;
+        ghost = item / header.counts.z;
+        w = item % header.counts.z;
+        first = item * perItem;
+        box = frame.fullBox;
+    } else {
+        if (v >= counters.counts.y) return;
+        uint lo = 0u, hi = counters.counts.x - 1u;
+        while (lo < hi) {
+            uint mid = (lo + hi + 1u) / 2u;
+            if (items[mid].ids.w <= v) lo = mid; else hi = mid - 1u;
+        }
+        FlareItem it = items[lo];
+        ghost = it.ids.x;
+        w = it.ids.y;
+        n = it.ids.z;
+        first = it.ids.w;
+        box = it.box;
+    }
+    uint local = v - first;
+    uint i = local % n, j = local / n;
+    vec2 f = vec2(float(i), float(j)) / float(n - 1u);
+    vec2 entrance = mix(box.xy, box.zw, f);
+    vertices[v] = traceGhost(ghost, w, entrance);
+}
