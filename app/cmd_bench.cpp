@@ -1,0 +1,137 @@
+// `flarelab bench frame SCENE`: the time of a whole frame and of each pass at given sizes, measured with
+// GPU timestamp queries (median of repeated frames after warm-up) and the CPU wall clock per frame.
+#include "cli_checks.h"
+#include "commands.h"
+
+#include "core/error.h"
+#include "render/scene_setup.h"
+#include "render/session.h"
+#include "scene/exposure.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <map>
+
+namespace fl::app {
+namespace {
+
+struct BenchFrameOptions {
+    std::string scene;
+    std::vector<std::string> sizes = {"1280x720", "1920x1080"};
+    uint32_t frames = 20;
+    uint32_t warmup = 5;
+    std::string device;
+    std::string csv;
+};
+
+double median(std::vector<double> v) {
+    if (v.empty())
+        return 0.0;
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+struct SizeResult {
+    uint32_t width, height;
+    double cpuFrameMs;
+    std::vector<std::pair<std::string, double>> passMs; // in pass order, plus "total"
+};
+
+SizeResult benchSize(const BenchFrameOptions& o, uint32_t width, uint32_t height, std::string& deviceName) {
+    render::Session session;
+    render::SessionOptions so;
+    so.width = width;
+    so.height = height;
+    so.device = o.device;
+    session.init(so);
+    deviceName = session.context().properties.deviceName;
+    render::FrameSettings settings;
+    render::SceneSetupOptions setup;
+    setup.scenePath = o.scene;
+    std::unique_ptr<render::LoadedScene> scene =
+        render::setUpScene(session.context(), session.renderer(), setup, settings);
+    settings.ev100 = scene->cpu.hasSuggestedEv100 ? scene->cpu.suggestedEv100 : 15.0;
+    settings.exposure = scene::exposureFromEv100(float(settings.ev100));
+    settings.ambient = scene->sun.present;
+    settings.sky = scene->sun.present || scene->demo;
+    auto record = [&](VkCommandBuffer cmd, const gpu::PresentTarget& t, gpu::GpuTimer& timer) {
+        session.renderer().record(cmd, t, timer, settings);
+    };
+    std::map<std::string, std::vector<double>> passes;
+    std::vector<std::string> order;
+    std::vector<double> cpu;
+    for (uint32_t i = 0; i < o.warmup + o.frames; ++i) {
+        auto start = std::chrono::steady_clock::now();
+        session.frameLoop().runFrame(record);
+        session.frameLoop().waitIdle(); // one frame at a time: GPU times are not overlapped
+        double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        if (i < o.warmup)
+            continue;
+        cpu.push_back(ms);
+        double total = 0.0;
+        for (const gpu::GpuTimer::Scope& s : session.frameLoop().lastTimings()) {
+            if (!passes.count(s.name))
+                order.push_back(s.name);
+            passes[s.name].push_back(s.milliseconds);
+            total += s.milliseconds;
+        }
+        passes["total"].push_back(total);
+    }
+    order.push_back("total");
+    SizeResult r{width, height, median(cpu), {}};
+    for (const std::string& name : order)
+        r.passMs.emplace_back(name, median(passes[name]));
+    render::tearDownScene(session.context(), session.renderer(), *scene);
+    session.shutdown();
+    return r;
+}
+
+void runBenchFrame(const BenchFrameOptions& o) {
+    std::string deviceName;
+    std::vector<SizeResult> results;
+    for (const std::string& size : o.sizes) {
+        unsigned w = 0, h = 0;
+        char tail = 0;
+        if (std::sscanf(size.c_str(), "%ux%u%c", &w, &h, &tail) != 2 || w < 16 || h < 16 || w > 16384 || h > 16384)
+            throwUserError("--sizes: '" + size + "' is not WIDTHxHEIGHT (16..16384)");
+        results.push_back(benchSize(o, w, h, deviceName));
+    }
+    std::printf("bench frame: %s on %s, median of %u frames after %u warm-up\n",
+                o.scene.empty() ? "demo" : o.scene.c_str(), deviceName.c_str(), o.frames, o.warmup);
+    for (const SizeResult& r : results) {
+        std::printf("  %ux%u: cpu frame %.2f ms", r.width, r.height, r.cpuFrameMs);
+        for (const auto& [name, ms] : r.passMs)
+            std::printf(", %s %.2f ms", name.c_str(), ms);
+        std::printf("\n");
+    }
+    if (!o.csv.empty()) {
+        std::ofstream out(o.csv);
+        if (!out)
+            throwUserError(o.csv, 0, "cannot write");
+        out << "scene,device,width,height,pass,gpu_ms_median,cpu_frame_ms_median\n";
+        for (const SizeResult& r : results)
+            for (const auto& [name, ms] : r.passMs)
+                out << (o.scene.empty() ? "demo" : o.scene) << ",\"" << deviceName << "\"," << r.width << ","
+                    << r.height << "," << name << "," << ms << "," << r.cpuFrameMs << "\n";
+    }
+}
+
+} // namespace
+
+void registerBenchCommands(CLI::App& app) {
+    CLI::App* bench = app.add_subcommand("bench", "Benchmarks (GPU timestamp queries, medians after warm-up)");
+    bench->require_subcommand(1);
+    static BenchFrameOptions frame;
+    CLI::App* cmd = bench->add_subcommand("frame", "Time a whole frame and each pass at given sizes");
+    cmd->add_option("scene", frame.scene, "glTF scene (default: the demo scene)")->check(CLI::ExistingFile);
+    cmd->add_option("--sizes", frame.sizes, "Frame sizes, e.g. 1280x720 1920x1080");
+    cmd->add_option("--frames", frame.frames, "Measured frames")->check(CLI::Range(1u, 10000u));
+    cmd->add_option("--warmup", frame.warmup, "Frames before measuring")->check(CLI::Range(0u, 10000u));
+    cmd->add_option("--device", frame.device, "Vulkan device: index or part of its name");
+    cmd->add_option("--csv", frame.csv, "Also write the results as CSV");
+    cmd->callback([] { runBenchFrame(frame); });
+}
+
+} // namespace fl::app
