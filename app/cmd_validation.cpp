@@ -11,6 +11,7 @@
 #include "validation/cycles_export.h"
 #include "validation/cycles_run.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -91,8 +92,8 @@ void runCycles(const CyclesArgs& a) {
 }
 
 struct CompareArgs {
-    std::string a, b, out, layer, mask;
-    double threshold = -1.0, thresholdP95 = -1.0, floor = -1.0, scaleMax = 0.1;
+    std::string a, b, out, layer, mask, sideBySide;
+    double threshold = -1.0, thresholdP95 = -1.0, floor = -1.0, scaleMax = 0.1, displayGain = 1.0;
 };
 
 const std::vector<float>& layerOf(const ExrImage& img, const std::string& path, const std::string& layer) {
@@ -104,6 +105,35 @@ const std::vector<float>& layerOf(const ExrImage& img, const std::string& path, 
         throwUserError(path, 0, "no layer '" + layer + "'; layers:" + names);
     }
     return it->second;
+}
+
+uint8_t srgb8(double linear) {
+    const double v = std::clamp(linear, 0.0, 1.0);
+    const double e = v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055;
+    return uint8_t(std::lround(255.0 * e));
+}
+
+// A | B | false-colour relative error, pre-exposed values shown clamped at 1 (no tone curve, so that the
+// two pictures compare pixel for pixel).
+void writeSideBySide(const std::string& path, const std::vector<float>& a, const std::vector<float>& b,
+                     const std::vector<uint8_t>& falseColor, int width, int height, int falseHeight, double gain) {
+    const int w = width * 3;
+    std::vector<uint8_t> img(size_t(w) * falseHeight * 4, 0);
+    for (size_t i = 3; i < img.size(); i += 4)
+        img[i] = 255;
+    for (int y = 0; y < falseHeight; ++y)
+        for (int x = 0; x < width; ++x) {
+            uint8_t* fc = &img[(size_t(y) * w + 2 * width + x) * 4];
+            const uint8_t* src = &falseColor[(size_t(y) * width + x) * 4];
+            std::copy(src, src + 4, fc);
+            if (y >= height)
+                continue;
+            for (int k = 0; k < 3; ++k) {
+                img[(size_t(y) * w + x) * 4 + k] = srgb8(gain * a[(size_t(y) * width + x) * 4 + k]);
+                img[(size_t(y) * w + width + x) * 4 + k] = srgb8(gain * b[(size_t(y) * width + x) * 4 + k]);
+            }
+        }
+    writePng(path, w, falseHeight, img);
 }
 
 double exposureOf(const ExrImage& img) {
@@ -144,6 +174,13 @@ void runCompare(const CompareArgs& c) {
     std::printf("relative error: mean %.3f%%  p95 %.3f%%  max %.2f%%  bias %+.3f%%  ratio of means %.5f\n",
                 100.0 * s.meanRelative, 100.0 * s.p95Relative, 100.0 * s.maxRelative, 100.0 * s.meanSigned,
                 s.ratioOfMeans);
+    if (!c.sideBySide.empty()) {
+        int h = 0;
+        std::vector<uint8_t> fc =
+            validation::falseColorPicture(relative, validation::luminance(pb), a.width, a.height, c.scaleMax, h);
+        writeSideBySide(c.sideBySide, pa, pb, fc, a.width, a.height, h, c.displayGain);
+        std::printf("wrote %s\n", c.sideBySide.c_str());
+    }
     if (!c.out.empty()) {
         const std::string ext = fs::path(c.out).extension().string();
         if (ext == ".png") {
@@ -217,6 +254,10 @@ void registerValidationCommands(CLI::App& app) {
     cmp->add_option("b", c->b, "Reference (.exr)")->required()->check(CLI::ExistingFile);
     cmp->add_option("--out", c->out, "DIFF.png (false-colour relative error with a legend) or DIFF.exr (A - B and "
                                      "a relative layer)");
+    cmp->add_option("--side-by-side", c->sideBySide, "PNG: A | B | false-colour relative error (values clamped "
+                                                    "at 1, sRGB); the viewer's modes are the viewer issue's");
+    cmp->add_option("--display-gain", c->displayGain, "Multiplier for the two pictures of --side-by-side")
+        ->check(finiteNumber())->check(CLI::PositiveNumber);
     cmp->add_option("--layer", c->layer, "Layer of both files (default: beauty)");
     cmp->add_option("--mask", c->mask, "PNG: pixels with red > 127 are compared")->check(CLI::ExistingFile);
     cmp->add_option("--threshold", c->threshold, "Exit 2 when the mean relative error is above this (0.02 = 2%)")

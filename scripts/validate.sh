@@ -1,0 +1,75 @@
+#!/usr/bin/env bash
+# The validation suite (docs/VALIDATION.md): for each validation scene, each light alone and all lights
+# together, render with flarelab and with Blender Cycles, compare the direct passes, and fail where the
+# mean relative error is above 2% or the 95th percentile above 5%. Also renders the point and spot lights
+# with the clamped falloff, which must NOT match (the blog's falloff bug), and reports it.
+#   scripts/validate.sh [OUT_DIR]    env: WIDTH HEIGHT SAMPLES SCENES FLARELAB
+# Writes OUT_DIR/report.md (the table in docs/VALIDATION.md) and side-by-side PNGs.
+set -uo pipefail
+cd "$(dirname "$0")/.."
+OUT=${1:-build/validation}
+WIDTH=${WIDTH:-320}
+HEIGHT=${HEIGHT:-180}
+SAMPLES=${SAMPLES:-32}
+SCENES=${SCENES:-"scenes/validation.gltf scenes/light_room.gltf"}
+FL=${FLARELAB:-build/bin/flarelab}
+MEAN=0.02
+P95=0.05
+mkdir -p "$OUT"
+REPORT="$OUT/report.md"
+failures=0
+echo "| scene | pass | mean | p95 | max | bias | result |" > "$REPORT"
+echo "|---|---|---|---|---|---|---|" >> "$REPORT"
+
+# compare_row NAME PASS OURS CYCLES EXPECT(match|mismatch|report)
+compare_row() {
+    local name=$1 pass=$2 ours=$3 ref=$4 expect=$5
+    local text status result
+    text=$("$FL" compare "$ours" "$ref" --layer "$pass" --threshold $MEAN --threshold-p95 $P95 \
+        --side-by-side "$OUT/${name}_${pass}.png" --display-gain 4)
+    status=$?
+    local stats
+    stats=$(echo "$text" | sed -n 's/relative error: mean \([^ ]*\)  p95 \([^ ]*\)  max \([^ ]*\)  bias \([^ ]*\).*/\1 | \2 | \3 | \4/p')
+    case "$expect:$status" in
+        match:0) result="pass" ;;
+        match:*) result="FAIL"; failures=$((failures + 1)) ;;
+        mismatch:0) result="FAIL (should differ)"; failures=$((failures + 1)) ;;
+        mismatch:*) result="differs, as expected" ;;
+        report:*) result="reported (known difference)" ;;
+    esac
+    echo "| $name | $pass | $stats | $result |" | tee -a "$REPORT"
+}
+
+for scene in $SCENES; do
+    stem=$(basename "$scene" .gltf)
+    { python3 scripts/cycles/split_lights.py "$scene" "$OUT"; echo "$scene all"; } > "$OUT/$stem.variants"
+    while read -r v kind; do
+        name=$(basename "$v" .gltf)
+        [ "$kind" = all ] && name="${stem}_all"
+        if ! "$FL" reference cycles "$v" --out "$OUT/$name.cycles.exr" --width "$WIDTH" --height "$HEIGHT" \
+            --samples "$SAMPLES" --shadows none > "$OUT/$name.cycles.log" 2>&1; then
+            echo "cycles failed: $v"; tail -20 "$OUT/$name.cycles.log"; failures=$((failures + 1)); continue
+        fi
+        if ! "$FL" render "$v" --out "$OUT/$name.flarelab.exr" --layers --width "$WIDTH" --height "$HEIGHT" \
+            --ambient off --no-shadows --multiscatter off > "$OUT/$name.render.log" 2>&1; then
+            echo "render failed: $v"; tail -20 "$OUT/$name.render.log"; failures=$((failures + 1)); continue
+        fi
+        expect=match
+        # The IES profile is not exported to Cycles (docs/VALIDATION.md): report, do not judge.
+        grep -q "IES profile is not exported" "$OUT/$name.cycles.log" && expect=report
+        for pass in direct_diffuse direct_specular; do
+            compare_row "$name" "$pass" "$OUT/$name.flarelab.exr" "$OUT/$name.cycles.exr" $expect
+        done
+        if [ "$kind" = point ] || [ "$kind" = spot ]; then
+            "$FL" render "$v" --out "$OUT/$name.clamped.exr" --layers --width "$WIDTH" --height "$HEIGHT" \
+                --ambient off --no-shadows --multiscatter off --falloff clamped > /dev/null 2>&1
+            compare_row "${name}_clamped" direct_diffuse "$OUT/$name.clamped.exr" "$OUT/$name.cycles.exr" mismatch
+        fi
+    done < "$OUT/$stem.variants"
+done
+echo "report: $REPORT"
+if [ $failures -gt 0 ]; then
+    echo "validate: $failures failure(s)"
+    exit 1
+fi
+echo "validate: all direct passes within mean $MEAN, p95 $P95"
