@@ -1,3 +1,4 @@
 target_sources(flarelab_engine PRIVATE
     atomic_file.cpp
-    image_io.cpp)
+    image_io.cpp
+    script.cpp)
