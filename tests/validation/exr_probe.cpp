@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
     const std::string layer = argv[2] == std::string("beauty") ? "" : argv[2];
     const std::vector<double> ya = fl::validation::luminance(a.rgba.at(layer));
     std::vector<double> yb;
-    if (argc > 3)
+    if (argc > 3 && argv[3][0] != 0) // "" : A alone
         yb = fl::validation::luminance(fl::readExr(argv[3]).rgba.at(layer));
     const int columns = argc > 4 ? std::atoi(argv[4]) : 16;
     const int step = std::max(1, a.width / columns);
