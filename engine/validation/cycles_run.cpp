@@ -113,37 +113,61 @@ void convertCyclesExr(const std::string& blenderExr, const std::string& outExr, 
             throwUserError(blenderExr, 0, "missing pass " + view + "." + name);
         return it->second;
     };
-    // sum over light layers of f(layer), minus (n - 1) f(E) (or f(E) alone without lights).
-    auto combine = [&](const std::string& light, const std::string& color) {
+    // Sum of weight * scale * pass (* colour) over (view, weight) terms.
+    using Terms = std::vector<std::pair<std::string, double>>;
+    auto combine = [&](const std::string& light, const std::string& color, const Terms& terms) {
         std::vector<float> out(count, 0.0f);
-        auto add = [&](const std::string& view, double weight) {
+        for (const auto& [view, weight] : terms) {
             const std::vector<float>& l = pass(view, light);
             const std::vector<float>* c = color.empty() ? nullptr : &pass(view, color);
             for (size_t i = 0; i < count; ++i)
                 if (i % 4 != 3)
                     out[i] += float(weight * scale * l[i] * (c ? (*c)[i] : 1.0f));
-        };
-        for (const std::string& v : lightLayers)
-            add(v, 1.0);
-        if (hasEmissionLayer)
-            add("E", lightLayers.empty() ? 1.0 : 1.0 - double(lightLayers.size()));
+        }
         for (size_t i = 3; i < count; i += 4)
             out[i] = 1.0f;
         return out;
     };
+    auto add = [](std::vector<float> a, const std::vector<float>& b) {
+        for (size_t i = 0; i < a.size(); ++i)
+            if (i % 4 != 3)
+                a[i] += b[i];
+        return a;
+    };
+    Terms lights, emissionOnly;
+    for (const std::string& v : lightLayers)
+        lights.push_back({v, 1.0});
+    if (hasEmissionLayer)
+        emissionOnly.push_back({"E", 1.0});
+    // Light layers: the punctual light's direct and indirect light, and emission seen by the camera (the
+    // same in each). E: emission and the light emissive surfaces cast (all of it indirect for flarelab).
+    std::vector<float> beauty = combine("Combined", "", lights);
+    {
+        Terms emitTerms; // remove the repeated camera-visible emission of the light layers
+        for (size_t k = 0; k < lightLayers.size(); ++k)
+            if (hasEmissionLayer || k > 0)
+                emitTerms.push_back({lightLayers[k], -1.0});
+        if (!emitTerms.empty())
+            beauty = add(beauty, combine("Emit", "", emitTerms));
+        if (hasEmissionLayer)
+            beauty = add(beauty, combine("Combined", "", emissionOnly));
+    }
+    std::vector<float> indirectDiffuse = combine("DiffInd", "DiffCol", lights);
+    std::vector<float> indirectSpecular = combine("GlossInd", "GlossCol", lights);
+    if (hasEmissionLayer) {
+        indirectDiffuse = add(add(indirectDiffuse, combine("DiffDir", "DiffCol", emissionOnly)),
+                              combine("DiffInd", "DiffCol", emissionOnly));
+        indirectSpecular = add(add(indirectSpecular, combine("GlossDir", "GlossCol", emissionOnly)),
+                               combine("GlossInd", "GlossCol", emissionOnly));
+    }
+    const Terms firstView = {{hasEmissionLayer ? std::string("E") : lightLayers.front(), 1.0}};
     const std::vector<std::pair<std::string, std::vector<float>>> layers = {
-        {"", combine("Combined", "")},
-        {"direct_diffuse", combine("DiffDir", "DiffCol")},
-        {"direct_specular", combine("GlossDir", "GlossCol")},
-        {"indirect_diffuse", combine("DiffInd", "DiffCol")},
-        {"indirect_specular", combine("GlossInd", "GlossCol")},
-        {"emission", hasEmissionLayer ? [&] {
-             std::vector<float> e(count);
-             const std::vector<float>& src = pass("E", "Emit");
-             for (size_t i = 0; i < count; ++i)
-                 e[i] = i % 4 == 3 ? 1.0f : float(scale * src[i]);
-             return e;
-         }() : combine("Emit", "")},
+        {"", beauty},
+        {"direct_diffuse", combine("DiffDir", "DiffCol", lights)},
+        {"direct_specular", combine("GlossDir", "GlossCol", lights)},
+        {"indirect_diffuse", indirectDiffuse},
+        {"indirect_specular", indirectSpecular},
+        {"emission", combine("Emit", "", firstView)},
     };
     std::vector<ExrLayer> exr;
     for (const auto& [name, pixels] : layers)

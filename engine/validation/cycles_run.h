@@ -19,8 +19,9 @@ void runBlender(const std::string& blender, const std::string& scriptPath);
 // flarelab's layers: beauty (default layer), direct_diffuse, direct_specular, indirect_diffuse,
 // indirect_specular, emission, in pre-exposed nits: Cycles value * 683 * exposure. Light passes are
 // Cycles' Direct (or Indirect) times Color (Blender manual, "Render Passes": the lighting passes are
-// (Direct + Indirect) * Color). Per pass, sum over light layers minus (lights - 1) times the emission
-// layer, which holds what every light layer repeats (emission and the light emissive surfaces cast).
+// (Direct + Indirect) * Color). Direct passes: the sum over the light layers (in which emissive surfaces
+// glow for the camera only). Indirect passes: that sum plus all of the emission layer E's light (what
+// emissive surfaces cast, which flarelab does not compute). Emission: E's (else the first layer's).
 void convertCyclesExr(const std::string& blenderExr, const std::string& outExr, double exposure,
                       const std::map<std::string, std::string>& attributes);
 

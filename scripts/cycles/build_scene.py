@@ -184,6 +184,13 @@ def material(m, light):
         em = add_node(t, "ShaderNodeEmission", (1000, 300))
         em.inputs["Color"].default_value = list(m["emission_color"]) + [1.0]
         em.inputs["Strength"].default_value = m["emission_strength"]
+        if light is not None:
+            # In a light's layer the surface glows for the camera only, so that the direct passes hold the
+            # punctual light alone (flarelab's direct term); its light on other surfaces is rendered in
+            # the emission layer 'E' and counted as indirect ("what is missing").
+            path = add_node(t, "ShaderNodeLightPath", (600, 500))
+            t.links.new(math_node(t, "MULTIPLY", path.outputs["Is Camera Ray"], m["emission_strength"], 800),
+                        em.inputs["Strength"])
         add2 = add_node(t, "ShaderNodeAddShader", (1200, 0))
         t.links.new(shader, add2.inputs[0])
         t.links.new(em.outputs[0], add2.inputs[1])
@@ -323,8 +330,8 @@ def lights(scene, meshes):
 
 def view_layers(scene, light_collections):
     """One view layer per light (Cycles 3.4 picks one light per sample: with several lights that adds
-    noise of several percent; alone, a punctual light's direct term is exact), plus 'E' without lights
-    when the scene has emission or no lights."""
+    noise of several percent; alone, a punctual light's direct term is exact), plus 'E' without punctual
+    lights, where emissive surfaces light the scene, when the scene has emission or no lights."""
     names = ["L%d" % i for i in range(len(D["lights"]))]
     if D["settings"]["emission_layer"]:
         names.append("E")
