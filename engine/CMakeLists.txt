@@ -21,5 +21,6 @@ target_link_libraries(flarelab_engine PUBLIC
 add_subdirectory(gpu)
 add_subdirectory(capture)
 add_subdirectory(validation)
+add_subdirectory(overlay)
 add_subdirectory(render)
 add_subdirectory(flare)

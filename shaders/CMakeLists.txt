@@ -9,6 +9,8 @@ set(FLARELAB_SHADERS
     pbr.frag
     shadow.vert
     shadow.frag
+    overlay.vert
+    overlay.frag
     test_flat.vert
     test_flat.frag
     flare_trace.comp

@@ -113,6 +113,13 @@ struct MeshVertex {
 };
 FL_CHECK_SIZE(MeshVertex, 32);
 
+// One overlay vertex: pixel position (top-left origin) and a straight-alpha display colour.
+struct OverlayVertex {
+    vec4 positionPx;             // xy, zw unused
+    vec4 color;
+};
+FL_CHECK_SIZE(OverlayVertex, 32);
+
 #ifdef __cplusplus
 } // namespace fl::gpu
 #endif

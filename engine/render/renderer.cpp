@@ -59,6 +59,8 @@ void Renderer::destroy() {
     meshes_.clear();
     for (gpu::Buffer& b : frameUniforms_)
         gpu::destroyBuffer(*ctx_, b);
+    for (gpu::Buffer& b : overlayBuffers_)
+        gpu::destroyBuffer(*ctx_, b);
     vkDestroySampler(ctx_->device, sampler_, nullptr);
     vkDestroySampler(ctx_->device, shadowSampler_, nullptr);
     gpu::destroyImage(*ctx_, shadowMap_);
@@ -135,8 +137,15 @@ bool Renderer::buildPipelines(Pipelines& out, std::string& error) {
     shadow.vertexAttributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0}};
     shadow.bindings = {binding(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, both),
                        binding(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT)};
+    GraphicsPipelineDesc overlay;
+    overlay.vertexShader = "overlay.vert";
+    overlay.fragmentShader = "overlay.frag";
+    overlay.colorFormats = {outputFormat_};
+    overlay.blend = BlendMode::Alpha;
+    overlay.pushConstantBytes = 16;
+    overlay.bindings = {binding(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT)};
     Pipelines p;
-    bool ok = createGraphicsPipeline(*ctx_, sky, p.sky, error) && createGraphicsPipeline(*ctx_, mesh, p.mesh, error) &&
+    bool ok = createGraphicsPipeline(*ctx_, overlay, p.overlay, error) && createGraphicsPipeline(*ctx_, sky, p.sky, error) && createGraphicsPipeline(*ctx_, mesh, p.mesh, error) &&
               createGraphicsPipeline(*ctx_, tonemap, p.tonemap, error) &&
               createGraphicsPipeline(*ctx_, pbr, p.pbr, error) &&
               createGraphicsPipeline(*ctx_, pbrBlend, p.pbrBlend, error) &&
@@ -156,6 +165,7 @@ void Renderer::destroyPipelines(Pipelines& p) {
     gpu::destroyPipeline(*ctx_, p.pbr);
     gpu::destroyPipeline(*ctx_, p.pbrBlend);
     gpu::destroyPipeline(*ctx_, p.shadow);
+    gpu::destroyPipeline(*ctx_, p.overlay);
 }
 
 bool Renderer::reloadPipelines(std::string& error) {
@@ -338,7 +348,8 @@ void Renderer::recordSceneDraws(VkCommandBuffer cmd, VkDescriptorBufferInfo& ubo
 void Renderer::record(VkCommandBuffer cmd, const gpu::PresentTarget& target, gpu::GpuTimer& timer,
                       const FrameSettings& settings) {
     ensureTargets(target.extent);
-    gpu::Buffer& ubo = frameUniforms_[uniformIndex_];
+    const uint32_t slot = uniformIndex_; // this frame's slot of the per-frame buffers
+    gpu::Buffer& ubo = frameUniforms_[slot];
     uniformIndex_ = (uniformIndex_ + 1) % frameUniforms_.size();
     gpu::FrameConstants fc = frameConstants(settings, target.extent);
     fillLights(settings, fc);
@@ -434,9 +445,34 @@ void Renderer::record(VkCommandBuffer cmd, const gpu::PresentTarget& target, gpu
                          {gpu::writeBuffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, &uboInfo),
                           gpu::writeImage(1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, &hdrInfo)});
     vkCmdDraw(cmd, 3, 1, 0, 0);
+    timer.end(cmd);
+    if (overlay_ && !overlay_->empty()) {
+        timer.begin(cmd, "overlay");
+        recordOverlay(cmd, target.extent, slot);
+        timer.end(cmd);
+    }
     vkCmdEndRendering(cmd);
     gpu::transitionImage(cmd, target.image, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, target.finalLayout);
-    timer.end(cmd);
+}
+
+void Renderer::recordOverlay(VkCommandBuffer cmd, VkExtent2D extent, uint32_t slot) {
+    const std::vector<overlay::Vertex>& vertices = overlay_->vertices();
+    gpu::Buffer& buffer = overlayBuffers_[slot];
+    VkDeviceSize bytes = vertices.size() * sizeof(overlay::Vertex);
+    if (buffer.size < bytes) {
+        // The slot's previous user is a frame that has completed (its fence was waited for).
+        gpu::destroyBuffer(*ctx_, buffer);
+        buffer = gpu::createBuffer(*ctx_, std::max<VkDeviceSize>(bytes, 64 * 1024), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                                   gpu::MemoryKind::HostVisible);
+    }
+    std::memcpy(buffer.mapped, vertices.data(), bytes);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_.overlay.pipeline);
+    VkDescriptorBufferInfo info{buffer.buffer, 0, VK_WHOLE_SIZE};
+    gpu::pushDescriptors(*ctx_, cmd, pipelines_.overlay, {gpu::writeBuffer(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &info)});
+    float viewport[4] = {float(extent.width), float(extent.height), 0.0f, 0.0f};
+    vkCmdPushConstants(cmd, pipelines_.overlay.layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                       sizeof(viewport), viewport);
+    vkCmdDraw(cmd, uint32_t(vertices.size()), 1, 0, 0);
 }
 
 std::vector<float> Renderer::readbackHdr() {

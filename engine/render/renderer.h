@@ -9,6 +9,7 @@
 #include "render/camera.h"
 #include "render/gpu_scene.h"
 #include "render/mesh.h"
+#include "overlay/overlay.h"
 #include "shared.h"
 
 #include <array>
@@ -80,6 +81,8 @@ public:
     // The glTF scene to draw (not owned; nullptr: only the demo meshes).
     void setScene(GpuScene* scene) { scene_ = scene; }
     VkDescriptorSetLayout textureSetLayout() const { return textureSetLayout_; }
+    // Drawn over the tone-mapped frame (not owned; nullptr or empty: no overlay).
+    void setOverlay(const overlay::OverlayBuilder* overlay) { overlay_ = overlay; }
     // Passes drawn into the HDR target after the scene, before tone mapping (lens flare).
     void setHdrPasses(std::vector<HdrPass> passes) { hdrPasses_ = std::move(passes); }
     // Records the whole frame into `cmd`, leaving target.image in target.finalLayout.
@@ -92,7 +95,7 @@ public:
 
 private:
     struct Pipelines {
-        gpu::Pipeline sky, mesh, tonemap, pbr, pbrBlend, shadow;
+        gpu::Pipeline sky, mesh, tonemap, pbr, pbrBlend, shadow, overlay;
     };
     void recordShadows(VkCommandBuffer cmd, VkDescriptorBufferInfo& uboInfo);
     void recordSceneDraws(VkCommandBuffer cmd, VkDescriptorBufferInfo& uboInfo, const FrameSettings& settings);
@@ -116,6 +119,9 @@ private:
     gpu::Image blackEnvironment_; // bound to the sky pass when there is no environment map
     VkSampler shadowSampler_ = VK_NULL_HANDLE;
     std::vector<HdrPass> hdrPasses_;
+    const overlay::OverlayBuilder* overlay_ = nullptr;
+    std::array<gpu::Buffer, gpu::FrameLoop::kFramesInFlight> overlayBuffers_;
+    void recordOverlay(VkCommandBuffer cmd, VkExtent2D extent, uint32_t slot);
     uint32_t lightBufferIndex_ = 0;
     VkBuffer currentLights_ = VK_NULL_HANDLE;
     static constexpr uint32_t kShadowMapSize = 2048;

@@ -1,0 +1,2 @@
+target_sources(flarelab_engine PRIVATE
+    overlay.cpp)
