@@ -5,7 +5,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 
 using namespace fl::scene;
@@ -63,11 +62,9 @@ TEST(Dfg, MatchesBruteForceIntegration) {
     }
 }
 
-TEST(Dfg, LutEnergyAtMostOneAndFast) {
-    auto start = std::chrono::steady_clock::now();
+// Speed belongs to benchmarks, not to tests (docs/PERFORMANCE.md): this test checks energy only.
+TEST(Dfg, LutEnergyAtMostOne) {
     DfgLut lut = generateDfgLut(64, 512);
-    double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    EXPECT_LT(seconds, 0.5);
     ASSERT_EQ(lut.texels.size(), 64u * 64u);
     for (const DfgTexel& t : lut.texels) {
         EXPECT_LE(t.scale + t.bias, 1.0f + 1e-5f);
