@@ -21,5 +21,9 @@ void main() {
     }
     if (dot(dir, frame.sunDirectionWorld.xyz) >= frame.sunDirectionWorld.w)
         color = frame.sunDiscRadiance.rgb;
+    // The background belongs to the beauty only: the term layers (direct_diffuse, ...) hold surfaces alone,
+    // so that the layers add up to the beauty.
+    if (int(frame.display.z) != FL_LAYER_BEAUTY)
+        color = vec3(0.0);
     outColor = vec4(min(color, vec3(60000.0)), 1.0);
 }
