@@ -15,5 +15,4 @@ gtest_discover_tests(flarelab_cycles_tests PROPERTIES LABELS cycles TIMEOUT 300 
 
 # Not a test: prints luminance grids and ratios of EXR layers (used to chase the differences in
 # docs/VALIDATION.md).
-add_executable(flarelab_exr_probe exr_probe.cpp)
-target_link_libraries(flarelab_exr_probe PRIVATE flarelab_engine)
+

@@ -16,8 +16,8 @@ bool haveBlender() {
 }
 
 TEST(CyclesEndToEnd, PointLitLambertPlaneMatchesFlarelabRender) {
-    if (!haveBlender())
-        GTEST_SKIP() << "blender not installed (Debian: apt-get install blender)";
+    // scripts/setup.sh installs blender: without it this test fails rather than skip silently.
+    ASSERT_TRUE(haveBlender()) << "blender not installed (Debian: apt-get install blender; scripts/setup.sh does)";
     const std::string dir = fl::test::makeTempDir("cycles");
     const std::string scene = std::string(FLARELAB_VALIDATION_DATA) + "/point_plane.gltf";
     const fl::test::CliResult cycles = fl::test::runFlarelab(
