@@ -12,7 +12,3 @@ target_compile_definitions(flarelab_cycles_tests PRIVATE
     FLARELAB_VALIDATION_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_dependencies(flarelab_cycles_tests flarelab)
 gtest_discover_tests(flarelab_cycles_tests PROPERTIES LABELS cycles TIMEOUT 300 DISCOVERY_TIMEOUT 60)
-
-# Not a test: prints luminance grids and ratios of EXR layers (used to chase the differences in
-# docs/VALIDATION.md).
-
