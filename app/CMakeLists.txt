@@ -1,5 +1,6 @@
 add_executable(flarelab
     main.cpp
+    cmd_bench.cpp
     cmd_devices.cpp
     cmd_frame.cpp
     cmd_lens.cpp

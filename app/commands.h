@@ -10,6 +10,7 @@ void registerDevicesCommand(CLI::App& app);
 void registerFrameCommands(CLI::App& app); // capture, view, render
 void registerLensCommands(CLI::App& app);        // lens info|draw|convert (optics)
 void registerReferenceCommands(CLI::App& app);   // reference ghosts (optics)
+void registerBenchCommands(CLI::App& app);       // bench frame (and the flare benchmarks)
 void registerValidationCommands(CLI::App& app);  // reference cycles, compare (after registerReferenceCommands)
 
 // The exit code a command asks main() to return (validation messages turn it non-zero).

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
     fl::app::registerFrameCommands(app);
     fl::app::registerLensCommands(app);
     fl::app::registerReferenceCommands(app);
+    fl::app::registerBenchCommands(app);
     fl::app::registerValidationCommands(app);
     try {
         app.parse(argc, argv);
