@@ -22,11 +22,13 @@ layout(location = 2) in vec4 inTangentWorld;
 layout(location = 3) in vec2 inUv;
 layout(location = 0) out vec4 outColor;
 
-vec4 sampleSlot(GpuMaterial m, float image, float samplerIndex, int slot, vec4 fallback) {
+// The material stays in its buffer (read in place): a local copy with an indexed array would live in
+// scratch memory on some drivers (llvmpipe), which made this shader several times slower.
+vec4 sampleSlot(uint mi, float image, float samplerIndex, int slot, vec4 fallback) {
     if (image < 0.0)
         return fallback;
     vec3 uv = vec3(inUv, 1.0);
-    vec2 t = vec2(dot(m.uvTransform[2 * slot].xyz, uv), dot(m.uvTransform[2 * slot + 1].xyz, uv));
+    vec2 t = vec2(dot(materials[mi].uvTransform[2 * slot].xyz, uv), dot(materials[mi].uvTransform[2 * slot + 1].xyz, uv));
     return texture(sampler2D(images[int(image)], samplers[int(samplerIndex)]), t);
 }
 
@@ -77,22 +79,27 @@ float iesCandelaScale(GpuLight light, vec3 toLight) {
 }
 
 void main() {
-    GpuMaterial m = materials[push.indices.y];
-    vec4 base = m.baseColorFactor * sampleSlot(m, m.textures.x, m.samplers.x, 0, vec4(1.0));
-    if (int(m.params2.x) == FL_ALPHA_MASK && base.a < m.params.w)
+    const uint mi = push.indices.y;
+    const vec4 baseColorFactor = materials[mi].baseColorFactor;
+    const vec4 params = materials[mi].params;
+    const vec4 params2 = materials[mi].params2;
+    const vec4 textures = materials[mi].textures;
+    const vec4 samplerIds = materials[mi].samplers;
+    vec4 base = baseColorFactor * sampleSlot(mi, textures.x, samplerIds.x, 0, vec4(1.0));
+    if (int(params2.x) == FL_ALPHA_MASK && base.a < params.w)
         discard;
-    vec4 mr = sampleSlot(m, m.textures.y, m.samplers.y, 1, vec4(1.0));
-    float roughness = clamp(m.params.y * mr.g, 0.0, 1.0);
-    float metallic = clamp(m.params.x * mr.b, 0.0, 1.0);
+    vec4 mr = sampleSlot(mi, textures.y, samplerIds.y, 1, vec4(1.0));
+    float roughness = clamp(params.y * mr.g, 0.0, 1.0);
+    float metallic = clamp(params.x * mr.b, 0.0, 1.0);
 
     vec3 n = normalize(inNormalWorld);
-    if (!gl_FrontFacing && m.params2.w > 0.5)
+    if (!gl_FrontFacing && params2.w > 0.5)
         n = -n;
-    if (m.textures.z >= 0.0 && dot(inTangentWorld.xyz, inTangentWorld.xyz) > 0.0) {
+    if (textures.z >= 0.0 && dot(inTangentWorld.xyz, inTangentWorld.xyz) > 0.0) {
         vec3 t = normalize(inTangentWorld.xyz - n * dot(n, inTangentWorld.xyz));
         vec3 b = cross(n, t) * (inTangentWorld.w < 0.0 ? -1.0 : 1.0);
-        vec3 tn = sampleSlot(m, m.textures.z, m.samplers.z, 2, vec4(0.5, 0.5, 1.0, 1.0)).xyz * 2.0 - 1.0;
-        tn.xy *= m.params2.y;
+        vec3 tn = sampleSlot(mi, textures.z, samplerIds.z, 2, vec4(0.5, 0.5, 1.0, 1.0)).xyz * 2.0 - 1.0;
+        tn.xy *= params2.y;
         n = normalize(mat3(t, b, n) * tn);
     }
     vec3 v = normalize(frame.cameraPositionWorld.xyz - inPositionWorld);
@@ -100,7 +107,7 @@ void main() {
 
     // Multiple-scattering energy compensation (Kulla-Conty / Fdez-Aguera): 1 + f0 (1/E - 1).
     vec4 dfg = texture(dfgLut, vec2(NdotV, roughness));
-    vec3 f0 = mix(vec3(m.params.z), base.rgb, metallic);
+    vec3 f0 = mix(vec3(params.z), base.rgb, metallic);
     vec3 energyCompensation = frame.ambient.z > 0.5 ? vec3(1.0) + f0 * (1.0 / max(dfg.z, 1e-3) - 1.0) : vec3(1.0);
 
     vec3 directDiffuse = vec3(0.0), directSpecular = vec3(0.0);
@@ -140,7 +147,7 @@ void main() {
             continue;
         if (light.cone.z > 0.5)
             attenuation *= sunShadow(inPositionWorld, normalize(inNormalWorld), l);
-        BrdfTerms terms = evaluateBrdf(base.rgb, metallic, roughness, m.params.z, n, v, l, energyCompensation);
+        BrdfTerms terms = evaluateBrdf(base.rgb, metallic, roughness, params.z, n, v, l, energyCompensation);
         vec3 irradianceLight = light.intensity.rgb * attenuation * NdotL;
         directDiffuse += terms.diffuse * irradianceLight;
         directSpecular += terms.specular * irradianceLight;
@@ -153,15 +160,15 @@ void main() {
         float lod = roughness * (frame.ambient.y - 1.0);
         vec3 radiance = textureLod(prefiltered, equirectUv(r), lod).rgb * frame.ambient.x;
         vec3 irr = max(shIrradiance(n), vec3(0.0)) * frame.ambient.x;
-        vec3 specDielectric = vec3(m.params.z) * dfg.x + dfg.y;
+        vec3 specDielectric = vec3(params.z) * dfg.x + dfg.y;
         vec3 specMetal = base.rgb * dfg.x + dfg.y;
         vec3 dielectric = (vec3(1.0) - specDielectric) * base.rgb / kPi * irr + specDielectric * radiance;
         vec3 metal = specMetal * radiance;
         ambientTerm = mix(dielectric, metal, metallic) * mix(vec3(1.0), energyCompensation, 1.0);
-        float ao = sampleSlot(m, m.textures.w, m.samplers.w, 3, vec4(1.0)).r;
-        ambientTerm *= mix(1.0, ao, m.params2.z);
+        float ao = sampleSlot(mi, textures.w, samplerIds.w, 3, vec4(1.0)).r;
+        ambientTerm *= mix(1.0, ao, params2.z);
     }
-    vec3 emission = m.emissive.rgb * sampleSlot(m, m.textures2.x, m.samplers2.x, 4, vec4(1.0)).rgb * frame.display.x;
+    vec3 emission = materials[mi].emissive.rgb * sampleSlot(mi, materials[mi].textures2.x, materials[mi].samplers2.x, 4, vec4(1.0)).rgb * frame.display.x;
 
     int layer = int(frame.display.z);
     vec3 color = directDiffuse + directSpecular + ambientTerm + emission;
@@ -169,6 +176,6 @@ void main() {
     if (layer == FL_LAYER_DIRECT_SPECULAR) color = directSpecular;
     if (layer == FL_LAYER_EMISSION) color = emission;
     if (layer == FL_LAYER_AMBIENT) color = ambientTerm;
-    float alpha = int(m.params2.x) == FL_ALPHA_BLEND ? base.a : 1.0;
+    float alpha = int(params2.x) == FL_ALPHA_BLEND ? base.a : 1.0;
     outColor = vec4(min(color, vec3(60000.0)), alpha);
 }
