@@ -417,12 +417,13 @@ void runCompare(const CompareArgs& a) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::printf("lens %s, sun %g,%g deg, grid %d, %d wavelengths, reference %ld rays/ghost, %dpx wide (%.1f s)\n",
                 lens.name.c_str(), s.sunXDeg, s.sunYDeg, s.grid, s.wavelengths, s.rays, s.width, seconds);
-    std::printf("%8s %14s %14s %10s %10s %10s\n", "ghost", "reference_mm2", "gpu_mm2", "ref_stderr", "energy_err",
-                "l1");
+    std::printf("%8s %14s %14s %10s %10s %10s %10s\n", "ghost", "reference_mm2", "gpu_mm2", "ref_stderr",
+                "energy_err", "l1", "ref_noise");
     double worstEnergy = 0.0, worstL1 = 0.0;
     for (const flare::GhostComparison& c : rows) {
-        std::printf("%8s %14.6g %14.6g %9.2f%% %9.2f%% %9.2f%%\n", optics::ghostLabel(c.ghost).c_str(),
-                    c.referenceMm2, c.gpuMm2, 100.0 * c.referenceRelativeError, 100.0 * c.energyError, 100.0 * c.l1);
+        std::printf("%8s %14.6g %14.6g %9.2f%% %9.2f%% %9.2f%% %9.2f%%\n", optics::ghostLabel(c.ghost).c_str(),
+                    c.referenceMm2, c.gpuMm2, 100.0 * c.referenceRelativeError, 100.0 * c.energyError, 100.0 * c.l1,
+                    100.0 * c.referenceNoiseL1);
         worstEnergy = std::max(worstEnergy, std::abs(c.energyError));
         worstL1 = std::max(worstL1, c.l1);
     }

@@ -28,23 +28,34 @@ vec3 logColourMap(float x) { // x in [0, 1]: blue, cyan, green, yellow, red
 void main() {
     if (inStopB.w < 0.999) discard; // a triangle touching a missed ray
     float reldist = inStopB.z;
+    // Pixel coverage of the edge: a linear ramp one pixel (or the softness) wide, centred on the edge, so
+    // that the energy inside a cut is kept on average (the reference bins hard edges).
     float wr = max(frame.ndcFromSensorMm.z, fwidth(reldist));
-    float insideLens = 1.0 - smoothstep(1.0 - wr, 1.0 + wr, reldist);
+    float insideLens = clamp(0.5 - (reldist - 1.0) / wr, 0.0, 1.0);
     float sdf = max(aperture(inStopA.xy), max(aperture(inStopA.zw), aperture(inStopB.xy)));
     float wa = max(frame.ndcFromSensorMm.w, fwidth(sdf));
-    float insideStop = 1.0 - smoothstep(-wa, wa, sdf);
+    float insideStop = clamp(0.5 - sdf / wa, 0.0, 1.0);
     uint view = frame.config.w;
+    vec3 light = inColour * inWeight.x;
+    if (view == FL_FLARE_VIEW_BEAUTY) {
+        outColour = vec4(light * (insideLens * insideStop), 0.0);
+        return;
+    }
+    // Debug views add up over the ghosts, each weighted by how bright it is before any aperture cut
+    // (display white 1 -> full strength at 0.05), so bright ghosts show and faint giant ones fade out.
+    float strength = clamp(dot(abs(light), vec3(0.2126, 0.7152, 0.0722)) * 20.0, 0.02, 1.0);
+    vec3 c;
     if (view == FL_FLARE_VIEW_RELDIST) {
         vec3 green = vec3(0.1, 0.9, 0.2), orange = vec3(1.0, 0.45, 0.0);
-        outColour = vec4(reldist < 1.0 ? mix(green, orange, reldist) : 0.35 * orange, 1.0);
+        c = reldist < 1.0 ? mix(green, orange, reldist) : 0.3 * orange;
     } else if (view == FL_FLARE_VIEW_AREA) {
         float l = log(max(inWeight.y, 1e-8)) / log(10.0); // decades: 1e-3 .. 1e2
-        outColour = vec4(logColourMap((l + 3.0) / 5.0) * (0.25 + 0.75 * insideLens * insideStop), 1.0);
+        c = logColourMap((l + 3.0) / 5.0) * (0.3 + 0.7 * insideLens * insideStop);
     } else if (view == FL_FLARE_VIEW_APERTURE) {
-        outColour = vec4(0.5 + 0.5 * inStopB.xy, insideStop, 1.0) * (0.3 + 0.7 * insideLens);
-    } else if (view == FL_FLARE_VIEW_GRID) {
-        outColour = vec4(normalize(max(abs(inColour), vec3(1e-6))) * 0.05, 0.0);
+        c = vec3(0.5 + 0.5 * inStopB.xy, insideStop) * (0.3 + 0.7 * insideLens);
     } else {
-        outColour = vec4(inColour * (inWeight.x * insideLens * insideStop), 0.0);
+        c = normalize(max(abs(inColour), vec3(1e-6)));
+        strength = 0.25;
     }
+    outColour = vec4(c * strength * 0.5, 0.0);
 }

@@ -44,7 +44,8 @@ void main() {
                 if (passing == 0.0) continue;
                 float t = 0.25 * (v.stopB.z + v10.stopB.z + v01.stopB.z + v11.stopB.z);
                 energy += entranceArea * t * passing * 0.25 / float(K);
-                if (passing < 4.0) continue;
+                // Quads only partly inside still carry the local irradiance: they count for the peak, so a
+                // bundle narrower than a coarse cell is not underestimated.
                 float a = abs(signedQuadArea(v.sensor.xy, v10.sensor.xy, v01.sensor.xy, v11.sensor.xy));
                 float scale = min(entranceArea / max(a, 1e-20), header.entrance.y);
                 peakW = max(peakW, scale * t);
@@ -61,8 +62,8 @@ void main() {
 
     vec4 box = full;
     if (frame.cull.z > 0.5 && lo.x <= hi.x) {
-        box.xy = max(full.xy, lo - cell);
-        box.zw = min(full.zw, hi + cell);
+        box.xy = max(full.xy, lo - 1.5 * cell);
+        box.zw = min(full.zw, hi + 1.5 * cell);
     }
     uint n = frame.config.y;
     if (n == 0u) {

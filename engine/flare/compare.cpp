@@ -71,11 +71,23 @@ std::vector<GhostComparison> compareWithReference(const gpu::Context& ctx, const
     const std::vector<optics::Ghost> ghosts = s.ghosts.empty() ? brightestGhosts(lens, s, s.top) : s.ghosts;
     if (ghosts.empty()) return {};
 
+    // Two halves with different seeds: their average is the reference, half their L1 its noise.
     optics::ReferenceSettings r = referenceSettings(s);
-    r.raysPerPath = s.rays;
+    r.raysPerPath = std::max(1L, s.rays / 2);
     r.ghosts = ghosts;
     r.layerPerPath = true;
-    const optics::ReferenceImage reference = optics::renderGhostReference(lens, r);
+    optics::ReferenceImage reference = optics::renderGhostReference(lens, r);
+    r.seed = s.seed + 7919;
+    const optics::ReferenceImage second = optics::renderGhostReference(lens, r);
+    std::vector<double> noise(ghosts.size(), 0.0);
+    for (size_t i = 0; i < ghosts.size(); ++i) {
+        noise[i] = 0.5 * relativeL1(second.pathRgba[i], reference.pathRgba[i]);
+        for (size_t p = 0; p < reference.pathRgba[i].size(); ++p)
+            reference.pathRgba[i][p] = 0.5f * (reference.pathRgba[i][p] + second.pathRgba[i][p]);
+        const double e1 = reference.paths[i].standardErrorMm2, e2 = second.paths[i].standardErrorMm2;
+        reference.paths[i].powerMm2 = 0.5 * (reference.paths[i].powerMm2 + second.paths[i].powerMm2);
+        reference.paths[i].standardErrorMm2 = 0.5 * std::sqrt(e1 * e1 + e2 * e2);
+    }
 
     FlareConfig config;
     config.wavelengths = s.wavelengths;
@@ -86,6 +98,10 @@ std::vector<GhostComparison> compareWithReference(const gpu::Context& ctx, const
     config.targetFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
     config.maxVertices = uint32_t(std::min<uint64_t>(uint64_t(ghosts.size()) * s.wavelengths * s.grid * s.grid, 1u << 24));
     FlareRenderer renderer;
+    struct Guard {
+        FlareRenderer& r;
+        ~Guard() { r.destroy(); } // also when init or a render throws
+    } guard{renderer};
     renderer.init(ctx, lens, config);
     const glm::dvec3 light = lightFromSunAngles(s.sunXDeg, s.sunYDeg);
     std::vector<GhostComparison> out;
@@ -99,9 +115,9 @@ std::vector<GhostComparison> compareWithReference(const gpu::Context& ctx, const
         c.referenceRelativeError = reference.paths[i].relativeError();
         c.energyError = c.referenceMm2 > 0.0 ? c.gpuMm2 / c.referenceMm2 - 1.0 : 0.0;
         c.l1 = relativeL1(gpuImage.rgba, reference.pathRgba[i]);
+        c.referenceNoiseL1 = noise[i];
         out.push_back(c);
     }
-    renderer.destroy();
     return out;
 }
 

@@ -15,7 +15,7 @@ struct CompareSettings {
     double sunXDeg = 0.0, sunYDeg = 0.0;
     double sunDiameterDeg = 0.0;  // the GPU traces a point sun; the reference may blur by the disc
     int grid = 64;                // the GPU's fixed grid
-    long rays = 400000;           // reference rays per ghost
+    long rays = 400000;           // reference rays per ghost (two halves of different seeds)
     long selectionRays = 20000;   // reference rays per ghost when finding the brightest ghosts
     int top = 10;                 // how many of the brightest ghosts (per the reference)
     std::vector<optics::Ghost> ghosts; // given: compare these instead of the brightest
@@ -33,6 +33,7 @@ struct GhostComparison {
     double referenceRelativeError = 0.0; // the reference's own standard error / power
     double energyError = 0.0;      // gpu / reference - 1
     double l1 = 0.0;               // sum |gpu - ref| / sum |ref| over pixels and channels
+    double referenceNoiseL1 = 0.0; // the reference's own L1 noise: half the L1 between its two halves
 };
 
 // The brightest `count` ghosts of the lens by the reference's power estimate.

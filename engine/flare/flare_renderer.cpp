@@ -73,7 +73,9 @@ void FlareRenderer::init(const gpu::Context& ctx, const optics::Lens& lens, cons
     upload_ = buildLensUpload(lens_, ghosts, wavelengths, sizes, config.maxAreaScale);
     const uint64_t maxGrid = uint64_t(config.fixedGrid > 0 ? config.fixedGrid : config.maxAdaptiveGrid);
     const uint64_t worst = uint64_t(ghosts.size()) * uint64_t(wavelengths) * maxGrid * maxGrid;
-    capacity_ = uint32_t(std::min<uint64_t>(worst, config.maxVertices));
+    // One storage-buffer binding holds all fine vertices: stay within maxStorageBufferRange.
+    const uint64_t bindable = ctx.properties.limits.maxStorageBufferRange / sizeof(gpu::FlareVertex);
+    capacity_ = uint32_t(std::min<uint64_t>({worst, config.maxVertices, bindable}));
     createBuffers();
     createPipelines();
 }
@@ -157,14 +159,13 @@ void FlareRenderer::createPipelines() {
         if (!gpu::createGraphicsPipeline(ctx, d, out, error)) throw std::runtime_error(std::string("flare: ") + error);
     };
     graphics(gpu::BlendMode::Additive, VK_POLYGON_MODE_FILL, rasterAdd_);
-    graphics(gpu::BlendMode::None, VK_POLYGON_MODE_FILL, rasterDebug_);
     graphics(gpu::BlendMode::Additive, VK_POLYGON_MODE_LINE, rasterGrid_);
 }
 
 void FlareRenderer::destroy() {
     if (!ctx_) return;
     const gpu::Context& ctx = *ctx_;
-    for (gpu::Pipeline* p : {&trace_, &plan_, &alloc_, &area_, &rasterAdd_, &rasterDebug_, &rasterGrid_})
+    for (gpu::Pipeline* p : {&trace_, &plan_, &alloc_, &area_, &rasterAdd_, &rasterGrid_})
         gpu::destroyPipeline(ctx, *p);
     for (gpu::Buffer* b : {&header_, &frame_, &surfaces_, &iors_, &reflectance_, &ghosts_, &items_, &counters_,
                            &coarse_, &vertices_, &plans_, &areas_, &draws_, &indices_})
@@ -233,7 +234,10 @@ void FlareRenderer::record(VkCommandBuffer cmd, VkImageView target, VkExtent2D e
     if (in.view == FlareView::Grid) view = FL_FLARE_VIEW_GRID;
     f.config = glm::uvec4(uint32_t(config_.coarseGrid), uint32_t(std::max(0, config_.fixedGrid)),
                           config_.cullThreshold > 0.0 ? 1u : 0u, view);
-    f.cull = glm::vec4(float(std::max(0.0, config_.cullThreshold)), float(capacity_), config_.boxFromCoarse ? 1.0f : 0.0f, 0.0f);
+    // The coarse grid underestimates peaks (caustics between its vertices): cull against a quarter of the
+    // threshold so that the promise holds on the fine image (measured by the culling test).
+    constexpr double kPeakSafety = 4.0;
+    f.cull = glm::vec4(float(std::max(0.0, config_.cullThreshold) / kPeakSafety), float(capacity_), config_.boxFromCoarse ? 1.0f : 0.0f, 0.0f);
     f.select = glm::uvec4(in.soloGhost >= 0 ? uint32_t(in.soloGhost) : 0xffffffffu,
                           uint32_t(config_.maxAdaptiveGrid), active ? 1u : 0u, 0u);
 
@@ -284,7 +288,7 @@ void FlareRenderer::record(VkCommandBuffer cmd, VkImageView target, VkExtent2D e
     VkRect2D scissor{{0, 0}, extent};
     vkCmdSetViewport(cmd, 0, 1, &viewport);
     vkCmdSetScissor(cmd, 0, 1, &scissor);
-    const gpu::Pipeline& p = view == FL_FLARE_VIEW_GRID ? rasterGrid_ : view == FL_FLARE_VIEW_BEAUTY ? rasterAdd_ : rasterDebug_;
+    const gpu::Pipeline& p = view == FL_FLARE_VIEW_GRID ? rasterGrid_ : rasterAdd_;
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.pipeline);
     VkDescriptorBufferInfo bi[5] = {{header_.buffer, 0, VK_WHOLE_SIZE},
                                     {frame_.buffer, 0, VK_WHOLE_SIZE},

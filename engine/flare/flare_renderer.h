@@ -30,7 +30,7 @@ struct FlareConfig {
     int wavelengths = 0;          // 0: chooseWavelengthCount
     int fixedGrid = 0;            // > 0: every ghost on this grid (adaptive off)
     int maxAdaptiveGrid = 128;    // adaptive grids from {8, 16, 32, 64, 128} up to this
-    int coarseGrid = 16;
+    int coarseGrid = 32;
     double cullThreshold = 1e-3;  // display units (1 = display white); <= 0: no culling
     bool boxFromCoarse = true;    // fine grid over the coarse pass's surviving box (else the full box)
     std::vector<optics::Ghost> ghosts; // empty: all ghosts of the lens
@@ -102,7 +102,7 @@ private:
         plans_, areas_, draws_, indices_;
     gpu::Image aperture_;
     VkSampler sampler_ = VK_NULL_HANDLE;
-    gpu::Pipeline trace_, plan_, alloc_, area_, rasterAdd_, rasterDebug_, rasterGrid_;
+    gpu::Pipeline trace_, plan_, alloc_, area_, rasterAdd_, rasterGrid_;
 };
 
 } // namespace fl::flare

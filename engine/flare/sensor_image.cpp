@@ -8,7 +8,7 @@
 namespace fl::flare {
 
 SensorImage renderSensorImage(const gpu::Context& ctx, FlareRenderer& renderer, const glm::dvec3& light, int width,
-                              int height, int soloGhost) {
+                              int height, int soloGhost, const glm::dvec3& sunScale) {
     const optics::Lens& lens = renderer.lens();
     if (renderer.config().targetFormat != VK_FORMAT_R32G32B32A32_SFLOAT)
         throw std::logic_error("renderSensorImage needs a renderer targeting RGBA32F");
@@ -27,7 +27,7 @@ SensorImage renderSensorImage(const gpu::Context& ctx, FlareRenderer& renderer, 
     timer.init(ctx);
     FlareFrameInput in;
     in.lightDirection = light;
-    in.sunScale = glm::dvec3(1.0);
+    in.sunScale = sunScale;
     in.frameWidthMm = lens.sensorWidthMm;
     in.frameHeightMm = lens.sensorHeightMm;
     in.soloGhost = soloGhost;
