@@ -228,6 +228,7 @@ void createContext(Context& ctx, const ContextOptions& options) {
     f12.pNext = &f13;
     f13.dynamicRendering = VK_TRUE;
     f13.synchronization2 = VK_TRUE;
+    f13.maintenance4 = VK_TRUE; // required by Vulkan 1.3; SPIR-V 1.6 compute shaders use LocalSizeId
     VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
     features.pNext = &f12;
     features.features.fillModeNonSolid = supported.fillModeNonSolid;
