@@ -9,6 +9,7 @@
 #include "core/text_file.h"
 #include "flare/compare.h"
 #include "flare/flare_camera.h"
+#include "flare/flare_composite.h"
 #include "optics/lens_io.h"
 #include "optics/paraxial.h"
 #include "render/scene_setup.h"
@@ -95,6 +96,9 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
         ->check(CLI::Range(0.0, 1.0));
     cmd->add_flag("--flare-layers", f.layers, "EXR: also write the flare, reldist, area, aperture and grid views");
     cmd->add_flag("--flare-stats", f.stats, "Print the plan of every ghost (grid, energy, peak, culled)");
+    cmd->add_option("--flare-resolution", f.resolutionDivisor,
+                    "Draw the ghosts at 1/N of the frame size and upsample (1, 2, 4 or 8; default 4)")
+        ->check(CLI::IsMember({1, 2, 4, 8}));
 }
 
 render::Tonemapper parseTonemapper(const std::string& name) {
@@ -171,6 +175,7 @@ void parseSunPair(const std::string& text, double& x, double& y) {
 // The lens flare of a frame: reads the lens, fits the camera to it, and draws its ghosts as an HDR pass.
 struct FlareHook {
     flare::FlareRenderer renderer;
+    flare::FlareComposite composite;
     flare::LensCamera camera;
     flare::FlareView view = flare::FlareView::Beauty;
     int solo = -1;
@@ -197,6 +202,7 @@ struct FlareHook {
         std::string ghostText;
         view = flare::parseFlareView(f.view, ghostText);
         renderer.init(session.context(), lens, config);
+        composite.init(session.context(), f.resolutionDivisor);
         if (view == flare::FlareView::Ghost) {
             const optics::Ghost g = optics::parseGhost(renderer.lens(), ghostText);
             const auto& list = renderer.upload().ghostList;
@@ -218,7 +224,7 @@ struct FlareHook {
             in.view = view;
             in.soloGhost = solo;
             in.clearTarget = view != flare::FlareView::Beauty;
-            renderer.record(cmd, info.hdrView, info.extent, in, timer);
+            composite.record(cmd, info, renderer, in, timer);
         }});
     }
     void printSummary(const render::FrameSettings& settings, bool perGhost) const {
@@ -241,7 +247,10 @@ struct FlareHook {
             std::printf("%8s %5d %6s %12.4g %12.4g %10.3f %8u\n", optics::ghostLabel(g.ghost).c_str(), g.grid,
                         g.drawn ? "yes" : "no", g.energyMm2, g.peakDisplay, g.variation, g.folds);
     }
-    void destroy() { renderer.destroy(); }
+    void destroy() {
+        composite.destroy();
+        renderer.destroy();
+    }
 };
 
 // A headless session with the scene of `o` loaded and settings ready.

@@ -26,6 +26,7 @@ struct FlareOptions {
     double cullThreshold = 1e-3;    // display units; 0: off
     bool layers = false;            // --flare-layers: EXR layers flare, reldist, area, aperture, grid
     bool stats = false;             // --flare-stats: per-ghost plan table
+    int resolutionDivisor = 4;      // --flare-resolution: ghosts drawn at 1/N of the frame size
 };
 
 struct FrameOptions {

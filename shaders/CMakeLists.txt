@@ -18,7 +18,8 @@ set(FLARELAB_SHADERS
     flare_alloc.comp
     flare_area.comp
     flare_ghost.vert
-    flare_ghost.frag)
+    flare_ghost.frag
+    flare_composite.frag)
 
 set(spirv_outputs)
 foreach(shader ${FLARELAB_SHADERS})

@@ -4,4 +4,5 @@ target_sources(flarelab_engine PRIVATE
     aperture.cpp
     flare_renderer.cpp
     sensor_image.cpp
-    compare.cpp)
+    compare.cpp
+    flare_composite.cpp)
