@@ -21,6 +21,18 @@ set(FLARELAB_SHADERS
     flare_ghost.frag
     flare_composite.frag)
 
+# The flare family (engine/flare_family, docs/FLARE_FAMILY.md).
+list(APPEND FLARELAB_SHADERS
+    starburst_spectrum.comp
+    starburst_filter.comp
+    screen_ghost_visibility.vert
+    screen_ghost_visibility.frag
+    screen_ghost_sprite.vert
+    screen_ghost_sprite.frag
+    anamorphic_prefilter.comp
+    anamorphic_blur.comp
+    anamorphic_composite.frag)
+
 set(spirv_outputs)
 foreach(shader ${FLARELAB_SHADERS})
     set(source ${CMAKE_CURRENT_SOURCE_DIR}/${shader})

@@ -1,0 +1,43 @@
+#pragma once
+// The flare family in one place for the command line: starburst, screen-space ghosts and anamorphic
+// streaks, each switchable, sharing one visibility probe per frame (docs/FLARE_FAMILY.md).
+//
+//   FlareFamily fam; fam.init(ctx, lens, settings, entrancePupilMm);
+//   renderer.setHdrPasses({ghostPass, flareFamilyHdrPass(fam, [&](const HdrPassInfo& info) {
+//       return flareFamilyFrame(settings, scene.lights, info.extent, cam.frameWidthMm, cam.frameHeightMm,
+//                               cam.workingFNumber); })});
+// Timer scopes: "starburst", "screen flares", "anamorphic" (and the probe's
+// scope "flare visibility").
+
+#include "flare_family/anamorphic.h"
+#include "flare_family/screen_ghosts.h"
+#include "flare_family/starburst.h"
+
+#include <functional>
+
+namespace fl::flare_family {
+
+struct FlareFamilySettings {
+    bool starburst = true, screenGhosts = true, anamorphic = false;
+    StarburstSettings starburstSettings;
+    ScreenGhostSettings screenSettings;
+    AnamorphicSettings anamorphicSettings;
+};
+
+struct FlareFamily {
+    FlareFamilySettings settings;
+    LightVisibility visibility;
+    StarburstPass starburst;
+    ScreenGhostPass screen;
+    AnamorphicPass anamorphic;
+
+    void init(const gpu::Context& ctx, const optics::Lens& lens, const FlareFamilySettings& s, double entrancePupilMm);
+    void destroy();
+    void record(VkCommandBuffer cmd, const render::HdrPassInfo& info, const FlareFamilyFrame& frame,
+                gpu::GpuTimer& timer);
+};
+
+render::HdrPass flareFamilyHdrPass(FlareFamily& family,
+                                   std::function<FlareFamilyFrame(const render::HdrPassInfo&)> frame);
+
+} // namespace fl::flare_family

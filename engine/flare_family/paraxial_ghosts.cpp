@@ -1,0 +1,118 @@
+#include "flare_family/paraxial_ghosts.h"
+
+#include "flare/flare_lens.h"
+#include "optics/coating.h"
+#include "optics/spectrum.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fl::flare_family {
+
+namespace {
+
+double paraxialCurvature(const optics::Surface& s) {
+    double c = s.curvature();
+    if (s.kind == optics::SurfaceKind::Asphere) c += 2.0 * s.asphereCoefficients[0];
+    return c;
+}
+
+struct Ray {
+    double y = 0.0, u = 0.0;
+};
+
+struct PathResult {
+    Ray sensor;
+    std::vector<double> stopHeights; // y at each stop crossing
+    std::vector<double> heights;     // |y| / semi-aperture at each refracting/reflecting step
+    double transmission = 1.0;       // product of T (and R at the two reflections)
+};
+
+// Traces one paraxial ray along `path` from z = 0 (first vertex, in air) to the sensor.
+PathResult trace(const optics::Lens& lens, const std::vector<optics::PathStep>& path, Ray r, double lambdaNm,
+                 bool energy) {
+    PathResult out;
+    const std::vector<double> z = lens.vertexZMm();
+    double zNow = 0.0;
+    bool forward = true;
+    double n = 1.0; // medium the ray is in
+    for (const optics::PathStep& step : path) {
+        const optics::Surface& s = lens.surfaces[size_t(step.surface)];
+        r.y += r.u * (z[size_t(step.surface)] - zNow);
+        zNow = z[size_t(step.surface)];
+        if (s.semiApertureMm > 0.0) out.heights.push_back(std::abs(r.y) / s.semiApertureMm);
+        if (s.isStop()) {
+            out.stopHeights.push_back(r.y);
+            continue;
+        }
+        const double c = paraxialCurvature(s);
+        if (step.reflect) {
+            r.u = -r.u - 2.0 * c * r.y;
+            if (energy) out.transmission *= optics::surfaceReflectance(lens, step.surface, !forward, 1.0, lambdaNm);
+            forward = !forward;
+            continue;
+        }
+        const double n2 = forward ? s.mediumAfter.iorAt(lambdaNm) : lens.mediumBefore(step.surface).iorAt(lambdaNm);
+        if (energy)
+            out.transmission *= 1.0 - optics::surfaceReflectance(lens, step.surface, !forward, 1.0, lambdaNm);
+        r.u = (n * r.u - r.y * c * (n2 - n)) / n2;
+        n = n2;
+    }
+    r.y += r.u * (z.back() + lens.sensorGapMm() - zNow);
+    out.sensor = r;
+    return out;
+}
+
+} // namespace
+
+ParaxialGhostSet paraxialGhosts(const optics::Lens& lens, int wavelengths, const std::vector<optics::Ghost>& list) {
+    ParaxialGhostSet set;
+    set.wavelengthsNm = optics::wavelengthBinsNm(flare::chooseWavelengthCount(lens, wavelengths));
+    set.weights = optics::spectralRgbWeights(set.wavelengthsNm);
+    const int stop = lens.stopIndex();
+    set.stopRadiusMm = stop >= 0 ? lens.surfaces[size_t(stop)].semiApertureMm : lens.surfaces[0].semiApertureMm;
+    const std::vector<optics::PathStep> direct = optics::directPath(lens);
+    {
+        const PathResult a = trace(lens, direct, {1.0, 0.0}, optics::kDLineNm, false);
+        const PathResult b = trace(lens, direct, {0.0, 1.0}, optics::kDLineNm, false);
+        const double as = a.stopHeights.empty() ? 1.0 : a.stopHeights[0];
+        const double bs = b.stopHeights.empty() ? 0.0 : b.stopHeights[0];
+        set.directImagePerSlopeMm = b.sensor.y - a.sensor.y * bs / as;
+    }
+    const std::vector<optics::Ghost> ghosts = list.empty() ? optics::enumerateGhosts(lens) : list;
+    for (const optics::Ghost& g : ghosts) {
+        ParaxialGhost pg;
+        pg.ghost = g;
+        pg.valid = true;
+        const std::vector<optics::PathStep> path = optics::ghostPath(lens, g);
+        for (size_t k = 0; k < set.wavelengthsNm.size(); ++k) {
+            const double lambda = set.wavelengthsNm[k];
+            const PathResult a = trace(lens, path, {1.0, 0.0}, lambda, true);
+            const PathResult b = trace(lens, path, {0.0, 1.0}, lambda, false);
+            // The most restrictive stop crossing bounds the beam.
+            size_t best = 0;
+            for (size_t i = 1; i < a.stopHeights.size(); ++i)
+                if (std::abs(a.stopHeights[i]) > std::abs(a.stopHeights[best])) best = i;
+            const double As = a.stopHeights.empty() ? 1.0 : a.stopHeights[best];
+            const double Bs = b.stopHeights.empty() ? 0.0 : b.stopHeights[best];
+            const double Ag = a.sensor.y, Bg = b.sensor.y;
+            if (std::abs(As) < 1e-9 || std::abs(Ag) < 1e-9 || !std::isfinite(Ag) || !std::isfinite(Bg)) {
+                pg.valid = false;
+                break;
+            }
+            const double centre = Bg - Ag * Bs / As;
+            pg.centerRatio.push_back(centre / set.directImagePerSlopeMm);
+            pg.scale.push_back(Ag / As);
+            pg.ratio.push_back(a.transmission / (Ag * Ag));
+            // On axis the marginal beam enters at y = r_stop / As: heights scale linearly.
+            double worst = 0.0;
+            for (double h : a.heights) worst = std::max(worst, h * set.stopRadiusMm / std::abs(As));
+            pg.maxRelativeHeight.push_back(worst);
+            pg.peakRgb += set.weights[k] * pg.ratio.back();
+        }
+        set.ghosts.push_back(pg);
+    }
+    return set;
+}
+
+} // namespace fl::flare_family

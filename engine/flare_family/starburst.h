@@ -1,0 +1,89 @@
+#pragma once
+// Starburst by Fraunhofer diffraction at the aperture (docs/FLARE_FAMILY.md):
+//   once per aperture change (init / setAperture):
+//     transmission t = clamp(0.5 - field / edge, 0, 1) of flare::apertureField on n x n over 2.5 pupil radii
+//     -> VkFFT forward 2D (fft.h) -> starburst_spectrum.comp: sum over K wavelengths of |F|^2 with the
+//     frequency coordinate scaled exactly with lambda (bin angle = lambda / (1.25 D)), weighted per
+//     wavelength by optics::spectralRgbWeights (CIE 1931 -> linear Rec.709, white = equal energy), normalised
+//     by Parseval so each wavelength's pattern integrates to 1 sr^-1 * sr -> starburst_filter.comp (spiral).
+//   per frame (record): one sprite per visible source above the threshold, centred at its image, value =
+//     texture (sr^-1) * pre-exposed irradiance (lux * exposure) * intensity, additively into the HDR target.
+// Pixels and angles: the texture spans +-halfAngleRad() around the source; a frame of horizontal half field
+// tanHalfFovX maps it to a sprite of half width tan(halfAngle) / tanHalfFovX in NDC.
+//
+// Installing it (the lead):
+//   StarburstPass sb; sb.init(ctx, settings, entrancePupilDiameterMm); vis.init(ctx);
+//   renderer.setHdrPasses({..., [&](cmd, info, timer) { vis.record(cmd, info, frame); sb.record(cmd, info,
+//       frame, vis, timer); }});       (or flareFamilyHdrPass in flare_family.h, which does all parts)
+// GpuTimer scope "starburst".
+
+#include "flare/aperture.h"
+#include "flare_family/visibility.h"
+#include "gpu/timestamps.h"
+
+#include <array>
+#include <functional>
+#include <vector>
+
+namespace fl::flare_family {
+
+struct StarburstSettings {
+    flare::ApertureSettings aperture;
+    int fftSize = 512;             // n: the FFT grid (power of two)
+    int textureSize = 1024;        // m: the starburst texture
+    int wavelengths = 16;          // K equal bins over 380..780 nm
+    std::vector<double> wavelengthsNm; // given: these instead (tests), equal weights per channel
+    double sizeScale = 1.0;        // 1: the physical (Fraunhofer) angular size; > 1 enlarges, energy kept
+    double intensity = 1.0;        // fraction of the source's energy drawn (1: all, the physical PSF)
+    double spiralRotationDeg = 1.5; // filter: rotation half range
+    double spiralScaleSpread = 0.03; // filter: radial scale half range
+    int spiralTaps = 12;           // 1: no filter
+    double threshold = 1e-3;       // draw a source whose pattern at the ring (reference) is above this
+    bool operator==(const StarburstSettings&) const = default;
+};
+
+class StarburstPass {
+public:
+    // Throws UserError for bad aperture settings, std::runtime_error for shaders or VkFFT.
+    void init(const gpu::Context& ctx, const StarburstSettings& settings, double entrancePupilDiameterMm);
+    void destroy();
+    // Recomputes the texture (FFT, spectrum, filter) when the aperture or pupil changed.
+    void setAperture(const StarburstSettings& settings, double entrancePupilDiameterMm);
+    void record(VkCommandBuffer cmd, const render::HdrPassInfo& info, const FlareFamilyFrame& frame,
+                const LightVisibility& visibility, gpu::GpuTimer& timer);
+
+    double halfAngleRad() const { return halfAngleRad_; } // the texture spans [-h, h]^2 around the source
+    // The pattern's value (sr^-1) on the ring at a quarter of halfAngleRad (threshold reference).
+    double ringValue() const { return ringValue_; }
+    uint32_t spritesDrawn() const { return sprites_; }
+    // For tests: |F|^2 (n x n, unshifted, as VkFFT wrote it), the transmission, the raw and filtered texture.
+    std::vector<float> readPowerSpectrum() const;
+    const std::vector<float>& transmission() const { return transmission_; }
+    std::vector<float> readTexture(bool filtered) const; // RGBA, m x m, row 0 at -halfAngle (y)
+    int fftSize() const { return settings_.fftSize; }
+    int textureSize() const { return settings_.textureSize; }
+
+private:
+    void build();
+    const gpu::Context* ctx_ = nullptr;
+    StarburstSettings settings_;
+    double pupilMm_ = 0.0, halfAngleRad_ = 0.0, ringValue_ = 0.0;
+    std::vector<float> transmission_;
+    gpu::Buffer fft_;
+    gpu::Image raw_, filtered_, dummyField_;
+    VkSampler sampler_ = VK_NULL_HANDLE;
+    gpu::Pipeline spectrum_, filter_, draw_;
+    std::array<gpu::Buffer, 2> sprites_buf_;
+    uint32_t slot_ = 0, sprites_ = 0;
+};
+
+// A rendering of additive sprites into the HDR target, shared by the starburst and the screen ghosts.
+void drawSprites(const gpu::Context& ctx, VkCommandBuffer cmd, const render::HdrPassInfo& info,
+                 const gpu::Pipeline& pipeline, const gpu::Buffer& sprites, uint32_t count,
+                 const LightVisibility& visibility, VkImageView apertureField, VkImageView starburst,
+                 VkSampler sampler);
+bool createSpritePipeline(const gpu::Context& ctx, gpu::Pipeline& out, std::string& error);
+VkSampler createClampSampler(const gpu::Context& ctx);
+
+
+} // namespace fl::flare_family
