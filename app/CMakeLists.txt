@@ -3,6 +3,8 @@ add_executable(flarelab
     cmd_bench.cpp
     cmd_devices.cpp
     cmd_frame.cpp
+    frame_session.cpp
+    cmd_capture_script.cpp
     cmd_lens.cpp
     cmd_reference.cpp
     cmd_validation.cpp)

@@ -3,6 +3,8 @@
 #include "cli_checks.h"
 #include "commands.h"
 #include "frame_options.h"
+#include "frame_session.h"
+#include "capture_script.h"
 
 #include "capture/image_io.h"
 #include "core/error.h"
@@ -29,7 +31,8 @@
 namespace fl::app {
 
 void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
-    cmd->add_option("scene", o.scene, "glTF 2.0 scene (.gltf or .glb); default: the built-in demo scene")
+    cmd->add_option("scene", o.scene, "glTF 2.0 scene (.gltf or .glb), or for capture a script (.json); default: the "
+                                      "built-in demo scene")
         ->check(CLI::ExistingFile);
     cmd->add_option("--width", o.width, "Frame width in pixels")->check(CLI::Range(16u, 16384u));
     cmd->add_option("--height", o.height, "Frame height in pixels")->check(CLI::Range(16u, 16384u));
@@ -96,6 +99,9 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
         ->check(CLI::Range(0.0, 1.0));
     cmd->add_flag("--flare-layers", f.layers, "EXR: also write the flare, reldist, area, aperture and grid views");
     cmd->add_flag("--flare-stats", f.stats, "Print the plan of every ghost (grid, energy, peak, culled)");
+    cmd->add_option("--coating-offset-nm", f.coatingOffsetNm, "Added to the thickness of every coating layer (nm)")
+        ->check(finiteNumber())
+        ->check(CLI::Range(-500.0, 500.0));
     cmd->add_option("--flare-resolution", f.resolutionDivisor,
                     "Draw the ghosts at 1/N of the frame size and upsample (1, 2, 4 or 8; default 4)")
         ->check(CLI::IsMember({1, 2, 4, 8}));
@@ -127,167 +133,6 @@ void applyFrameOptions(const FrameOptions& o, const render::LoadedScene& loaded,
 
 namespace {
 
-render::SessionOptions sessionOptions(const FrameOptions& o, bool window) {
-    render::SessionOptions s;
-    s.window = window;
-    s.width = o.width;
-    s.height = o.height;
-    s.validate = o.validate;
-    s.device = o.device;
-    return s;
-}
-
-int finish(render::Session& session) {
-    uint32_t messages = session.shutdown();
-    if (messages > 0) {
-        std::fprintf(stderr, "flarelab: %u validation message(s): failing\n", messages);
-        return kExitValidation;
-    }
-    return kExitOk;
-}
-
-std::map<std::string, std::string> frameAttributes(const FrameOptions& o, const render::FrameSettings& s,
-                                                   const std::string& scene) {
-    char camera[256];
-    std::snprintf(camera, sizeof(camera), "position %.4f %.4f %.4f target %.4f %.4f %.4f vfov_deg %.3f",
-                  s.camera.positionWorld.x, s.camera.positionWorld.y, s.camera.positionWorld.z,
-                  s.camera.targetWorld.x, s.camera.targetWorld.y, s.camera.targetWorld.z, s.camera.verticalFovDeg);
-    char exposure[128];
-    std::snprintf(exposure, sizeof(exposure), "%.9g", s.exposure);
-    return {{"flarelab.version", FLARELAB_VERSION},
-            {"flarelab.scene", scene},
-            {"flarelab.camera", camera},
-            {"flarelab.ev100", std::to_string(s.ev100)},
-            {"flarelab.exposure", exposure},
-            {"flarelab.units", "pre-exposed linear Rec.709: radiance in nits times flarelab.exposure"},
-            {"flarelab.falloff", o.falloff},
-            {"flarelab.tonemap", o.tonemap}};
-}
-
-void parseSunPair(const std::string& text, double& x, double& y) {
-    const size_t comma = text.find(',');
-    if (comma == std::string::npos || !parseDouble(trim(text.substr(0, comma)), x) ||
-        !parseDouble(trim(text.substr(comma + 1)), y))
-        throwUserError("--sun-deg '" + text + "': expected two angles X,Y in degrees (e.g. 10,0)");
-    if (std::abs(x) >= 89.0 || std::abs(y) >= 89.0) throwUserError("--sun-deg: angles must be below 89 degrees");
-}
-
-// The lens flare of a frame: reads the lens, fits the camera to it, and draws its ghosts as an HDR pass.
-struct FlareHook {
-    flare::FlareRenderer renderer;
-    flare::FlareComposite composite;
-    flare::LensCamera camera;
-    flare::FlareView view = flare::FlareView::Beauty;
-    int solo = -1;
-    bool enabled = false;
-
-    void init(const FrameOptions& o, render::Session& session, render::FrameSettings& settings) {
-        const FlareOptions& f = o.flare;
-        if (f.lens.empty())
-            return;
-        const optics::Lens lens = optics::readLens(f.lens, {f.config});
-        flare::FlareConfig config;
-        config.wavelengths = f.wavelengths;
-        config.fixedGrid = f.grid > 0 ? f.grid : (f.adaptiveGrid == "off" ? 64 : 0);
-        config.cullThreshold = f.cullThreshold;
-        config.fNumber = f.fNumber;
-        config.aperture.blades = f.apertureBlades;
-        config.aperture.rotationDeg = f.apertureRotationDeg;
-        config.aperture.cornerRounding = f.apertureRounding;
-        config.aperture.bladeCurvature = f.apertureCurvature;
-        config.aperture.rippleAmplitude = f.apertureRipple;
-        config.aperture.softness = f.apertureSoftness;
-        config.aperture.imagePath = f.apertureImage;
-        config.targetFormat = render::Renderer::kHdrFormat;
-        std::string ghostText;
-        view = flare::parseFlareView(f.view, ghostText);
-        renderer.init(session.context(), lens, config);
-        composite.init(session.context(), f.resolutionDivisor);
-        if (view == flare::FlareView::Ghost) {
-            const optics::Ghost g = optics::parseGhost(renderer.lens(), ghostText);
-            const auto& list = renderer.upload().ghostList;
-            solo = int(std::find(list.begin(), list.end(), g) - list.begin());
-            std::printf("flare: ghost %s: reflections at surface %d then %d%s\n", optics::ghostLabel(g).c_str(),
-                        g.a + 1, g.b + 1, optics::crossesStopThrice(renderer.lens(), g) ? " (crosses the stop thrice)" : "");
-        }
-        camera = flare::lensCamera(renderer.lens(), o.width, o.height);
-        settings.camera.verticalFovDeg = float(camera.verticalFovDeg);
-        if (!f.sunDeg.empty()) {
-            double x = 0.0, y = 0.0;
-            parseSunPair(f.sunDeg, x, y);
-            settings.sun.directionToSunWorld = flare::sunWorldFromAngles(settings.camera, x, y);
-        }
-        enabled = true;
-        session.renderer().setHdrPasses({[this, &settings](VkCommandBuffer cmd, const render::HdrPassInfo& info,
-                                                           gpu::GpuTimer& timer) {
-            flare::FlareFrameInput in = flare::flareFrameInput(camera, settings);
-            in.view = view;
-            in.soloGhost = solo;
-            in.clearTarget = view != flare::FlareView::Beauty;
-            composite.record(cmd, info, renderer, in, timer);
-        }});
-    }
-    void printSummary(const render::FrameSettings& settings, bool perGhost) const {
-        if (!enabled)
-            return;
-        const flare::FlareStats st = renderer.readStats();
-        const glm::dvec2 sun = flare::sunAnglesDeg(flare::lightDirectionLens(settings));
-        std::printf("flare: %s, EFL %.2f mm, N %.2f, vfov %.2f deg, sun %.2f,%.2f deg, %d wavelength(s)\n",
-                    renderer.lens().name.c_str(), camera.eflMm, camera.workingFNumber, camera.verticalFovDeg, sun.x,
-                    sun.y, renderer.wavelengthCount());
-        std::printf("flare: %zu ghosts, %u traced and drawn, %u culled (cut %.3g, culled peaks sum %.3g), %u "
-                    "vertices, %u grids lowered, %u fold vertices\n",
-                    st.ghosts.size(), st.drawn, st.culled, st.cutLevel, st.culledPeakSum, st.vertices, st.lowered,
-                    st.folds);
-        if (!perGhost)
-            return;
-        std::printf("%8s %5s %6s %12s %12s %10s %8s\n", "ghost", "grid", "drawn", "energy_mm2", "peak_display",
-                    "variation", "folds");
-        for (const flare::GhostPlanInfo& g : st.ghosts)
-            std::printf("%8s %5d %6s %12.4g %12.4g %10.3f %8u\n", optics::ghostLabel(g.ghost).c_str(), g.grid,
-                        g.drawn ? "yes" : "no", g.energyMm2, g.peakDisplay, g.variation, g.folds);
-    }
-    void destroy() {
-        composite.destroy();
-        renderer.destroy();
-    }
-};
-
-// A headless session with the scene of `o` loaded and settings ready.
-struct HeadlessFrame {
-    render::Session session;
-    std::unique_ptr<render::LoadedScene> scene;
-    render::FrameSettings settings;
-    gpu::PresentTarget target;
-    FlareHook flare;
-
-    explicit HeadlessFrame(const FrameOptions& o) {
-        session.init(sessionOptions(o, false));
-        render::SceneSetupOptions so;
-        so.scenePath = o.scene;
-        so.cameraIndex = o.camera;
-        so.environmentPath = o.environment;
-        so.environmentNits = o.environmentNits;
-        scene = render::setUpScene(session.context(), session.renderer(), so, settings);
-        applyFrameOptions(o, *scene, settings);
-        flare.init(o, session, settings);
-    }
-    void draw() {
-        session.frameLoop().runFrame(
-            [&](VkCommandBuffer cmd, const gpu::PresentTarget& t, gpu::GpuTimer& timer) {
-                session.renderer().record(cmd, t, timer, settings);
-            },
-            &target);
-        session.frameLoop().waitIdle();
-    }
-    int finish() {
-        session.frameLoop().waitIdle();
-        flare.destroy();
-        render::tearDownScene(session.context(), session.renderer(), *scene);
-        return app::finish(session);
-    }
-};
-
 void printTimings(const gpu::FrameLoop& loop) {
     for (const gpu::GpuTimer::Scope& s : loop.lastTimings())
         std::printf("  gpu %-10s %8.3f ms\n", s.name.c_str(), s.milliseconds);
@@ -311,12 +156,6 @@ void printMedianTimings(HeadlessFrame& frame, int frames) {
         std::sort(v.begin(), v.end());
         std::printf("  gpu %-14s %9.3f ms\n", name.c_str(), v[v.size() / 2]);
     }
-}
-
-void checkFinite(const std::vector<float>& pixels, const std::string& what) {
-    for (float v : pixels)
-        if (!std::isfinite(v))
-            throw std::runtime_error(what + ": the rendered frame holds NaN or Inf; nothing was written");
 }
 
 void runCapture(const FrameOptions& o) {
@@ -536,7 +375,16 @@ void registerFrameCommands(CLI::App& app) {
     CLI::App* capture = app.add_subcommand("capture", "Render headless and write the frame as EXR and PNG");
     addFrameOptions(capture, captureOptions);
     capture->add_option("--out", captureOptions.out, "Output folder")->required();
-    capture->callback([] { runCapture(captureOptions); });
+    static std::string captureFrames;
+    static bool captureResume = false;
+    capture->add_option("--frames", captureFrames, "Capture scripts: render only frames A-B (e.g. 0-11)");
+    capture->add_flag("--resume", captureResume, "Capture scripts: skip frames whose files are already there");
+    capture->callback([] {
+        if (std::filesystem::path(captureOptions.scene).extension() == ".json")
+            runScriptCapture(captureOptions.scene, captureOptions, captureFrames, captureResume);
+        else
+            runCapture(captureOptions);
+    });
 
     static FrameOptions renderOptions;
     static bool termLayers = false;

@@ -27,6 +27,7 @@ struct FlareOptions {
     bool layers = false;            // --flare-layers: EXR layers flare, reldist, area, aperture, grid
     bool stats = false;             // --flare-stats: per-ghost plan table
     int resolutionDivisor = 4;      // --flare-resolution: ghosts drawn at 1/N of the frame size
+    double coatingOffsetNm = 0.0;   // --coating-offset-nm: added to every coating layer's thickness
 };
 
 struct FrameOptions {

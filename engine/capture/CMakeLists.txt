@@ -1,4 +1,5 @@
 target_sources(flarelab_engine PRIVATE
     atomic_file.cpp
     image_io.cpp
-    script.cpp)
+    script.cpp
+    contact_sheet.cpp)

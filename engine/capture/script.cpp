@@ -156,8 +156,7 @@ std::vector<double> Track::evaluate(double t) const {
 }
 
 bool isKnownView(const std::string& view) {
-    static const std::set<std::string> views = {"beauty", "scene", "flare", "reldist", "area", "aperture",
-                                                "grid", "starburst", "screen", "anamorphic"};
+    static const std::set<std::string> views = {"beauty", "scene", "flare", "reldist", "area", "aperture", "grid"};
     if (views.count(view))
         return true;
     int a = 0, b = 0;

@@ -1,0 +1,262 @@
+// `flarelab capture SCRIPT.json --out DIR [--frames A-B] [--resume]`: a capture script rendered headless,
+// frame by frame with a fixed time step (scripts/README.md).
+#include "capture_script.h"
+#include "commands.h"
+
+#include "capture/contact_sheet.h"
+#include "capture/image_io.h"
+#include "capture/script.h"
+#include "core/error.h"
+#include "flare/flare_camera.h"
+#include "frame_session.h"
+#include "optics/paraxial.h"
+#include "overlay/overlay.h"
+#include "scene/exposure.h"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+namespace fl::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+void parseRange(const std::string& text, int frameCount, int& first, int& last) {
+    first = 0;
+    last = frameCount - 1;
+    if (text.empty())
+        return;
+    long a = 0, b = 0;
+    size_t dash = text.find('-');
+    bool ok = dash != std::string::npos && parseInt(text.substr(0, dash), a) && parseInt(text.substr(dash + 1), b);
+    if (!ok || a < 0 || b < a || b >= frameCount)
+        throwUserError("--frames '" + text + "': expected A-B with 0 <= A <= B < " + std::to_string(frameCount));
+    first = int(a);
+    last = int(b);
+}
+
+FrameOptions optionsFor(const CaptureScript& s, const FrameOptions& base) {
+    FrameOptions o = base;
+    o.scene = s.scenePath;
+    o.width = uint32_t(s.width);
+    o.height = uint32_t(s.height);
+    o.camera = s.gltfCamera ? *s.gltfCamera : -1;
+    o.flare.lens = s.lensPath;
+    o.flare.config = s.lensConfig;
+    o.flare.view = "beauty";
+    return o;
+}
+
+void drawOverlay(overlay::OverlayBuilder& ov, const CaptureScript& s, const ScriptFrame& f,
+                 const render::FrameSettings& settings, const FlareHook& flare) {
+    ov.clear();
+    glm::vec4 white(1.0f), dim(0.0f, 0.0f, 0.0f, 0.55f);
+    char line[256];
+    std::vector<std::string> lines;
+    std::snprintf(line, sizeof(line), "frame %d  t %.3f s  EV100 %.1f  view %s", f.index, f.timeS, settings.ev100,
+                  f.view.c_str());
+    lines.push_back(line);
+    if (flare.enabled) {
+        glm::dvec2 sun = flare::sunAnglesDeg(flare::lightDirectionLens(settings));
+        std::snprintf(line, sizeof(line), "%s  f %.1f mm  N %.1f  sun %.1f, %.1f deg", flare.renderer.lens().name.c_str(),
+                      flare.camera.eflMm, flare.camera.workingFNumber, sun.x, sun.y);
+        lines.push_back(line);
+    }
+    float y = 10.0f;
+    for (const std::string& l : lines) {
+        glm::vec2 size = overlay::OverlayBuilder::textSize(l, 2.0f);
+        ov.rect(6.0f, y - 4.0f, size.x + 8.0f, size.y + 6.0f, dim);
+        ov.text(10.0f, y, l, white, 2.0f);
+        y += size.y + 10.0f;
+    }
+    (void)s;
+}
+
+struct LensParams {
+    double fNumber = 0.0, coatingOffsetNm = 0.0;
+    int blades = 0;
+    bool operator==(const LensParams&) const = default;
+};
+
+} // namespace
+
+void runScriptCapture(const std::string& scriptPath, const FrameOptions& base, const std::string& frames, bool resume) {
+    const CaptureScript script = loadCaptureScript(scriptPath); // every mistake reported before any frame
+    int first = 0, last = 0;
+    parseRange(frames, script.frameCount, first, last);
+    std::error_code ec;
+    fs::create_directories(base.out, ec);
+    if (!fs::is_directory(base.out))
+        throwUserError(base.out, 0, "--out: cannot create this folder");
+
+    // A run killed while writing leaves its temporary file (".NAME.tmpPID.ext", engine/capture/atomic_file.cpp)
+    // and never a truncated one under the final name: remove such leftovers.
+    for (const fs::directory_entry& e : fs::directory_iterator(base.out)) {
+        const std::string name = e.path().filename().string();
+        if (name.size() > 1 && name[0] == '.' && name.find(".tmp") != std::string::npos)
+            fs::remove(e.path(), ec);
+    }
+    FrameOptions o = optionsFor(script, base);
+    HeadlessFrame frame(o);
+    if (script.ev100) {
+        frame.settings.ev100 = *script.ev100;
+        frame.settings.exposure = scene::exposureFromEv100(float(*script.ev100));
+    }
+    // Views that need the lens (ghost:A,B names two of its surfaces) are checked before the first frame too.
+    std::vector<std::string> views = script.layers;
+    for (const Shot& shot : script.shots)
+        views.push_back(shot.view);
+    for (const std::string& v : views) {
+        if (v == "scene" || v == "beauty" || v == "flare")
+            continue;
+        if (!frame.flare.enabled)
+            throwUserError(scriptPath, 0, "view or layer \"" + v + "\" needs a lens, and the script names none");
+        std::string ghostText;
+        if (flare::parseFlareView(v, ghostText) == flare::FlareView::Ghost)
+            optics::parseGhost(frame.flare.renderer.lens(), ghostText);
+    }
+    overlay::OverlayBuilder overlayBuilder;
+    LensParams current{o.flare.fNumber, o.flare.coatingOffsetNm, o.flare.apertureBlades};
+    const render::Camera sceneCamera = frame.settings.camera;
+    const auto start = std::chrono::steady_clock::now();
+    int rendered = 0, skipped = 0;
+    for (int i = first; i <= last; ++i) {
+        const ScriptFrame f = evaluateFrame(script, i);
+        const std::string stem = (fs::path(base.out) / f.outputStem).string();
+        const bool havePng = !script.writePng || fs::exists(stem + ".png");
+        const bool haveExr = !script.writeExr || fs::exists(stem + ".exr");
+        if (resume && havePng && haveExr) {
+            ++skipped;
+            continue;
+        }
+        // Camera, sun and lens of this frame.
+        render::FrameSettings& st = frame.settings;
+        st.camera = sceneCamera;
+        if (f.cameraPosition) {
+            st.camera.positionWorld = glm::vec3(*f.cameraPosition);
+            st.camera.targetWorld = glm::vec3(*f.cameraTarget);
+            st.camera.upWorld = {0.0f, 1.0f, 0.0f};
+            if (!frame.flare.enabled)
+                st.camera.verticalFovDeg = float(*f.cameraFovDeg);
+        }
+        if (frame.flare.enabled)
+            st.camera.verticalFovDeg = float(frame.flare.camera.verticalFovDeg); // the lens sets the field
+        if (f.directionToSun) {
+            st.sun.directionToSunWorld = glm::vec3(*f.directionToSun);
+            if (frame.scene->gpu && st.sunLight >= 0)
+                frame.scene->gpu->lights[size_t(st.sunLight)].directionWorld = -glm::vec3(*f.directionToSun);
+        }
+        LensParams wanted = current;
+        if (f.fNumber) {
+            wanted.fNumber = *f.fNumber;
+            wanted.blades = *f.blades;
+            wanted.coatingOffsetNm = *f.coatingOffsetNm;
+        }
+        if (frame.flare.enabled && !(wanted == current)) {
+            // A changed aperture or coating: the flare is set up again (aperture texture, reflectance tables).
+            frame.session.frameLoop().waitIdle();
+            frame.flare.destroy();
+            o.flare.fNumber = wanted.fNumber;
+            o.flare.apertureBlades = wanted.blades;
+            o.flare.coatingOffsetNm = wanted.coatingOffsetNm;
+            frame.flare.init(o, frame.session, frame.settings);
+            current = wanted;
+        }
+        // Layers: each is its own draw of the frame.
+        std::vector<std::pair<std::string, std::vector<float>>> layers;
+        auto drawView = [&](const std::string& view) {
+            if (view == "scene" || !frame.flare.enabled) {
+                FlareHook::detach(frame.session);
+            } else {
+                std::string ghostText;
+                frame.flare.view = flare::parseFlareView(view == "beauty" ? "beauty" : view, ghostText);
+                frame.flare.solo = -1;
+                if (frame.flare.view == flare::FlareView::Ghost) {
+                    const optics::Ghost g = optics::parseGhost(frame.flare.renderer.lens(), ghostText);
+                    const auto& list = frame.flare.renderer.upload().ghostList;
+                    frame.flare.solo = int(std::find(list.begin(), list.end(), g) - list.begin());
+                }
+                frame.flare.attach(frame.session);
+            }
+            frame.draw();
+        };
+        // The PNG's view first (with the overlay, which does not touch the HDR target): its HDR frame is
+        // reused when that view is also an EXR layer.
+        std::map<std::string, std::vector<float>> drawn;
+        if (script.writePng) {
+            if (f.overlay)
+                drawOverlay(overlayBuilder, script, f, frame.settings, frame.flare);
+            frame.session.renderer().setOverlay(f.overlay ? &overlayBuilder : nullptr);
+            drawView(f.view);
+            frame.session.renderer().setOverlay(nullptr);
+            writePng(stem + ".png", script.width, script.height, frame.session.presenter().readbackRgba8(frame.target));
+            if (script.writeExr)
+                drawn[f.view] = frame.session.renderer().readbackHdr();
+        }
+        auto layerPixels = [&](const std::string& view) -> const std::vector<float>& {
+            auto it = drawn.find(view);
+            if (it == drawn.end()) {
+                drawView(view);
+                it = drawn.emplace(view, frame.session.renderer().readbackHdr()).first;
+                checkFinite(it->second, scriptPath);
+            }
+            return it->second;
+        };
+        if (script.writeExr) {
+            for (const std::string& layer : script.layers) {
+                if (layer != "flare") {
+                    layers.emplace_back(layer, layerPixels(layer));
+                    continue;
+                }
+                // The flare alone: the beauty minus the scene drawn without flare.
+                const std::vector<float>& withFlare = layerPixels("beauty");
+                const std::vector<float>& without = layerPixels("scene");
+                std::vector<float> flareOnly(withFlare.size());
+                for (size_t k = 0; k < withFlare.size(); ++k)
+                    flareOnly[k] = (k % 4 == 3) ? 1.0f : std::max(0.0f, withFlare[k] - without[k]);
+                layers.emplace_back("flare", std::move(flareOnly));
+            }
+        }
+        if (script.writeExr) {
+            std::vector<ExrLayer> exrLayers;
+            for (const auto& [name, pixels] : layers)
+                exrLayers.push_back({name == "beauty" ? "" : name, pixels.data()});
+            auto attributes = frameAttributes(o, frame.settings, script.scenePath);
+            attributes["flarelab.script"] = scriptPath;
+            attributes["flarelab.frame"] = std::to_string(i);
+            writeExr(stem + ".exr", script.width, script.height, exrLayers, attributes);
+        }
+        ++rendered;
+        double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        int done = i - first + 1, total = last - first + 1;
+        double fps = rendered / std::max(seconds, 1e-9);
+        double eta = (total - done) / std::max(fps, 1e-9);
+        int filled = int(30.0 * done / total);
+        std::fprintf(stderr, "\r[%s%s] %d/%d  %.2f frames/s  ETA %.0f s   ", std::string(size_t(filled), '#').c_str(),
+                     std::string(size_t(30 - filled), '.').c_str(), done, total, fps, eta);
+    }
+    double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::fprintf(stderr, "\n");
+    std::printf("captured %d frame(s) of %s into %s in %.1f s (%.3f frames/s)%s\n", rendered, scriptPath.c_str(),
+                base.out.c_str(), seconds, rendered / std::max(seconds, 1e-9),
+                skipped ? (", " + std::to_string(skipped) + " already there").c_str() : "");
+    // A contact sheet once every frame of the script is there (a range split across machines makes it when
+    // the last part completes, or on a final --resume).
+    if (script.writePng) {
+        std::vector<std::string> pngs;
+        for (int i = 0; i < script.frameCount; ++i)
+            pngs.push_back((fs::path(base.out) / evaluateFrame(script, i).outputStem).string() + ".png");
+        if (std::all_of(pngs.begin(), pngs.end(), [](const std::string& p) { return fs::exists(p); })) {
+            std::string sheet = (fs::path(base.out) / "contact_sheet.png").string();
+            writeContactSheet(pngs, sheet);
+            std::printf("wrote %s\n", sheet.c_str());
+        }
+    }
+    commandExitCode() = frame.finish();
+}
+
+} // namespace fl::app

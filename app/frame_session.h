@@ -1,0 +1,159 @@
+#pragma once
+// What the frame commands share: a headless session with the scene and the lens flare of FrameOptions
+// loaded, drawn and torn down in order (capture, render, capture scripts, the benchmark).
+
+#include "frame_options.h"
+
+#include "flare/flare_camera.h"
+#include "flare/flare_composite.h"
+#include "flare/flare_renderer.h"
+#include "optics/ghosts.h"
+#include "optics/lens_io.h"
+#include "render/scene_setup.h"
+#include "render/session.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <string>
+
+namespace fl::app {
+
+render::SessionOptions sessionOptions(const FrameOptions& o, bool window);
+// Shuts the session down; kExitValidation when the validation layer spoke.
+int finish(render::Session& session);
+std::map<std::string, std::string> frameAttributes(const FrameOptions& o, const render::FrameSettings& s,
+                                                   const std::string& scene);
+void parseSunPair(const std::string& text, double& x, double& y);
+// Throws when a frame holds NaN or Inf (nothing is written then).
+void checkFinite(const std::vector<float>& pixels, const std::string& what);
+
+// The lens flare of a frame: reads the lens, fits the camera to it, and draws its ghosts as an HDR pass.
+struct FlareHook {
+    flare::FlareRenderer renderer;
+    flare::FlareComposite composite;
+    flare::LensCamera camera;
+    flare::FlareView view = flare::FlareView::Beauty;
+    int solo = -1;
+    bool enabled = false;
+
+    void init(const FrameOptions& o, render::Session& session, render::FrameSettings& settings) {
+        const FlareOptions& f = o.flare;
+        if (f.lens.empty())
+            return;
+        optics::Lens lens = optics::readLens(f.lens, {f.config});
+        lens.coatingThicknessOffsetNm = f.coatingOffsetNm;
+        flare::FlareConfig config;
+        config.wavelengths = f.wavelengths;
+        config.fixedGrid = f.grid > 0 ? f.grid : (f.adaptiveGrid == "off" ? 64 : 0);
+        config.cullThreshold = f.cullThreshold;
+        config.fNumber = f.fNumber;
+        config.aperture.blades = f.apertureBlades;
+        config.aperture.rotationDeg = f.apertureRotationDeg;
+        config.aperture.cornerRounding = f.apertureRounding;
+        config.aperture.bladeCurvature = f.apertureCurvature;
+        config.aperture.rippleAmplitude = f.apertureRipple;
+        config.aperture.softness = f.apertureSoftness;
+        config.aperture.imagePath = f.apertureImage;
+        config.targetFormat = render::Renderer::kHdrFormat;
+        std::string ghostText;
+        view = flare::parseFlareView(f.view, ghostText);
+        renderer.init(session.context(), lens, config);
+        composite.init(session.context(), f.resolutionDivisor);
+        if (view == flare::FlareView::Ghost) {
+            const optics::Ghost g = optics::parseGhost(renderer.lens(), ghostText);
+            const auto& list = renderer.upload().ghostList;
+            solo = int(std::find(list.begin(), list.end(), g) - list.begin());
+            std::printf("flare: ghost %s: reflections at surface %d then %d%s\n", optics::ghostLabel(g).c_str(),
+                        g.a + 1, g.b + 1, optics::crossesStopThrice(renderer.lens(), g) ? " (crosses the stop thrice)" : "");
+        }
+        camera = flare::lensCamera(renderer.lens(), o.width, o.height);
+        settings.camera.verticalFovDeg = float(camera.verticalFovDeg);
+        if (!f.sunDeg.empty()) {
+            double x = 0.0, y = 0.0;
+            parseSunPair(f.sunDeg, x, y);
+            settings.sun.directionToSunWorld = flare::sunWorldFromAngles(settings.camera, x, y);
+        }
+        enabled = true;
+        pass = [this, &settings](VkCommandBuffer cmd, const render::HdrPassInfo& info, gpu::GpuTimer& timer) {
+            flare::FlareFrameInput in = flare::flareFrameInput(camera, settings);
+            in.view = view;
+            in.soloGhost = solo;
+            in.clearTarget = view != flare::FlareView::Beauty;
+            composite.record(cmd, info, renderer, in, timer);
+        };
+        attach(session);
+    }
+    render::HdrPass pass;
+    // The flare on or off for the next frames (the "scene" layer of a capture is drawn detached).
+    void attach(render::Session& session) const {
+        if (enabled)
+            session.renderer().setHdrPasses({pass});
+    }
+    static void detach(render::Session& session) { session.renderer().setHdrPasses({}); }
+    void printSummary(const render::FrameSettings& settings, bool perGhost) const {
+        if (!enabled)
+            return;
+        const flare::FlareStats st = renderer.readStats();
+        const glm::dvec2 sun = flare::sunAnglesDeg(flare::lightDirectionLens(settings));
+        std::printf("flare: %s, EFL %.2f mm, N %.2f, vfov %.2f deg, sun %.2f,%.2f deg, %d wavelength(s)\n",
+                    renderer.lens().name.c_str(), camera.eflMm, camera.workingFNumber, camera.verticalFovDeg, sun.x,
+                    sun.y, renderer.wavelengthCount());
+        std::printf("flare: %zu ghosts, %u traced and drawn, %u culled (cut %.3g, culled peaks sum %.3g), %u "
+                    "vertices, %u grids lowered, %u fold vertices\n",
+                    st.ghosts.size(), st.drawn, st.culled, st.cutLevel, st.culledPeakSum, st.vertices, st.lowered,
+                    st.folds);
+        if (!perGhost)
+            return;
+        std::printf("%8s %5s %6s %12s %12s %10s %8s\n", "ghost", "grid", "drawn", "energy_mm2", "peak_display",
+                    "variation", "folds");
+        for (const flare::GhostPlanInfo& g : st.ghosts)
+            std::printf("%8s %5d %6s %12.4g %12.4g %10.3f %8u\n", optics::ghostLabel(g.ghost).c_str(), g.grid,
+                        g.drawn ? "yes" : "no", g.energyMm2, g.peakDisplay, g.variation, g.folds);
+    }
+    void destroy() {
+        composite.destroy();
+        renderer.destroy();
+        enabled = false;
+        solo = -1;
+    }
+};
+
+// A headless session with the scene of `o` loaded and settings ready.
+struct HeadlessFrame {
+    render::Session session;
+    std::unique_ptr<render::LoadedScene> scene;
+    render::FrameSettings settings;
+    gpu::PresentTarget target;
+    FlareHook flare;
+
+    explicit HeadlessFrame(const FrameOptions& o) {
+        session.init(sessionOptions(o, false));
+        render::SceneSetupOptions so;
+        so.scenePath = o.scene;
+        so.cameraIndex = o.camera;
+        so.environmentPath = o.environment;
+        so.environmentNits = o.environmentNits;
+        scene = render::setUpScene(session.context(), session.renderer(), so, settings);
+        applyFrameOptions(o, *scene, settings);
+        flare.init(o, session, settings);
+    }
+    void draw() {
+        session.frameLoop().runFrame(
+            [&](VkCommandBuffer cmd, const gpu::PresentTarget& t, gpu::GpuTimer& timer) {
+                session.renderer().record(cmd, t, timer, settings);
+            },
+            &target);
+        session.frameLoop().waitIdle();
+    }
+    int finish() {
+        session.frameLoop().waitIdle();
+        flare.destroy();
+        render::tearDownScene(session.context(), session.renderer(), *scene);
+        return app::finish(session);
+    }
+};
+
+
+} // namespace fl::app
