@@ -77,8 +77,12 @@ std::vector<ParaxialComparison> compareParaxialWithTraced(const gpu::Context& ct
                                                           const ParaxialCompareSettings& settings) {
     ParaxialGhostSet all = paraxialGhosts(lens, settings.wavelengths, settings.ghosts);
     std::vector<ParaxialGhost> chosen;
-    for (const ParaxialGhost& g : all.ghosts)
-        if (g.valid) chosen.push_back(g);
+    for (const ParaxialGhost& g : all.ghosts) {
+        double h = 0.0;
+        for (double v : g.maxRelativeHeight) h = std::max(h, v);
+        if (g.valid && (settings.maxRelativeHeight <= 0.0 || !settings.ghosts.empty() || h <= settings.maxRelativeHeight))
+            chosen.push_back(g);
+    }
     if (settings.ghosts.empty()) {
         // The brightest by paraxial energy (beam area at the entrance times R T).
         auto energy = [&](const ParaxialGhost& g) { return paraxialMoments(all, g, {0, 0}, settings.aperture).energyMm2; };

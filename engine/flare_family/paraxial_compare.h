@@ -37,6 +37,8 @@ struct ParaxialCompareSettings {
     flare::ApertureSettings aperture;
     std::vector<optics::Ghost> ghosts; // empty: the `top` brightest by the paraxial estimate
     int top = 8;
+    double maxRelativeHeight = 0.9;    // choose among ghosts whose paraxial beam stays inside this fraction of
+                                       // every clear aperture on axis (unclipped); <= 0: any ghost
     int width = 192;                   // sensor image width
     int grid = 64;                     // the traced ghosts' fixed grid
     int wavelengths = 3;

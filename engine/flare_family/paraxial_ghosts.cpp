@@ -40,11 +40,11 @@ PathResult trace(const optics::Lens& lens, const std::vector<optics::PathStep>& 
         const optics::Surface& s = lens.surfaces[size_t(step.surface)];
         r.y += r.u * (z[size_t(step.surface)] - zNow);
         zNow = z[size_t(step.surface)];
-        if (s.semiApertureMm > 0.0) out.heights.push_back(std::abs(r.y) / s.semiApertureMm);
         if (s.isStop()) {
             out.stopHeights.push_back(r.y);
             continue;
         }
+        if (s.semiApertureMm > 0.0) out.heights.push_back(std::abs(r.y) / s.semiApertureMm);
         const double c = paraxialCurvature(s);
         if (step.reflect) {
             r.u = -r.u - 2.0 * c * r.y;

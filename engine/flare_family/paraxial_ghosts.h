@@ -28,7 +28,7 @@ struct ParaxialGhost {
     std::vector<double> scale;         // per wavelength: sensor mm per stop mm (signed)
     std::vector<double> ratio;         // per wavelength: irradiance ratio g inside the ghost
     std::vector<double> maxRelativeHeight; // per wavelength: on axis, largest |y| / semi-aperture of the
-                                           // marginal beam over the path's surfaces (> 1: clipped)
+                                           // marginal beam over the path's surfaces but the stop (> 1: clipped)
     bool valid = false;                // false: the stop is imaged to a point or at infinity (A_s ~ 0)
     glm::dvec3 peakRgb{0.0};           // sum_k weight_k g_k (an upper bound of the ghost's peak)
 };

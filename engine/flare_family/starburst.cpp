@@ -97,6 +97,8 @@ void StarburstPass::init(const gpu::Context& ctx, const StarburstSettings& setti
     if (n < 16 || n > 4096 || (n & (n - 1)) != 0) throwUserError("starburst FFT size must be a power of two 16..4096");
     if (settings.textureSize < 16 || settings.textureSize > 4096) throwUserError("starburst texture size must be 16..4096");
     if (!(pupilMm > 0.0)) throwUserError("starburst: the entrance pupil diameter must be positive");
+    if (settings.padding < 1 || settings.padding > 16 || settings.fftSize % settings.padding != 0)
+        throwUserError("starburst padding must be 1..16 and divide the FFT size");
     if (!(settings.sizeScale > 0.0)) throwUserError("starburst size scale must be positive");
     ctx_ = &ctx;
     std::string error;
@@ -149,17 +151,21 @@ void StarburstPass::destroy() {
 void StarburstPass::build() {
     const gpu::Context& ctx = *ctx_;
     const int n = settings_.fftSize, m = settings_.textureSize;
-    // Transmission of the aperture over [-1.25, 1.25]^2 pupil radii: the field's own soft edge, at least
-    // one texel wide.
-    const std::vector<float> field = flare::apertureField(settings_.aperture, n);
-    const double texel = 2.0 * flare::kApertureDomain / n;
+    // Transmission of the aperture over [-1.25, 1.25]^2 pupil radii (the field's own soft edge, at least one
+    // texel wide) on n / padding samples in the middle of the zero-padded n x n grid.
+    const int pad = std::max(1, settings_.padding);
+    const int na = n / pad, offset = (n - na) / 2;
+    const std::vector<float> field = flare::apertureField(settings_.aperture, na);
+    const double texel = 2.0 * flare::kApertureDomain / na;
     const double edge = std::max(settings_.aperture.softness, texel);
-    transmission_.resize(field.size());
+    transmission_.assign(size_t(n) * n, 0.0f);
     double sumT2 = 0.0;
-    for (size_t i = 0; i < field.size(); ++i) {
-        transmission_[i] = float(std::clamp(0.5 - field[i] / edge, 0.0, 1.0));
-        sumT2 += double(transmission_[i]) * transmission_[i];
-    }
+    for (int j = 0; j < na; ++j)
+        for (int i = 0; i < na; ++i) {
+            const float t = float(std::clamp(0.5 - field[size_t(j) * na + i] / edge, 0.0, 1.0));
+            transmission_[size_t(j + offset) * n + size_t(i + offset)] = t;
+            sumT2 += double(t) * t;
+        }
     if (sumT2 <= 0.0) throwUserError("starburst: the aperture is closed");
     const VkDeviceSize bytes = VkDeviceSize(n) * n * 2 * sizeof(float);
     fft_ = gpu::createBuffer(ctx, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
@@ -178,7 +184,7 @@ void StarburstPass::build() {
     std::vector<glm::dvec3> weights;
     if (settings_.wavelengthsNm.empty()) weights = optics::spectralRgbWeights(lambdas);
     else weights.assign(lambdas.size(), glm::dvec3(1.0 / double(lambdas.size())));
-    const double pupilSpanMm = 2.0 * flare::kApertureDomain * 0.5 * pupilMm_; // the grid's width in mm
+    const double pupilSpanMm = pad * 2.0 * flare::kApertureDomain * 0.5 * pupilMm_; // the grid's width in mm
     std::vector<glm::vec4> table;
     double maxBinRad = 0.0;
     for (size_t k = 0; k < lambdas.size(); ++k) {

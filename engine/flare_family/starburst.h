@@ -1,9 +1,10 @@
 #pragma once
 // Starburst by Fraunhofer diffraction at the aperture (docs/FLARE_FAMILY.md):
 //   once per aperture change (init / setAperture):
-//     transmission t = clamp(0.5 - field / edge, 0, 1) of flare::apertureField on n x n over 2.5 pupil radii
-//     -> VkFFT forward 2D (fft.h) -> starburst_spectrum.comp: sum over K wavelengths of |F|^2 with the
-//     frequency coordinate scaled exactly with lambda (bin angle = lambda / (1.25 D)), weighted per
+//     transmission t = clamp(0.5 - field / edge, 0, 1) of flare::apertureField on (n / padding)^2 over 2.5
+//     pupil radii, zero-padded to n x n -> VkFFT forward 2D (fft.h) -> starburst_spectrum.comp: sum over K
+//     wavelengths of |F|^2 with the frequency coordinate scaled exactly with lambda (bin angle =
+//     lambda / (padding * 1.25 D): the grid spans padding * 1.25 D at the pupil), weighted per
 //     wavelength by optics::spectralRgbWeights (CIE 1931 -> linear Rec.709, white = equal energy), normalised
 //     by Parseval so each wavelength's pattern integrates to 1 sr^-1 * sr -> starburst_filter.comp (spiral).
 //   per frame (record): one sprite per visible source above the threshold, centred at its image, value =
@@ -30,6 +31,8 @@ namespace fl::flare_family {
 struct StarburstSettings {
     flare::ApertureSettings aperture;
     int fftSize = 512;             // n: the FFT grid (power of two)
+    int padding = 2;               // zero padding: the aperture's 2.5 radii take n / padding samples, so
+                                   // the pattern is sampled padding times finer than the Airy core
     int textureSize = 1024;        // m: the starburst texture
     int wavelengths = 16;          // K equal bins over 380..780 nm
     std::vector<double> wavelengthsNm; // given: these instead (tests), equal weights per channel
