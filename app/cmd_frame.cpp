@@ -304,6 +304,7 @@ void runView(const FrameOptions& o, uint32_t maxFrames, bool noVsync, const std:
         render::setUpScene(session.context(), session.renderer(), setup, settings);
     applyFrameOptions(o, *scene, settings);
     FlareHook flareHook;
+    flareHook.occluders = &scene->cpu;
     flareHook.init(o, session, settings);
 
     ViewState state;

@@ -11,6 +11,7 @@
 #include "optics/lens_io.h"
 #include "render/scene_setup.h"
 #include "render/session.h"
+#include "render/sun_visibility.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -37,6 +38,8 @@ struct FlareHook {
     flare::FlareView view = flare::FlareView::Beauty;
     int solo = -1;
     bool enabled = false;
+    const scene::Scene* occluders = nullptr; // the scene's geometry hides the sun (nullptr: never hidden)
+    double sunVisibility = 1.0;              // of the last frame
 
     void init(const FrameOptions& o, render::Session& session, render::FrameSettings& settings) {
         const FlareOptions& f = o.flare;
@@ -78,6 +81,11 @@ struct FlareHook {
         enabled = true;
         pass = [this, &settings](VkCommandBuffer cmd, const render::HdrPassInfo& info, gpu::GpuTimer& timer) {
             flare::FlareFrameInput in = flare::flareFrameInput(camera, settings);
+            sunVisibility = occluders ? render::sunVisibleFraction(*occluders, settings.camera.positionWorld,
+                                                                   settings.sun.directionToSunWorld,
+                                                                   settings.sun.angularDiameterDeg)
+                                      : 1.0;
+            in.sunScale *= sunVisibility;
             in.view = view;
             in.soloGhost = solo;
             in.clearTarget = view != flare::FlareView::Beauty;
@@ -137,6 +145,7 @@ struct HeadlessFrame {
         so.environmentNits = o.environmentNits;
         scene = render::setUpScene(session.context(), session.renderer(), so, settings);
         applyFrameOptions(o, *scene, settings);
+        flare.occluders = &scene->cpu;
         flare.init(o, session, settings);
     }
     void draw() {

@@ -5,4 +5,5 @@ target_sources(flarelab_engine PRIVATE
     renderer.cpp
     demo_scene.cpp
     scene_setup.cpp
+    sun_visibility.cpp
     session.cpp)
