@@ -99,6 +99,8 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
         ->check(CLI::Range(0.0, 1.0));
     cmd->add_flag("--flare-layers", f.layers, "EXR: also write the flare, reldist, area, aperture and grid views");
     cmd->add_flag("--flare-stats", f.stats, "Print the plan of every ghost (grid, energy, peak, culled)");
+    cmd->add_option("--flare", f.parts, "Flare parts, comma separated: ghosts (ray-traced, the sun), starburst, "
+                                        "screen (cheap ghosts of the other lights), anamorphic; or auto");
     cmd->add_option("--coating-offset-nm", f.coatingOffsetNm, "Added to the thickness of every coating layer (nm)")
         ->check(finiteNumber())
         ->check(CLI::Range(-500.0, 500.0));
@@ -305,6 +307,7 @@ void runView(const FrameOptions& o, uint32_t maxFrames, bool noVsync, const std:
     applyFrameOptions(o, *scene, settings);
     FlareHook flareHook;
     flareHook.occluders = &scene->cpu;
+    flareHook.lights = scene->gpu ? &scene->gpu->lights : nullptr;
     flareHook.init(o, session, settings);
 
     ViewState state;

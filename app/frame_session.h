@@ -7,6 +7,10 @@
 #include "flare/flare_camera.h"
 #include "flare/flare_composite.h"
 #include "flare/flare_renderer.h"
+#include "flare_family/flare_family.h"
+#include "core/text_file.h"
+#include "core/error.h"
+#include "optics/paraxial.h"
 #include "optics/ghosts.h"
 #include "optics/lens_io.h"
 #include "render/scene_setup.h"
@@ -39,6 +43,10 @@ struct FlareHook {
     int solo = -1;
     bool enabled = false;
     const scene::Scene* occluders = nullptr; // the scene's geometry hides the sun (nullptr: never hidden)
+    const std::vector<scene::Light>* lights = nullptr; // the scene's lights, for the cheap flares
+    flare_family::FlareFamily family;
+    bool ghosts = true, familyOn = false;
+    render::HdrPass familyPass;
     double sunVisibility = 1.0;              // of the last frame
 
     void init(const FrameOptions& o, render::Session& session, render::FrameSettings& settings) {
@@ -47,6 +55,29 @@ struct FlareHook {
             return;
         optics::Lens lens = optics::readLens(f.lens, {f.config});
         lens.coatingThicknessOffsetNm = f.coatingOffsetNm;
+        flare_family::FlareFamilySettings familySettings;
+        familySettings.anamorphic = flare_family::defaultAnamorphic(lens);
+        if (f.parts != "auto") {
+            ghosts = familySettings.starburst = familySettings.screenGhosts = familySettings.anamorphic = false;
+            size_t start = 0;
+            while (start <= f.parts.size()) {
+                size_t end = f.parts.find(',', start);
+                std::string part = trim(f.parts.substr(start, end == std::string::npos ? std::string::npos : end - start));
+                if (part == "ghosts")
+                    ghosts = true;
+                else if (part == "starburst")
+                    familySettings.starburst = true;
+                else if (part == "screen")
+                    familySettings.screenGhosts = true;
+                else if (part == "anamorphic")
+                    familySettings.anamorphic = true;
+                else
+                    throwUserError("--flare: unknown part '" + part + "' (ghosts, starburst, screen, anamorphic)");
+                if (end == std::string::npos)
+                    break;
+                start = end + 1;
+            }
+        }
         flare::FlareConfig config;
         config.wavelengths = f.wavelengths;
         config.fixedGrid = f.grid > 0 ? f.grid : (f.adaptiveGrid == "off" ? 64 : 0);
@@ -64,6 +95,18 @@ struct FlareHook {
         view = flare::parseFlareView(f.view, ghostText);
         renderer.init(session.context(), lens, config);
         composite.init(session.context(), f.resolutionDivisor);
+        familyOn = familySettings.starburst || familySettings.screenGhosts || familySettings.anamorphic;
+        if (familyOn) {
+            familySettings.starburstSettings.aperture = config.aperture;
+            family.init(session.context(), renderer.lens(), familySettings,
+                        optics::analyseParaxial(renderer.lens()).entrancePupilDiameterMm);
+            familyPass = flare_family::flareFamilyHdrPass(family, [this, &settings](const render::HdrPassInfo& info) {
+                static const std::vector<scene::Light> none;
+                return flare_family::flareFamilyFrame(settings, lights ? *lights : none, info.extent,
+                                                      camera.frameWidthMm, camera.frameHeightMm,
+                                                      camera.workingFNumber);
+            });
+        }
         if (view == flare::FlareView::Ghost) {
             const optics::Ghost g = optics::parseGhost(renderer.lens(), ghostText);
             const auto& list = renderer.upload().ghostList;
@@ -96,8 +139,14 @@ struct FlareHook {
     render::HdrPass pass;
     // The flare on or off for the next frames (the "scene" layer of a capture is drawn detached).
     void attach(render::Session& session) const {
-        if (enabled)
-            session.renderer().setHdrPasses({pass});
+        if (!enabled)
+            return;
+        std::vector<render::HdrPass> passes;
+        if (ghosts || view != flare::FlareView::Beauty)
+            passes.push_back(pass);
+        if (familyOn && view == flare::FlareView::Beauty)
+            passes.push_back(familyPass);
+        session.renderer().setHdrPasses(passes);
     }
     static void detach(render::Session& session) { session.renderer().setHdrPasses({}); }
     void printSummary(const render::FrameSettings& settings, bool perGhost) const {
@@ -121,6 +170,9 @@ struct FlareHook {
                         g.drawn ? "yes" : "no", g.energyMm2, g.peakDisplay, g.variation, g.folds);
     }
     void destroy() {
+        if (familyOn)
+            family.destroy();
+        familyOn = false;
         composite.destroy();
         renderer.destroy();
         enabled = false;
@@ -146,6 +198,7 @@ struct HeadlessFrame {
         scene = render::setUpScene(session.context(), session.renderer(), so, settings);
         applyFrameOptions(o, *scene, settings);
         flare.occluders = &scene->cpu;
+        flare.lights = scene->gpu ? &scene->gpu->lights : nullptr;
         flare.init(o, session, settings);
     }
     void draw() {
