@@ -42,6 +42,13 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
                                                                  "flarelab_ev100, else 15: sunny 16)")
         ->check(finiteNumber())
         ->check(CLI::Range(-10.0, 30.0));
+    cmd->add_option("--shutter-s", o.shutterSeconds, "Shutter time in seconds: with --iso and --f-number (default "
+                                                     "16) gives EV100 = log2(N^2 / t * 100 / ISO)")
+        ->check(finiteNumber())
+        ->check(CLI::Range(1e-6, 3600.0));
+    cmd->add_option("--iso", o.iso, "Sensitivity (ISO) for the EV100 of --shutter-s")
+        ->check(finiteNumber())
+        ->check(CLI::Range(1.0, 1e6));
     cmd->add_option("--tonemap", o.tonemap, "Tone mapper: pbr-neutral (Khronos PBR Neutral), aces (Narkowicz "
                                             "ACES fit) or clamp")
         ->check(CLI::IsMember({"pbr-neutral", "aces", "clamp"}));
@@ -120,8 +127,20 @@ render::Tonemapper parseTonemapper(const std::string& name) {
 void applyFrameOptions(const FrameOptions& o, const render::LoadedScene& loaded, render::FrameSettings& s) {
     const bool sceneHasSun = loaded.sun.present;
     double ev = o.ev100;
-    if (o.ev100Option && o.ev100Option->count() == 0 && loaded.cpu.hasSuggestedEv100)
+    const bool evGiven = o.ev100Option && o.ev100Option->count() > 0;
+    if (!evGiven && (o.shutterSeconds > 0.0 || o.iso > 0.0)) {
+        // The physical camera: the lens's f-number (the one the flare uses too), shutter and ISO.
+        scene::PhysicalCamera camera;
+        if (o.flare.fNumber > 0.0)
+            camera.fNumber = float(o.flare.fNumber);
+        if (o.shutterSeconds > 0.0)
+            camera.shutterSeconds = float(o.shutterSeconds);
+        if (o.iso > 0.0)
+            camera.iso = float(o.iso);
+        ev = scene::ev100FromCamera(camera);
+    } else if (!evGiven && loaded.cpu.hasSuggestedEv100) {
         ev = loaded.cpu.suggestedEv100;
+    }
     s.ev100 = ev;
     s.exposure = scene::exposureFromEv100(float(ev));
     s.tonemapper = parseTonemapper(o.tonemap);

@@ -52,6 +52,8 @@ struct FrameOptions {
     bool timings = false;
     FlareOptions flare;
     CLI::Option* ev100Option = nullptr; // to tell a given --exposure-ev100 from the default
+    double shutterSeconds = 0.0;    // --shutter-s and --iso: EV100 = log2(N^2 / t * 100 / S), with N the
+    double iso = 0.0;               //   --f-number (else 16); used when either is given
 };
 
 void addFrameOptions(CLI::App* cmd, FrameOptions& options);

@@ -36,3 +36,23 @@ TEST(CaptureCli, WritesReadableExrAndPng) {
 
 } // namespace
 } // namespace fl::test
+
+namespace fl::test {
+namespace {
+
+// The physical camera: f-number, shutter and ISO give EV100 = log2(N^2 / t * 100 / S) and the exposure
+// 1 / (1.2 * 2^EV100), recorded with the frame.
+TEST(CaptureCli, ShutterAndIsoGiveEv100) {
+    std::string out = makeTempDir("ev") + "/f.exr";
+    CliResult r = runFlarelab({"render", repoPath("scenes/validation.gltf"), "--out", out, "--width", "64", "--height",
+                               "36", "--shutter-s", "0.0166666666667", "--iso", "400"},
+                              {"FLARELAB_VALIDATE=1"});
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    ExrImage exr = readExr(out);
+    const double ev = std::log2(16.0 * 16.0 / 0.0166666666667 * 100.0 / 400.0);
+    EXPECT_NEAR(std::stod(exr.attributes["flarelab.ev100"]), ev, 1e-4);
+    EXPECT_NEAR(std::stod(exr.attributes["flarelab.exposure"]), 1.0 / (1.2 * std::exp2(ev)), 1e-6 / std::exp2(ev));
+}
+
+} // namespace
+} // namespace fl::test
