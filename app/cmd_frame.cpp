@@ -7,6 +7,7 @@
 #include "capture_script.h"
 
 #include "capture/image_io.h"
+#include "overlay/overlay.h"
 #include "core/error.h"
 #include "core/text_file.h"
 #include "flare/compare.h"
@@ -308,9 +309,159 @@ void runCompare(const CompareArgs& a) {
 struct ViewState {
     bool reloadRequested = false;
     bool screenshotRequested = false;
+    bool help = false;
+    bool overlay = true;
+    std::vector<std::pair<int, int>> pending; // key presses (key, mods) since the last frame
 };
 
-void runView(const FrameOptions& o, uint32_t maxFrames, bool noVsync, const std::string& screenshot) {
+// Keys of the viewer (also the help panel's text).
+const char* kViewerHelp[] = {
+    "H / F1   this help",        "O        overlay on/off",
+    "V        next debug view",  "N        next ghost alone (B: all ghosts)",
+    "arrows   move the sun",     "+ / -    exposure +-0.5 EV",
+    "T        next tone mapper", "R        reload shaders",
+    "P        screenshot (PNG)", "Esc      quit",
+};
+
+int keyFromName(const std::string& name) {
+    static const std::map<std::string, int> names = {
+        {"V", GLFW_KEY_V},         {"N", GLFW_KEY_N},     {"B", GLFW_KEY_B},         {"H", GLFW_KEY_H},
+        {"O", GLFW_KEY_O},         {"T", GLFW_KEY_T},     {"R", GLFW_KEY_R},         {"P", GLFW_KEY_P},
+        {"Left", GLFW_KEY_LEFT},   {"Right", GLFW_KEY_RIGHT}, {"Up", GLFW_KEY_UP},   {"Down", GLFW_KEY_DOWN},
+        {"Plus", GLFW_KEY_EQUAL},  {"Minus", GLFW_KEY_MINUS}, {"F1", GLFW_KEY_F1},   {"Escape", GLFW_KEY_ESCAPE}};
+    auto it = names.find(name);
+    if (it == names.end())
+        throwUserError("--keys: unknown key '" + name + "' (V N B H O T R P Left Right Up Down Plus Minus F1 Escape)");
+    return it->second;
+}
+
+void buildViewerOverlay(overlay::OverlayBuilder& ov, const ViewState& st, const render::FrameSettings& settings,
+                        const FlareHook& flare, const std::vector<gpu::GpuTimer::Scope>& timings, VkExtent2D extent) {
+    ov.clear();
+    if (!st.overlay)
+        return;
+    const glm::vec4 white(1.0f), dim(0.0f, 0.0f, 0.0f, 0.6f), accent(1.0f, 0.8f, 0.3f, 1.0f);
+    std::vector<std::string> lines;
+    char line[256];
+    if (flare.enabled) {
+        glm::dvec2 sun = flare::sunAnglesDeg(flare::lightDirectionLens(settings));
+        std::snprintf(line, sizeof(line), "%s  f %.1f mm  N %.2f", flare.renderer.lens().name.c_str(), flare.camera.eflMm,
+                      flare.camera.workingFNumber);
+        lines.push_back(line);
+        std::snprintf(line, sizeof(line), "sun %.1f, %.1f deg (visible %.0f%%)  view %s%s", sun.x, sun.y,
+                      100.0 * flare.sunVisibility, flare::flareViewName(flare.view),
+                      flare.solo >= 0 ? (" ghost " + optics::ghostLabel(flare.renderer.upload().ghostList[size_t(flare.solo)])).c_str() : "");
+        lines.push_back(line);
+    }
+    std::snprintf(line, sizeof(line), "EV100 %.1f  exposure %.3g", settings.ev100, settings.exposure);
+    lines.push_back(line);
+    double total = 0.0;
+    std::string passes;
+    for (const gpu::GpuTimer::Scope& t : timings) {
+        total += t.milliseconds;
+        char p[96];
+        std::snprintf(p, sizeof(p), "%s %.1f  ", t.name.c_str(), t.milliseconds);
+        passes += p;
+    }
+    std::snprintf(line, sizeof(line), "GPU %.1f ms", total);
+    lines.push_back(line);
+    if (!passes.empty())
+        lines.push_back(passes);
+    lines.push_back("H: help");
+    float y = 8.0f, width = 0.0f;
+    for (const std::string& l : lines)
+        width = std::max(width, overlay::OverlayBuilder::textSize(l, 2.0f).x);
+    ov.rect(4.0f, 4.0f, width + 12.0f, float(lines.size()) * 22.0f + 8.0f, dim);
+    for (const std::string& l : lines) {
+        ov.text(10.0f, y, l, white, 2.0f);
+        y += 22.0f;
+    }
+    if (st.help) {
+        const float h = 50.0f + 22.0f * float(std::size(kViewerHelp));
+        float hx = float(extent.width) * 0.5f - 230.0f, hy = float(extent.height) * 0.5f - h * 0.5f;
+        ov.rect(hx, hy, 460.0f, h, glm::vec4(0.0f, 0.0f, 0.0f, 0.8f));
+        ov.text(hx + 12.0f, hy + 10.0f, "flarelab viewer keys", accent, 2.0f);
+        for (size_t i = 0; i < std::size(kViewerHelp); ++i)
+            ov.text(hx + 12.0f, hy + 40.0f + float(i) * 22.0f, kViewerHelp[i], white, 2.0f);
+    }
+}
+
+// Applies one key press to the viewer's state.
+void handleKey(int key, int mods, ViewState& st, render::Session& session, render::FrameSettings& settings,
+               FlareHook& flare, render::LoadedScene& scene) {
+    switch (key) {
+    case GLFW_KEY_ESCAPE: glfwSetWindowShouldClose(session.window(), GLFW_TRUE); break;
+    case GLFW_KEY_R: st.reloadRequested = true; break;
+    case GLFW_KEY_P: st.screenshotRequested = true; break;
+    case GLFW_KEY_H:
+    case GLFW_KEY_F1: st.help = !st.help; break;
+    case GLFW_KEY_O: st.overlay = !st.overlay; break;
+    case GLFW_KEY_T:
+        settings.tonemapper = render::Tonemapper((int(settings.tonemapper) + 1) % 3);
+        break;
+    case GLFW_KEY_EQUAL:
+    case GLFW_KEY_KP_ADD:
+    case GLFW_KEY_MINUS:
+    case GLFW_KEY_KP_SUBTRACT: {
+        settings.ev100 += (key == GLFW_KEY_MINUS || key == GLFW_KEY_KP_SUBTRACT) ? 0.5 : -0.5; // brighter on +
+        settings.exposure = scene::exposureFromEv100(float(settings.ev100));
+        break;
+    }
+    case GLFW_KEY_V:
+        if (flare.enabled) {
+            static const flare::FlareView order[] = {flare::FlareView::Beauty, flare::FlareView::Flare,
+                                                     flare::FlareView::Reldist, flare::FlareView::Area,
+                                                     flare::FlareView::Aperture, flare::FlareView::Grid};
+            size_t i = 0;
+            while (i < std::size(order) && order[i] != flare.view)
+                ++i;
+            flare.view = order[(i + 1) % std::size(order)];
+            flare.attach(session);
+        }
+        break;
+    case GLFW_KEY_N:
+    case GLFW_KEY_B:
+        if (flare.enabled) {
+            const int count = int(flare.renderer.upload().ghostList.size());
+            flare.solo = key == GLFW_KEY_B ? -1 : (flare.solo + 1) % std::max(count, 1);
+            flare.view = flare.solo >= 0 ? flare::FlareView::Ghost : flare::FlareView::Beauty;
+            flare.attach(session);
+        }
+        break;
+    case GLFW_KEY_LEFT:
+    case GLFW_KEY_RIGHT:
+    case GLFW_KEY_UP:
+    case GLFW_KEY_DOWN: {
+        // Turn the sun about the camera's up or right axis by 1 degree (5 with Shift).
+        const double step = glm::radians((mods & GLFW_MOD_SHIFT) ? 5.0 : 1.0);
+        glm::dvec3 forward = glm::normalize(glm::dvec3(settings.camera.targetWorld - settings.camera.positionWorld));
+        glm::dvec3 up(settings.camera.upWorld);
+        glm::dvec3 right = glm::normalize(glm::cross(forward, up));
+        glm::dvec3 axis = (key == GLFW_KEY_LEFT || key == GLFW_KEY_RIGHT) ? glm::cross(right, forward) : right;
+        double angle = (key == GLFW_KEY_LEFT || key == GLFW_KEY_DOWN) ? step : -step;
+        if (key == GLFW_KEY_UP || key == GLFW_KEY_DOWN)
+            angle = -angle;
+        glm::dvec3 d(settings.sun.directionToSunWorld);
+        d = d * std::cos(angle) + glm::cross(axis, d) * std::sin(angle) + axis * glm::dot(axis, d) * (1 - std::cos(angle));
+        settings.sun.directionToSunWorld = glm::vec3(glm::normalize(d));
+        if (scene.gpu && settings.sunLight >= 0)
+            scene.gpu->lights[size_t(settings.sunLight)].directionWorld = -settings.sun.directionToSunWorld;
+        break;
+    }
+    default: break;
+    }
+}
+
+void runView(const FrameOptions& o, uint32_t maxFrames, bool noVsync, const std::string& screenshot,
+             const std::string& keys, bool noOverlay) {
+    std::vector<int> scriptedKeys;
+    for (size_t start = 0; !keys.empty() && start <= keys.size();) {
+        size_t end = keys.find(',', start);
+        scriptedKeys.push_back(keyFromName(trim(keys.substr(start, end == std::string::npos ? std::string::npos : end - start))));
+        if (end == std::string::npos)
+            break;
+        start = end + 1;
+    }
     render::SessionOptions so = sessionOptions(o, true);
     so.vsync = !noVsync;
     render::Session session;
@@ -330,23 +481,26 @@ void runView(const FrameOptions& o, uint32_t maxFrames, bool noVsync, const std:
     flareHook.init(o, session, settings);
 
     ViewState state;
+    state.overlay = !noOverlay;
     glfwSetWindowUserPointer(session.window(), &state);
-    glfwSetKeyCallback(session.window(), [](GLFWwindow* w, int key, int, int action, int) {
+    glfwSetKeyCallback(session.window(), [](GLFWwindow* w, int key, int, int action, int mods) {
         auto* st = static_cast<ViewState*>(glfwGetWindowUserPointer(w));
-        if (action != GLFW_PRESS)
-            return;
-        if (key == GLFW_KEY_ESCAPE)
-            glfwSetWindowShouldClose(w, GLFW_TRUE);
-        if (key == GLFW_KEY_R)
-            st->reloadRequested = true;
-        if (key == GLFW_KEY_P)
-            st->screenshotRequested = true;
+        if (action == GLFW_PRESS || action == GLFW_REPEAT)
+            st->pending.push_back({key, mods});
     });
+    overlay::OverlayBuilder overlayBuilder;
+    session.renderer().setOverlay(&overlayBuilder);
 
     uint32_t frames = 0;
     gpu::PresentTarget last;
     bool haveLast = false;
     while (session.presenter().pollEvents()) {
+        // Simulated key presses (--keys): one a frame from the second frame on, as a user would type them.
+        if (frames >= 1 && !scriptedKeys.empty() && frames - 1 < scriptedKeys.size())
+            state.pending.push_back({scriptedKeys[frames - 1], 0});
+        for (const auto& [key, mods] : state.pending)
+            handleKey(key, mods, state, session, settings, flareHook, *scene);
+        state.pending.clear();
         if (state.reloadRequested) {
             state.reloadRequested = false;
             std::string log, error;
@@ -360,6 +514,8 @@ void runView(const FrameOptions& o, uint32_t maxFrames, bool noVsync, const std:
                 glfwSetWindowTitle(session.window(), so.title.c_str());
             }
         }
+        buildViewerOverlay(overlayBuilder, state, settings, flareHook, session.frameLoop().lastTimings(),
+                           session.presenter().extent());
         bool drawn = session.frameLoop().runFrame(
             [&](VkCommandBuffer cmd, const gpu::PresentTarget& t, gpu::GpuTimer& timer) {
                 session.renderer().record(cmd, t, timer, settings);
@@ -386,6 +542,7 @@ void runView(const FrameOptions& o, uint32_t maxFrames, bool noVsync, const std:
         writePng(screenshot, int(last.extent.width), int(last.extent.height), pixels);
         std::printf("wrote %s after %u frames\n", screenshot.c_str(), frames);
     }
+    session.renderer().setOverlay(nullptr);
     flareHook.destroy();
     render::tearDownScene(session.context(), session.renderer(), *scene);
     commandExitCode() = finish(session);
@@ -422,12 +579,16 @@ void registerFrameCommands(CLI::App& app) {
     static uint32_t maxFrames = 0;
     static bool noVsync = false;
     static std::string screenshot;
+    static bool viewNoOverlay = false;
     CLI::App* view = app.add_subcommand("view", "Open the viewer window");
     addFrameOptions(view, viewOptions);
     view->add_option("--frames", maxFrames, "Quit after this many frames (0: run until closed)");
     view->add_flag("--no-vsync", noVsync, "Present without waiting for vertical sync");
     view->add_option("--screenshot", screenshot, "Write the last frame as PNG when the viewer quits");
-    view->callback([] { runView(viewOptions, maxFrames, noVsync, screenshot); });
+    static std::string keys;
+    view->add_option("--keys", keys, "Simulated key presses, one a frame, e.g. V,V,Right,N (for scripted checks)");
+    view->add_flag("--no-overlay", viewNoOverlay, "Start with the overlay hidden (O toggles it)");
+    view->callback([] { runView(viewOptions, maxFrames, noVsync, screenshot, keys, viewNoOverlay); });
 
     CLI::App* flareCmd = app.add_subcommand("flare", "GPU lens-flare ghosts: checks against the optics reference");
     flareCmd->require_subcommand(1);

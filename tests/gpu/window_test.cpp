@@ -14,7 +14,7 @@ TEST(WindowXvfb, ViewerDrawsFramesMatchingHeadless) {
     std::string out = makeTempDir("window");
     std::string shot = out + "/window.png";
     CliResult r = runProcess({"xvfb-run", "-a", "-s", "-screen 0 640x480x24", FLARELAB_EXE, "view", "--frames", "5",
-                              "--width", "320", "--height", "180", "--no-vsync", "--screenshot", shot},
+                              "--width", "320", "--height", "180", "--no-vsync", "--no-overlay", "--screenshot", shot},
                              {"FLARELAB_VALIDATE=1"});
     ASSERT_EQ(r.exitCode, 0) << r.output;
     PngImage window = readPng(shot);
@@ -28,6 +28,38 @@ TEST(WindowXvfb, ViewerDrawsFramesMatchingHeadless) {
         for (int ch = 0; ch < 3; ++ch)
             maxDiff = std::max(maxDiff, std::abs(int(window.rgba8[i + ch]) - int(headless.rgba8[i + ch])));
     EXPECT_LE(maxDiff, 1);
+}
+
+// Simulated key presses change what the window shows: V switches the debug view, N isolates the next ghost,
+// O hides the overlay; each screenshot differs from the one before it.
+TEST(WindowXvfb, KeyPressesSwitchViewGhostAndOverlay) {
+    std::string out = makeTempDir("window-keys");
+    auto shot = [&](const std::string& keys, const std::string& name) {
+        std::vector<std::string> args = {"xvfb-run", "-a", "-s", "-screen 0 640x480x24", FLARELAB_EXE, "view",
+                                         repoPath("scenes/outdoor.gltf"), "--lens", repoPath("lenses/dgauss-50mm.lens"),
+                                         "--frames", "6", "--width", "160", "--height", "90", "--no-vsync",
+                                         "--screenshot", out + "/" + name};
+        if (!keys.empty()) {
+            args.push_back("--keys");
+            args.push_back(keys);
+        }
+        CliResult r = runProcess(args, {"FLARELAB_VALIDATE=1"});
+        EXPECT_EQ(r.exitCode, 0) << r.output;
+        return readPng(out + "/" + name).rgba8;
+    };
+    std::vector<uint8_t> plain = shot("", "plain.png");
+    std::vector<uint8_t> view = shot("V", "view.png");       // beauty -> flare view
+    std::vector<uint8_t> ghost = shot("N", "ghost.png");     // the first ghost alone
+    std::vector<uint8_t> bare = shot("O", "bare.png");       // overlay hidden
+    auto differing = [](const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
+        size_t n = 0;
+        for (size_t i = 0; i < a.size() && i < b.size(); ++i)
+            n += a[i] != b[i];
+        return n;
+    };
+    EXPECT_GT(differing(plain, view), 1000u);
+    EXPECT_GT(differing(plain, ghost), 1000u);
+    EXPECT_GT(differing(plain, bare), 100u);
 }
 
 } // namespace
