@@ -122,21 +122,7 @@ void AnamorphicPass::record(VkCommandBuffer cmd, const render::HdrPassInfo& info
     gpu::transitionImage(cmd, streak_.image, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     gpu::transitionImage(cmd, info.hdrImage, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
                          VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
-    VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-    color.imageView = info.hdrView;
-    color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-    color.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
-    color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-    VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-    ri.renderArea = {{0, 0}, info.extent};
-    ri.layerCount = 1;
-    ri.colorAttachmentCount = 1;
-    ri.pColorAttachments = &color;
-    vkCmdBeginRendering(cmd, &ri);
-    VkViewport vp{0, 0, float(info.extent.width), float(info.extent.height), 0.0f, 1.0f};
-    VkRect2D sc{{0, 0}, info.extent};
-    vkCmdSetViewport(cmd, 0, 1, &vp);
-    vkCmdSetScissor(cmd, 0, 1, &sc);
+    gpu::beginColorRendering(cmd, info.hdrView, info.extent);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, composite_.pipeline);
     VkDescriptorImageInfo s{sampler_, streak_.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     gpu::pushDescriptors(ctx, cmd, composite_, {gpu::writeImage(0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, &s)});

@@ -60,21 +60,7 @@ void drawSprites(const gpu::Context& ctx, VkCommandBuffer cmd, const render::Hdr
                  const LightVisibility& visibility, VkImageView apertureField, VkImageView starburst,
                  VkSampler sampler) {
     if (count == 0) return;
-    VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-    color.imageView = info.hdrView;
-    color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-    color.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
-    color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-    VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-    ri.renderArea = {{0, 0}, info.extent};
-    ri.layerCount = 1;
-    ri.colorAttachmentCount = 1;
-    ri.pColorAttachments = &color;
-    vkCmdBeginRendering(cmd, &ri);
-    VkViewport vp{0, 0, float(info.extent.width), float(info.extent.height), 0.0f, 1.0f};
-    VkRect2D sc{{0, 0}, info.extent};
-    vkCmdSetViewport(cmd, 0, 1, &vp);
-    vkCmdSetScissor(cmd, 0, 1, &sc);
+    gpu::beginColorRendering(cmd, info.hdrView, info.extent);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline.pipeline);
     VkDescriptorBufferInfo b0{sprites.buffer, 0, VK_WHOLE_SIZE};
     VkDescriptorBufferInfo b1{visibility.sourceBuffer().buffer, 0, VK_WHOLE_SIZE};

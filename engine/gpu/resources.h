@@ -56,6 +56,11 @@ void submitNow(const Context& ctx, const std::function<void(VkCommandBuffer)>& r
 void transitionImage(VkCommandBuffer cmd, VkImage image, VkImageLayout from, VkImageLayout to,
                      VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT);
 
+// vkCmdBeginRendering on one colour attachment (in COLOR_ATTACHMENT_OPTIMAL) over its whole extent, with the
+// viewport and scissor set to it. End with vkCmdEndRendering.
+void beginColorRendering(VkCommandBuffer cmd, VkImageView view, VkExtent2D extent,
+                         VkAttachmentLoadOp load = VK_ATTACHMENT_LOAD_OP_LOAD);
+
 // Copies a 2D colour image (in `layout`, which it keeps) to host memory, tightly packed.
 std::vector<uint8_t> readbackImage(const Context& ctx, VkImage image, VkImageLayout layout, VkExtent2D extent,
                                    uint32_t bytesPerPixel);
