@@ -9,6 +9,7 @@
 #include "capture/image_io.h"
 #include "overlay/overlay.h"
 #include "core/error.h"
+#include "core/paths.h"
 #include "core/text_file.h"
 #include "flare/compare.h"
 #include "flare/flare_camera.h"
@@ -311,6 +312,7 @@ struct ViewState {
     bool screenshotRequested = false;
     bool help = false;
     bool overlay = true;
+    bool nextLens = false;
     std::vector<std::pair<int, int>> pending; // key presses (key, mods) since the last frame
 };
 
@@ -319,7 +321,8 @@ const char* kViewerHelp[] = {
     "H / F1   this help",        "O        overlay on/off",
     "V        next debug view",  "N        next ghost alone (B: all ghosts)",
     "arrows   move the sun",     "+ / -    exposure +-0.5 EV",
-    "T        next tone mapper", "R        reload shaders",
+    "T        next tone mapper", "L        next lens of lenses/",
+    "R        reload shaders",
     "P        screenshot (PNG)", "Esc      quit",
 };
 
@@ -328,7 +331,7 @@ int keyFromName(const std::string& name) {
         {"V", GLFW_KEY_V},         {"N", GLFW_KEY_N},     {"B", GLFW_KEY_B},         {"H", GLFW_KEY_H},
         {"O", GLFW_KEY_O},         {"T", GLFW_KEY_T},     {"R", GLFW_KEY_R},         {"P", GLFW_KEY_P},
         {"Left", GLFW_KEY_LEFT},   {"Right", GLFW_KEY_RIGHT}, {"Up", GLFW_KEY_UP},   {"Down", GLFW_KEY_DOWN},
-        {"Plus", GLFW_KEY_EQUAL},  {"Minus", GLFW_KEY_MINUS}, {"F1", GLFW_KEY_F1},   {"Escape", GLFW_KEY_ESCAPE}};
+        {"L", GLFW_KEY_L}, {"Plus", GLFW_KEY_EQUAL},  {"Minus", GLFW_KEY_MINUS}, {"F1", GLFW_KEY_F1},   {"Escape", GLFW_KEY_ESCAPE}};
     auto it = names.find(name);
     if (it == names.end())
         throwUserError("--keys: unknown key '" + name + "' (V N B H O T R P Left Right Up Down Plus Minus F1 Escape)");
@@ -396,6 +399,7 @@ void handleKey(int key, int mods, ViewState& st, render::Session& session, rende
     case GLFW_KEY_H:
     case GLFW_KEY_F1: st.help = !st.help; break;
     case GLFW_KEY_O: st.overlay = !st.overlay; break;
+    case GLFW_KEY_L: st.nextLens = true; break;
     case GLFW_KEY_T:
         settings.tonemapper = render::Tonemapper((int(settings.tonemapper) + 1) % 3);
         break;
@@ -479,6 +483,10 @@ void runView(const FrameOptions& o, uint32_t maxFrames, bool noVsync, const std:
     flareHook.occluders = &scene->cpu;
     flareHook.lights = scene->gpu ? &scene->gpu->lights : nullptr;
     flareHook.init(o, session, settings);
+    FrameOptions lensOptions = o; // the viewer's current lens (L cycles it)
+    std::error_code lensError;
+    auto lensTime = lensOptions.flare.lens.empty() ? std::filesystem::file_time_type{}
+                                                   : std::filesystem::last_write_time(lensOptions.flare.lens, lensError);
 
     ViewState state;
     state.overlay = !noOverlay;
@@ -501,6 +509,35 @@ void runView(const FrameOptions& o, uint32_t maxFrames, bool noVsync, const std:
         for (const auto& [key, mods] : state.pending)
             handleKey(key, mods, state, session, settings, flareHook, *scene);
         state.pending.clear();
+        // The lens: the next one of lenses/ on L, and the same one again when its file changed on disk.
+        std::error_code ec;
+        const bool changed = !lensOptions.flare.lens.empty() &&
+                             std::filesystem::last_write_time(lensOptions.flare.lens, ec) != lensTime && !ec;
+        if (state.nextLens || changed) {
+            if (state.nextLens) {
+                std::vector<std::string> lenses;
+                for (const auto& e : std::filesystem::directory_iterator(dataDir() / "lenses", ec))
+                    if (e.path().extension() == ".lens")
+                        lenses.push_back(e.path().string());
+                std::sort(lenses.begin(), lenses.end());
+                if (!lenses.empty()) {
+                    auto it = std::find(lenses.begin(), lenses.end(), lensOptions.flare.lens);
+                    lensOptions.flare.lens = (it == lenses.end() || it + 1 == lenses.end()) ? lenses.front() : *(it + 1);
+                }
+            }
+            state.nextLens = false;
+            session.frameLoop().waitIdle();
+            flareHook.destroy();
+            try {
+                flareHook.init(lensOptions, session, settings);
+                std::fprintf(stderr, "flarelab: lens %s\n", lensOptions.flare.lens.c_str());
+            } catch (const UserError& e) {
+                // A lens file with a mistake (being edited): say so and keep running without flare.
+                std::fprintf(stderr, "flarelab: %s\n", e.what());
+                FlareHook::detach(session);
+            }
+            lensTime = std::filesystem::last_write_time(lensOptions.flare.lens, ec);
+        }
         if (state.reloadRequested) {
             state.reloadRequested = false;
             std::string log, error;

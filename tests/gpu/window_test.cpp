@@ -31,7 +31,7 @@ TEST(WindowXvfb, ViewerDrawsFramesMatchingHeadless) {
 }
 
 // Simulated key presses change what the window shows: V switches the debug view, N isolates the next ghost,
-// O hides the overlay; each screenshot differs from the one before it.
+// O hides the overlay, L takes the next lens; each screenshot differs from the plain one.
 TEST(WindowXvfb, KeyPressesSwitchViewGhostAndOverlay) {
     std::string out = makeTempDir("window-keys");
     auto shot = [&](const std::string& keys, const std::string& name) {
@@ -51,6 +51,7 @@ TEST(WindowXvfb, KeyPressesSwitchViewGhostAndOverlay) {
     std::vector<uint8_t> view = shot("V", "view.png");       // beauty -> flare view
     std::vector<uint8_t> ghost = shot("N", "ghost.png");     // the first ghost alone
     std::vector<uint8_t> bare = shot("O", "bare.png");       // overlay hidden
+    std::vector<uint8_t> lens = shot("L", "lens.png");       // the next lens of lenses/
     auto differing = [](const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
         size_t n = 0;
         for (size_t i = 0; i < a.size() && i < b.size(); ++i)
@@ -60,6 +61,7 @@ TEST(WindowXvfb, KeyPressesSwitchViewGhostAndOverlay) {
     EXPECT_GT(differing(plain, view), 1000u);
     EXPECT_GT(differing(plain, ghost), 1000u);
     EXPECT_GT(differing(plain, bare), 100u);
+    EXPECT_GT(differing(plain, lens), 1000u);
 }
 
 } // namespace
