@@ -39,6 +39,8 @@ void parseRange(const std::string& text, int frameCount, int& first, int& last) 
     last = int(b);
 }
 
+} // namespace
+
 FrameOptions optionsFor(const CaptureScript& s, const FrameOptions& base) {
     FrameOptions o = base;
     o.scene = s.scenePath;
@@ -50,6 +52,8 @@ FrameOptions optionsFor(const CaptureScript& s, const FrameOptions& base) {
     o.flare.view = "beauty";
     return o;
 }
+
+namespace {
 
 void drawOverlay(overlay::OverlayBuilder& ov, const CaptureScript& s, const ScriptFrame& f,
                  const render::FrameSettings& settings, const FlareHook& flare) {
@@ -76,13 +80,38 @@ void drawOverlay(overlay::OverlayBuilder& ov, const CaptureScript& s, const Scri
     (void)s;
 }
 
-struct LensParams {
-    double fNumber = 0.0, coatingOffsetNm = 0.0;
-    int blades = 0;
-    bool operator==(const LensParams&) const = default;
-};
-
 } // namespace
+
+void applyScriptFrame(const ScriptFrame& f, const render::Camera& sceneCamera, FrameOptions& o,
+                      render::Session& session, render::FrameSettings& st, FlareHook& flare,
+                      render::LoadedScene& scene) {
+    st.camera = sceneCamera;
+    if (f.cameraPosition) {
+        st.camera.positionWorld = glm::vec3(*f.cameraPosition);
+        st.camera.targetWorld = glm::vec3(*f.cameraTarget);
+        st.camera.upWorld = {0.0f, 1.0f, 0.0f};
+        if (!flare.enabled)
+            st.camera.verticalFovDeg = float(*f.cameraFovDeg);
+    }
+    if (flare.enabled)
+        st.camera.verticalFovDeg = float(flare.camera.verticalFovDeg); // the lens sets the field
+    if (f.directionToSun) {
+        st.sun.directionToSunWorld = glm::vec3(*f.directionToSun);
+        if (scene.gpu && st.sunLight >= 0)
+            scene.gpu->lights[size_t(st.sunLight)].directionWorld = -glm::vec3(*f.directionToSun);
+    }
+    if (flare.enabled && f.fNumber &&
+        (*f.fNumber != o.flare.fNumber || *f.blades != o.flare.apertureBlades ||
+         *f.coatingOffsetNm != o.flare.coatingOffsetNm)) {
+        // A changed aperture or coating: the flare is set up again (aperture texture, reflectance tables).
+        session.frameLoop().waitIdle();
+        flare.destroy();
+        o.flare.fNumber = *f.fNumber;
+        o.flare.apertureBlades = *f.blades;
+        o.flare.coatingOffsetNm = *f.coatingOffsetNm;
+        flare.init(o, session, st);
+    }
+}
 
 void runScriptCapture(const std::string& scriptPath, const FrameOptions& base, const std::string& frames, bool resume) {
     const CaptureScript script = loadCaptureScript(scriptPath); // every mistake reported before any frame
@@ -120,7 +149,6 @@ void runScriptCapture(const std::string& scriptPath, const FrameOptions& base, c
             optics::parseGhost(frame.flare.renderer.lens(), ghostText);
     }
     overlay::OverlayBuilder overlayBuilder;
-    LensParams current{o.flare.fNumber, o.flare.coatingOffsetNm, o.flare.apertureBlades};
     const render::Camera sceneCamera = frame.settings.camera;
     const auto start = std::chrono::steady_clock::now();
     int rendered = 0, skipped = 0;
@@ -133,39 +161,7 @@ void runScriptCapture(const std::string& scriptPath, const FrameOptions& base, c
             ++skipped;
             continue;
         }
-        // Camera, sun and lens of this frame.
-        render::FrameSettings& st = frame.settings;
-        st.camera = sceneCamera;
-        if (f.cameraPosition) {
-            st.camera.positionWorld = glm::vec3(*f.cameraPosition);
-            st.camera.targetWorld = glm::vec3(*f.cameraTarget);
-            st.camera.upWorld = {0.0f, 1.0f, 0.0f};
-            if (!frame.flare.enabled)
-                st.camera.verticalFovDeg = float(*f.cameraFovDeg);
-        }
-        if (frame.flare.enabled)
-            st.camera.verticalFovDeg = float(frame.flare.camera.verticalFovDeg); // the lens sets the field
-        if (f.directionToSun) {
-            st.sun.directionToSunWorld = glm::vec3(*f.directionToSun);
-            if (frame.scene->gpu && st.sunLight >= 0)
-                frame.scene->gpu->lights[size_t(st.sunLight)].directionWorld = -glm::vec3(*f.directionToSun);
-        }
-        LensParams wanted = current;
-        if (f.fNumber) {
-            wanted.fNumber = *f.fNumber;
-            wanted.blades = *f.blades;
-            wanted.coatingOffsetNm = *f.coatingOffsetNm;
-        }
-        if (frame.flare.enabled && !(wanted == current)) {
-            // A changed aperture or coating: the flare is set up again (aperture texture, reflectance tables).
-            frame.session.frameLoop().waitIdle();
-            frame.flare.destroy();
-            o.flare.fNumber = wanted.fNumber;
-            o.flare.apertureBlades = wanted.blades;
-            o.flare.coatingOffsetNm = wanted.coatingOffsetNm;
-            frame.flare.init(o, frame.session, frame.settings);
-            current = wanted;
-        }
+        applyScriptFrame(f, sceneCamera, o, frame.session, frame.settings, frame.flare, *frame.scene);
         // Layers: each is its own draw of the frame.
         std::vector<std::pair<std::string, std::vector<float>>> layers;
         auto drawView = [&](const std::string& view) {

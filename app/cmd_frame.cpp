@@ -24,6 +24,7 @@
 #include <GLFW/glfw3.h>
 
 #include <algorithm>
+#include <optional>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -456,8 +457,13 @@ void handleKey(int key, int mods, ViewState& st, render::Session& session, rende
     }
 }
 
-void runView(const FrameOptions& o, uint32_t maxFrames, bool noVsync, const std::string& screenshot,
-             const std::string& keys, bool noOverlay) {
+void runView(const FrameOptions& options, uint32_t maxFrames, bool noVsync, const std::string& screenshot,
+             const std::string& keys, bool noOverlay, const std::string& scriptPath) {
+    // A capture script previewed in the window: its scene, lens and size, its frames in a loop.
+    std::optional<CaptureScript> script;
+    if (!scriptPath.empty())
+        script = loadCaptureScript(scriptPath);
+    FrameOptions o = script ? optionsFor(*script, options) : options;
     std::vector<int> scriptedKeys;
     for (size_t start = 0; !keys.empty() && start <= keys.size();) {
         size_t end = keys.find(',', start);
@@ -479,6 +485,11 @@ void runView(const FrameOptions& o, uint32_t maxFrames, bool noVsync, const std:
     std::unique_ptr<render::LoadedScene> scene =
         render::setUpScene(session.context(), session.renderer(), setup, settings);
     applyFrameOptions(o, *scene, settings);
+    if (script && script->ev100) {
+        settings.ev100 = *script->ev100;
+        settings.exposure = scene::exposureFromEv100(float(settings.ev100));
+    }
+    const render::Camera sceneCamera = settings.camera;
     FlareHook flareHook;
     flareHook.occluders = &scene->cpu;
     flareHook.lights = scene->gpu ? &scene->gpu->lights : nullptr;
@@ -506,6 +517,9 @@ void runView(const FrameOptions& o, uint32_t maxFrames, bool noVsync, const std:
         // Simulated key presses (--keys): one a frame from the second frame on, as a user would type them.
         if (frames >= 1 && !scriptedKeys.empty() && frames - 1 < scriptedKeys.size())
             state.pending.push_back({scriptedKeys[frames - 1], 0});
+        if (script)
+            applyScriptFrame(evaluateFrame(*script, int(frames % uint32_t(script->frameCount))), sceneCamera, lensOptions,
+                             session, settings, flareHook, *scene);
         for (const auto& [key, mods] : state.pending)
             handleKey(key, mods, state, session, settings, flareHook, *scene);
         state.pending.clear();
@@ -622,10 +636,13 @@ void registerFrameCommands(CLI::App& app) {
     view->add_option("--frames", maxFrames, "Quit after this many frames (0: run until closed)");
     view->add_flag("--no-vsync", noVsync, "Present without waiting for vertical sync");
     view->add_option("--screenshot", screenshot, "Write the last frame as PNG when the viewer quits");
+    static std::string viewScript;
+    view->add_option("--script", viewScript, "Preview a capture script (scripts/README.md) in a loop")
+        ->check(CLI::ExistingFile);
     static std::string keys;
     view->add_option("--keys", keys, "Simulated key presses, one a frame, e.g. V,V,Right,N (for scripted checks)");
     view->add_flag("--no-overlay", viewNoOverlay, "Start with the overlay hidden (O toggles it)");
-    view->callback([] { runView(viewOptions, maxFrames, noVsync, screenshot, keys, viewNoOverlay); });
+    view->callback([] { runView(viewOptions, maxFrames, noVsync, screenshot, keys, viewNoOverlay, viewScript); });
 
     CLI::App* flareCmd = app.add_subcommand("flare", "GPU lens-flare ghosts: checks against the optics reference");
     flareCmd->require_subcommand(1);

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <fstream>
 
 namespace fl::test {
 namespace {
@@ -62,6 +63,22 @@ TEST(WindowXvfb, KeyPressesSwitchViewGhostAndOverlay) {
     EXPECT_GT(differing(plain, ghost), 1000u);
     EXPECT_GT(differing(plain, bare), 100u);
     EXPECT_GT(differing(plain, lens), 1000u);
+}
+
+// `view --script` previews a capture script: its scene, lens and frame size.
+TEST(WindowXvfb, ViewPreviewsACaptureScript) {
+    std::string dir = makeTempDir("window-script");
+    std::ofstream(dir + "/s.json") << "{\"scene\": \"" << repoPath("scenes/outdoor.gltf") << "\", \"lens\": \""
+                                   << repoPath("lenses/dgauss-50mm.lens")
+                                   << "\", \"width\": 200, \"height\": 100, \"frames\": 3,"
+                                      " \"sun\": {\"keys\": [{\"time\": 0, \"azimuth_deg\": 3, \"elevation_deg\": 4}]}}";
+    CliResult r = runProcess({"xvfb-run", "-a", "-s", "-screen 0 640x480x24", FLARELAB_EXE, "view", "--script",
+                              dir + "/s.json", "--frames", "3", "--no-vsync", "--screenshot", dir + "/shot.png"},
+                             {"FLARELAB_VALIDATE=1"});
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    PngImage shot = readPng(dir + "/shot.png");
+    EXPECT_EQ(shot.width, 200);
+    EXPECT_EQ(shot.height, 100);
 }
 
 } // namespace
