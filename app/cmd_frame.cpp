@@ -314,6 +314,7 @@ struct ViewState {
     bool help = false;
     bool overlay = true;
     bool nextLens = false;
+    std::string shaderError; // the last failed shader reload, shown in the overlay until a reload works
     std::vector<std::pair<int, int>> pending; // key presses (key, mods) since the last frame
 };
 
@@ -379,6 +380,23 @@ void buildViewerOverlay(overlay::OverlayBuilder& ov, const ViewState& st, const 
     for (const std::string& l : lines) {
         ov.text(10.0f, y, l, white, 2.0f);
         y += 22.0f;
+    }
+    if (!st.shaderError.empty()) {
+        // The compiler's first lines, in red along the bottom: the old shaders keep running meanwhile.
+        std::vector<std::string> errorLines{"shader reload failed (old shaders kept):"};
+        std::string rest = st.shaderError;
+        while (!rest.empty() && errorLines.size() < 6) {
+            size_t nl = rest.find('\n');
+            errorLines.push_back(rest.substr(0, nl));
+            rest = nl == std::string::npos ? "" : rest.substr(nl + 1);
+        }
+        float ey = float(extent.height) - 22.0f * float(errorLines.size()) - 8.0f;
+        ov.rect(0.0f, ey - 4.0f, float(extent.width), 22.0f * float(errorLines.size()) + 12.0f,
+                glm::vec4(0.25f, 0.0f, 0.0f, 0.85f));
+        for (const std::string& l : errorLines) {
+            ov.text(8.0f, ey, l, glm::vec4(1.0f, 0.45f, 0.4f, 1.0f), 2.0f);
+            ey += 22.0f;
+        }
     }
     if (st.help) {
         const float h = 50.0f + 22.0f * float(std::size(kViewerHelp));
@@ -560,9 +578,11 @@ void runView(const FrameOptions& options, uint32_t maxFrames, bool noVsync, cons
                 std::string message = compiled ? error : log;
                 std::fprintf(stderr, "flarelab: shader reload failed, keeping the old shaders:\n%s\n", message.c_str());
                 glfwSetWindowTitle(session.window(), "flarelab - shader error (see terminal)");
+                state.shaderError = message;
             } else {
                 std::fprintf(stderr, "flarelab: shaders reloaded\n");
                 glfwSetWindowTitle(session.window(), so.title.c_str());
+                state.shaderError.clear();
             }
         }
         buildViewerOverlay(overlayBuilder, state, settings, flareHook, session.frameLoop().lastTimings(),
