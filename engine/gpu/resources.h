@@ -57,7 +57,7 @@ void transitionImage(VkCommandBuffer cmd, VkImage image, VkImageLayout from, VkI
                      VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT);
 
 // vkCmdBeginRendering on one colour attachment (in COLOR_ATTACHMENT_OPTIMAL) over its whole extent, with the
-// viewport and scissor set to it. End with vkCmdEndRendering.
+// viewport and scissor set to it; a clear is to opaque black. End with vkCmdEndRendering.
 void beginColorRendering(VkCommandBuffer cmd, VkImageView view, VkExtent2D extent,
                          VkAttachmentLoadOp load = VK_ATTACHMENT_LOAD_OP_LOAD);
 
