@@ -3,6 +3,7 @@ add_executable(flarelab
     cmd_bench.cpp
     cmd_devices.cpp
     cmd_frame.cpp
+    cmd_flare.cpp
     frame_session.cpp
     cmd_capture_script.cpp
     cmd_lens.cpp

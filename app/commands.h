@@ -8,6 +8,7 @@ namespace fl::app {
 
 void registerDevicesCommand(CLI::App& app);
 void registerFrameCommands(CLI::App& app); // capture, view, render
+void registerFlareCommands(CLI::App& app); // flare compare (GPU ghosts against the reference)
 void registerLensCommands(CLI::App& app);        // lens info|draw|convert (optics)
 void registerReferenceCommands(CLI::App& app);   // reference ghosts (optics)
 void registerBenchCommands(CLI::App& app);       // bench frame (and the flare benchmarks)

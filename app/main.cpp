@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     fl::app::registerDevicesCommand(app);
     fl::app::registerFrameCommands(app);
+    fl::app::registerFlareCommands(app);
     fl::app::registerLensCommands(app);
     fl::app::registerReferenceCommands(app);
     fl::app::registerBenchCommands(app);

@@ -116,6 +116,9 @@ std::vector<GhostComparison> compareWithReference(const gpu::Context& ctx, const
         c.energyError = c.referenceMm2 > 0.0 ? c.gpuMm2 / c.referenceMm2 - 1.0 : 0.0;
         c.l1 = relativeL1(gpuImage.rgba, reference.pathRgba[i]);
         c.referenceNoiseL1 = noise[i];
+        c.width = reference.width, c.height = reference.height;
+        c.gpuRgba = gpuImage.rgba;
+        c.referenceRgba = reference.pathRgba[i];
         out.push_back(c);
     }
     return out;

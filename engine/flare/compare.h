@@ -34,6 +34,8 @@ struct GhostComparison {
     double energyError = 0.0;      // gpu / reference - 1
     double l1 = 0.0;               // sum |gpu - ref| / sum |ref| over pixels and channels
     double referenceNoiseL1 = 0.0; // the reference's own L1 noise: half the L1 between its two halves
+    int width = 0, height = 0;     // the two images (RGBA, top row first), for `flare compare --out`
+    std::vector<float> gpuRgba, referenceRgba;
 };
 
 // The brightest `count` ghosts of the lens by the reference's power estimate.
