@@ -24,7 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct CyclesArgs {
-    std::string scene, out, scriptOnly, blender, shadows = "as-flarelab";
+    std::string scene, out, scriptOnly, blender, shadows = "as-flarelab", iesGrid = "table";
     int camera = -1, samples = 64, width = 480, height = 270, maxBounces = 4, seed = 0;
     double ev100 = 15.0;
     CLI::Option* ev100Option = nullptr;
@@ -54,6 +54,7 @@ void runCycles(const CyclesArgs& a) {
     validation::CyclesExportOptions o;
     o.width = a.width, o.height = a.height, o.samples = a.samples, o.seed = a.seed, o.maxBounces = a.maxBounces;
     o.smithCorrelated = !a.cyclesSmith;
+    o.iesGrid = a.iesGrid == "file" ? validation::IesGrid::File : validation::IesGrid::Table;
     o.shadows = a.shadows == "none" ? validation::ShadowMode::None : validation::ShadowMode::AsFlarelab;
     o.geometryPath = fs::absolute(base.string() + ".geometry.bin").string();
     o.blenderExrPath = fs::absolute(base.string() + ".blender.exr").string();
@@ -244,6 +245,10 @@ void registerValidationCommands(CLI::App& app) {
     cy->add_option("--blender", a->blender, "Blender executable (default: $FLARELAB_BLENDER, else blender on PATH)");
     cy->add_flag("--cycles-smith", a->cyclesSmith, "Leave Cycles' separable Smith G uncorrected (to measure that "
                                                    "model difference)");
+    cy->add_option("--ies-grid", a->iesGrid, "IES profiles as flarelab's 1-degree table (default: what the shader "
+                                             "samples) or on the file's own grid (Cycles then interpolates it "
+                                             "cubically where flarelab does linearly)")
+        ->check(CLI::IsMember({"table", "file"}));
     cy->add_flag("--keep", a->keep, "Keep the script, geometry and Blender's own EXR next to --out");
     cy->callback([a] { runCycles(*a); });
 

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The validation suite (docs/VALIDATION.md): for each validation scene, each light alone and all lights
 # together, render with flarelab and with Blender Cycles, compare the direct passes, and fail where the
-# mean relative error is above 2% or the 95th percentile above 5%. Also renders the point and spot lights
-# with the clamped falloff, which must NOT match (the blog's falloff bug), and reports it.
+# mean relative error is above 2% or the 95th percentile above 5% (IES lights included: the profile is
+# exported to Cycles' IES Texture node). Also renders the point and spot lights with the clamped falloff,
+# which must NOT match (the blog's falloff bug), and reports the beauty of all lights together against
+# Cycles' full render (direct + indirect: "what the scene is missing") without judging it.
 #   scripts/validate.sh [OUT_DIR]    env: WIDTH HEIGHT SAMPLES SCENES FLARELAB
 # Writes OUT_DIR/report.md (the table in docs/VALIDATION.md) and side-by-side PNGs.
 set -uo pipefail
@@ -11,7 +13,7 @@ OUT=${1:-build/validation}
 WIDTH=${WIDTH:-320}
 HEIGHT=${HEIGHT:-180}
 SAMPLES=${SAMPLES:-32}
-SCENES=${SCENES:-"scenes/validation.gltf scenes/light_room.gltf"}
+SCENES=${SCENES:-"scenes/validation.gltf scenes/light_room.gltf tests/validation/data/ies_plane.gltf"}
 FL=${FLARELAB:-build/bin/flarelab}
 MEAN=0.02
 P95=0.05
@@ -25,7 +27,9 @@ echo "|---|---|---|---|---|---|---|" >> "$REPORT"
 compare_row() {
     local name=$1 pass=$2 ours=$3 ref=$4 expect=$5
     local text status result
-    text=$("$FL" compare "$ours" "$ref" --layer "$pass" --threshold $MEAN --threshold-p95 $P95 \
+    local layer=(--layer "$pass")
+    [ "$pass" = beauty ] && layer=()
+    text=$("$FL" compare "$ours" "$ref" "${layer[@]}" --threshold $MEAN --threshold-p95 $P95 \
         --side-by-side "$OUT/${name}_${pass}.png" --display-gain 4)
     status=$?
     local stats
@@ -35,14 +39,18 @@ compare_row() {
         match:*) result="FAIL"; failures=$((failures + 1)) ;;
         mismatch:0) result="FAIL (should differ)"; failures=$((failures + 1)) ;;
         mismatch:*) result="differs, as expected" ;;
-        report:*) result="reported (known difference)" ;;
+        report:*) result="reported (indirect light: what the scene is missing)" ;;
     esac
     echo "| $name | $pass | $stats | $result |" | tee -a "$REPORT"
 }
 
+start_all=$(date +%s)
 for scene in $SCENES; do
+    start_scene=$(date +%s)
     stem=$(basename "$scene" .gltf)
-    { python3 scripts/cycles/split_lights.py "$scene" "$OUT"; echo "$scene all"; } > "$OUT/$stem.variants"
+    python3 scripts/cycles/split_lights.py "$scene" "$OUT" > "$OUT/$stem.variants"
+    # All lights together, unless the scene has one light (then that variant is the whole scene).
+    [ "$(wc -l < "$OUT/$stem.variants")" -gt 1 ] && echo "$scene all" >> "$OUT/$stem.variants"
     while read -r v kind; do
         name=$(basename "$v" .gltf)
         [ "$kind" = all ] && name="${stem}_all"
@@ -54,19 +62,21 @@ for scene in $SCENES; do
             --ambient off --no-shadows --multiscatter off > "$OUT/$name.render.log" 2>&1; then
             echo "render failed: $v"; tail -20 "$OUT/$name.render.log"; failures=$((failures + 1)); continue
         fi
-        expect=match
-        # The IES profile is not exported to Cycles (docs/VALIDATION.md): report, do not judge.
-        grep -q "IES profile is not exported" "$OUT/$name.cycles.log" && expect=report
         for pass in direct_diffuse direct_specular; do
-            compare_row "$name" "$pass" "$OUT/$name.flarelab.exr" "$OUT/$name.cycles.exr" $expect
+            compare_row "$name" "$pass" "$OUT/$name.flarelab.exr" "$OUT/$name.cycles.exr" match
         done
+        if [ "$kind" = all ] || [ "$(wc -l < "$OUT/$stem.variants")" -eq 1 ]; then
+            compare_row "$name" beauty "$OUT/$name.flarelab.exr" "$OUT/$name.cycles.exr" report
+        fi
         if [ "$kind" = point ] || [ "$kind" = spot ]; then
             "$FL" render "$v" --out "$OUT/$name.clamped.exr" --layers --width "$WIDTH" --height "$HEIGHT" \
                 --ambient off --no-shadows --multiscatter off --falloff clamped > /dev/null 2>&1
             compare_row "${name}_clamped" direct_diffuse "$OUT/$name.clamped.exr" "$OUT/$name.cycles.exr" mismatch
         fi
     done < "$OUT/$stem.variants"
+    echo "$stem: $(( $(date +%s) - start_scene )) s" | tee -a "$OUT/times.txt"
 done
+echo "total: $(( $(date +%s) - start_all )) s (${WIDTH}x${HEIGHT}, $SAMPLES samples)" | tee -a "$OUT/times.txt"
 echo "report: $REPORT"
 if [ $failures -gt 0 ]; then
     echo "validate: $failures failure(s)"

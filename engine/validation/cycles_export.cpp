@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 
 #include <glm/geometric.hpp>
@@ -23,7 +24,47 @@ glm::dvec3 perpendicularUp(const glm::dvec3& forward) {
     return std::abs(glm::dot(forward, y)) > 0.999 ? glm::dvec3(1.0, 0.0, 0.0) : y;
 }
 
+// Numbers separated by spaces, ten to a line (LM-63 allows any whitespace).
+void appendNumbers(std::string& out, const std::vector<double>& values) {
+    char buf[32];
+    for (size_t i = 0; i < values.size(); ++i) {
+        std::snprintf(buf, sizeof(buf), "%.9g", values[i]);
+        out += buf;
+        out += (i + 1) % 10 == 0 || i + 1 == values.size() ? '\n' : ' ';
+    }
+}
+
 } // namespace
+
+std::string cyclesIesText(const scene::IesProfile& p, IesGrid grid, IesGrid& used) {
+    std::vector<double> vertical, horizontal, candela;
+    const bool fileGridFits = p.type == scene::IesPhotometricType::C && !p.verticalDeg.empty() &&
+                              !p.horizontalDeg.empty() && p.verticalDeg.front() == 0.0 && p.horizontalDeg.front() == 0.0;
+    used = grid == IesGrid::File && fileGridFits ? IesGrid::File : IesGrid::Table;
+    if (used == IesGrid::File) {
+        vertical = p.verticalDeg;
+        horizontal = p.horizontalDeg;
+        candela = p.candela; // multiplier and ballast factor applied, as flarelab uses them
+    } else {
+        const scene::IesTable t = scene::makeIesTable(p, 181, 361); // as render/gpu_scene.cpp uploads it
+        for (int i = 0; i < t.verticalCount; ++i)
+            vertical.push_back(180.0 * i / (t.verticalCount - 1));
+        for (int j = 0; j < t.horizontalCount; ++j)
+            horizontal.push_back(t.horizontalCount == 1 ? 0.0 : 360.0 * j / (t.horizontalCount - 1));
+        candela.assign(t.candela.begin(), t.candela.end()); // [h][v], as LM-63 lists them
+    }
+    std::string text = "IESNA:LM-63-2002\n[TEST] flarelab reference cycles: " +
+                       std::string(used == IesGrid::File ? "the file's grid" : "flarelab's 1-degree table") +
+                       " of " + p.path + "\nTILT=NONE\n";
+    // lamps, lumens (-1: absolute), multiplier, vertical count, horizontal count, type C, metres, w, l, h;
+    // ballast factor, ballast-lamp factor, input watts.
+    text += "1 -1 1 " + std::to_string(vertical.size()) + " " + std::to_string(horizontal.size()) + " 1 2 0 0 0\n";
+    text += "1 1 0\n";
+    appendNumbers(text, vertical);
+    appendNumbers(text, horizontal);
+    appendNumbers(text, candela);
+    return text;
+}
 
 double cyclesRoughness(double gltfRoughness) {
     double r = std::clamp(gltfRoughness, 0.0, 1.0);
@@ -48,7 +89,9 @@ CyclesLight cyclesLightFrom(const scene::Light& light, ShadowMode shadows) {
         return c;
     }
     c.type = light.type == scene::LightType::Spot ? "spot" : "point";
-    c.powerW = pointPowerFromCandela(light.intensity * (c.ies ? light.iesScale : 1.0f));
+    // An IES light's candela are iesScale times its profile (light.intensity holds the peak): the power is
+    // then fixed by Cycles' IES node normalisation (iesPointPowerW), the profile gives the shape and value.
+    c.powerW = c.ies ? iesPointPowerW(light.iesScale) : pointPowerFromCandela(light.intensity);
     c.castShadow = false; // flarelab's point and spot lights cast no shadows
     if (light.type == scene::LightType::Spot) {
         c.innerConeRad = light.innerConeRad;
@@ -59,6 +102,34 @@ CyclesLight cyclesLightFrom(const scene::Light& light, ShadowMode shadows) {
         c.blenderSpotSizeRad = 2.0 * light.outerConeRad;
         c.blenderSpotBlend = light.outerConeRad > 0.0f ? 1.0 - double(light.innerConeRad) / light.outerConeRad : 0.0;
     }
+    return c;
+}
+
+CyclesLight cyclesLightFrom(const scene::Scene& s, size_t index, const CyclesExportOptions& o,
+                            std::vector<std::string>& notes) {
+    const scene::Light& light = s.lights.at(index);
+    CyclesLight c = cyclesLightFrom(light, o.shadows);
+    if (!c.ies)
+        return c;
+    if (size_t(light.ies) >= s.iesProfiles.size())
+        throwUserError(s.path, 0, "light '" + light.name + "' refers to IES profile " + std::to_string(light.ies) +
+                                      " of " + std::to_string(s.iesProfiles.size()));
+    const scene::IesProfile& p = s.iesProfiles[size_t(light.ies)];
+    // The frame the shader uses (render/gpu_scene.cpp: the node's +X; pbr.frag: +Y = X x aim).
+    glm::dvec3 x(1.0, 0.0, 0.0);
+    if (light.node >= 0 && size_t(light.node) < s.nodes.size())
+        x = glm::dvec3(s.nodes[size_t(light.node)].worldFromNode[0]);
+    x -= c.directionWorld * glm::dot(x, c.directionWorld);
+    if (glm::length(x) < 1e-9)
+        x = glm::cross(perpendicularUp(c.directionWorld), c.directionWorld);
+    c.iesAxisXWorld = glm::normalize(x);
+    c.iesAxisYWorld = glm::cross(c.iesAxisXWorld, c.directionWorld);
+    IesGrid used = IesGrid::Table;
+    c.iesText = cyclesIesText(p, o.iesGrid, used);
+    c.iesGrid = used == IesGrid::File ? "file" : "table";
+    if (o.iesGrid == IesGrid::File && used != IesGrid::File)
+        notes.push_back("light '" + c.name + "': IES profile " + p.path + " is exported on flarelab's 1-degree table "
+                        "(Cycles reads only type C grids from vertical 0 and horizontal 0 as flarelab does)");
     return c;
 }
 
@@ -159,11 +230,8 @@ nlohmann::json cyclesSceneData(const scene::Scene& s, const CyclesExportOptions&
                              {"emission_color", vec(c.emissionColor)}, {"emission_strength", c.emissionStrength}});
     }
     nlohmann::json lights = nlohmann::json::array();
-    for (const scene::Light& l : s.lights) {
-        CyclesLight c = cyclesLightFrom(l, o.shadows);
-        if (c.ies)
-            notes.push_back("light '" + c.name + "': its IES profile is not exported (the cone and on-axis "
-                            "candela are); compare this scene without that light");
+    for (size_t li = 0; li < s.lights.size(); ++li) {
+        CyclesLight c = cyclesLightFrom(s, li, o, notes);
         lights.push_back({{"name", c.name}, {"type", c.type}, {"color", vec(c.color)}, {"intensity", c.intensity},
                           {"power_w", c.powerW}, {"sun_strength_w_m2", c.sunStrengthWm2},
                           {"position", vec(c.positionWorld)}, {"direction", vec(c.directionWorld)},
@@ -172,6 +240,13 @@ nlohmann::json cyclesSceneData(const scene::Scene& s, const CyclesExportOptions&
                           {"cone_offset", c.coneOffset}, {"blender_spot_size_rad", c.blenderSpotSizeRad},
                           {"blender_spot_blend", c.blenderSpotBlend}, {"range_m", c.rangeMeters},
                           {"cast_shadow", c.castShadow}, {"ies", c.ies}});
+        if (c.ies) {
+            lights.back()["ies_text"] = c.iesText;
+            lights.back()["ies_grid"] = c.iesGrid;
+            lights.back()["ies_axis_x"] = vec(c.iesAxisXWorld);
+            lights.back()["ies_axis_y"] = vec(c.iesAxisYWorld);
+            lights.back()["ies_cycles_factor"] = kCyclesIesFactor;
+        }
     }
     CyclesCamera cam = cyclesCameraFrom(s);
     d["settings"] = {{"width", o.width}, {"height", o.height}, {"samples", o.samples}, {"seed", o.seed},

@@ -23,6 +23,16 @@ inline double sunStrengthFromLux(double lux) { return lux / kLumensPerWatt; }
 // Point and spot: on-axis intensity (cd) to the power of a Cycles point light of the same intensity:
 // Cycles' point light of P watts has intensity P / (4 pi) W/sr in every direction.
 inline double pointPowerFromCandela(double candela) { return candela * 4.0 * kPi / kLumensPerWatt; }
+// IES profiles. Cycles' IES Texture node (ShaderNodeTexIES) outputs, for a profile value of c candela,
+// c * multiplier * ballast factor * ballast-lamp factor * 0.0706650768394, where the constant is
+// 4 pi / 177.83 ("the D65 standard illuminant has a luminous efficacy of 177.83": Cycles' util/ies.cpp,
+// IESFile::parse); there is no normalisation by the profile's maximum. Its output multiplies the emission of
+// the light's node shader, and a Cycles point light of P watts emits P / (4 pi) W/sr per unit of shader
+// strength, so a point light of P watts with the node gives c * P / 177.83 W/sr. flarelab's value is
+// iesScale * c candela = iesScale * c / 683 W/sr, hence P = iesScale * 4 pi / (683 * 0.0706650768394)
+// = iesScale * 177.83 / 683 = 0.26037 W per unit multiplier, whatever the profile.
+constexpr double kCyclesIesFactor = 0.0706650768394; // Cycles' candela-to-watt factor in the IES node
+inline double iesPointPowerW(double iesScale) { return iesScale * 4.0 * kPi / (kLumensPerWatt * kCyclesIesFactor); }
 // Emission (nits) to a Cycles emission strength (radiance, W/(m^2 sr)).
 inline double emissionStrengthFromNits(double nits) { return nits / kLumensPerWatt; }
 // The roughness our shader uses (alpha = roughness^2 clamped at 1e-3, shaders/brdf.h), as the Glossy BSDF's
@@ -43,8 +53,26 @@ struct CyclesLight {
     double blenderSpotBlend = 0.0;            // and (outer - inner) / outer (the glTF importer's mapping)
     double rangeMeters = 0.0;
     bool castShadow = false;
-    bool ies = false;              // the profile is not exported (see docs/VALIDATION.md)
+    bool ies = false;              // an IES profile multiplies the light (Cycles' IES Texture node)
+    // The profile's frame: vertical 0 along directionWorld, horizontal 0 along iesAxisXWorld (the light
+    // node's +X, made perpendicular to the aim), 90 along iesAxisYWorld = iesAxisX x direction (node +Y).
+    glm::dvec3 iesAxisXWorld{1.0, 0.0, 0.0}, iesAxisYWorld{0.0, 1.0, 0.0};
+    std::string iesText;           // the LM-63 text given to the node (see IesGrid)
+    std::string iesGrid;           // "table" or "file": which grid iesText holds
 };
+
+// Which angle grid the profile handed to Cycles uses:
+//  Table: flarelab's GPU table (makeIesTable: 181 vertical x 361 horizontal 1-degree steps, 1 column when
+//         axially symmetric), i.e. what the shader samples (bilinearly): Cycles' cubic interpolation of it
+//         reproduces the piecewise-linear table to within the kinks of the 1-degree grid.
+//  File:  the file's own angles and candela (after multiplier and ballast factor, as flarelab reads them):
+//         Cycles interpolates them cubically where flarelab interpolates linearly (a model difference).
+//         Only for type C profiles starting at vertical 0 and horizontal 0 (Cycles rotates 90..270
+//         profiles and treats type B approximately); others fall back to Table with a note.
+enum class IesGrid { Table, File };
+// The LM-63-2002 text of the profile with multiplier, ballast and ballast-lamp factors 1, so that the node
+// gives 0.0706650768394 per flarelab candela. usedGrid tells what was written.
+std::string cyclesIesText(const scene::IesProfile& profile, IesGrid grid, IesGrid& usedGrid);
 
 struct CyclesMaterial {
     std::string name;
@@ -73,11 +101,15 @@ struct CyclesExportOptions {
     // Fold G_correlated / G_separable into the Glossy colour (Cycles 3.4's GGX uses the separable Smith
     // G1(V) G1(L); glTF the height-correlated form). false: Cycles' own G, to measure the difference.
     bool smithCorrelated = true;
+    IesGrid iesGrid = IesGrid::Table;
     std::string blenderExrPath;  // where Blender writes its multilayer EXR
     std::string geometryPath;    // the binary geometry file the script reads
 };
 
 CyclesLight cyclesLightFrom(const scene::Light& light, ShadowMode shadows);
+// The same with the light's IES profile and frame filled in from the scene (light index into s.lights).
+CyclesLight cyclesLightFrom(const scene::Scene& s, size_t light, const CyclesExportOptions& options,
+                            std::vector<std::string>& notes);
 CyclesMaterial cyclesMaterialFrom(const scene::Material& material);
 // The camera flarelab renders with: the scene's active camera, else its orbit camera framing the bounds.
 CyclesCamera cyclesCameraFrom(const scene::Scene& scene);

@@ -262,8 +262,8 @@ def camera(scene, collection):
 
 def light_shader(light, l):
     """Point and spot lights: a Cycles point light whose node shader applies the glTF spot cone
-    saturate(cos * scale + offset)^2 and the KHR range window exactly (Cycles 3.4's own spot multiplies
-    by an extra cos and uses a smoothstep; see docs/VALIDATION.md)."""
+    saturate(cos * scale + offset)^2, the IES profile and the KHR range window exactly (Cycles 3.4's own
+    spot multiplies by an extra cos and uses a smoothstep; see docs/VALIDATION.md)."""
     light.use_nodes = True
     t = light.node_tree
     t.nodes.clear()
@@ -280,6 +280,27 @@ def light_shader(light, l):
         x = math_node(t, "MULTIPLY_ADD", dot.outputs["Value"], l["cone_scale"], -200, clamp=True,
                       c=l["cone_offset"])
         strength = math_node(t, "MULTIPLY", x, x, 0)
+    if l.get("ies"):
+        # IES Texture node (intern/cycles/kernel/svm/ies.h): v = acos(-vec.z), h = atan2(vec.x, vec.y) + pi,
+        # so vertical 0 is -Z of its vector and horizontal 0 its -Y, 90 its -X. flarelab's frame
+        # (engine/scene/ies.h): vertical 0 along the aim, horizontal 0 along the node's +X, 90 along +Y.
+        # With d from the light to the point: vec = (-d.Y, -d.X, -d.aim) gives the same v and h.
+        geo_i = add_node(t, "ShaderNodeNewGeometry", (-900, 400))
+        d = geo_i.outputs["Normal"]   # in a light shader: from the light to the lit point, world space
+        comb = add_node(t, "ShaderNodeCombineXYZ", (-200, 400))
+        for k, axis in enumerate((l["ies_axis_y"], l["ies_axis_x"], l["direction"])):
+            t.links.new(math_node(t, "MULTIPLY", vnode(t, "DOT_PRODUCT", d, axis, -700), -1.0, -400),
+                        comb.inputs[k])
+        text = bpy.data.texts.new((l["name"] or "light") + ".ies")
+        text.from_string(l["ies_text"])
+        ies = add_node(t, "ShaderNodeTexIES", (0, 400))
+        ies.mode = "INTERNAL"
+        ies.ies = text
+        ies.inputs["Strength"].default_value = 1.0
+        t.links.new(comb.outputs[0], ies.inputs["Vector"])
+        # Fac = candela * 0.0706650768394 (4 pi / 177.83); the light's power carries the rest.
+        fac = ies.outputs["Fac"]
+        strength = fac if strength is None else math_node(t, "MULTIPLY", strength, fac, 200)
     if l["range_m"] > 0.0:
         fall = add_node(t, "ShaderNodeLightFalloff", (-600, -300))
         fall.inputs["Strength"].default_value = 1.0
