@@ -1,6 +1,7 @@
 add_executable(flarelab
     main.cpp
     cmd_bench.cpp
+    cmd_bench_flare.cpp
     cmd_devices.cpp
     cmd_frame.cpp
     cmd_flare.cpp

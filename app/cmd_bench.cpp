@@ -132,6 +132,7 @@ void registerBenchCommands(CLI::App& app) {
     cmd->add_option("--device", frame.device, "Vulkan device: index or part of its name");
     cmd->add_option("--csv", frame.csv, "Also write the results as CSV");
     cmd->callback([] { runBenchFrame(frame); });
+    registerBenchFlareCommands(*bench);
 }
 
 } // namespace fl::app

@@ -12,6 +12,7 @@ void registerFlareCommands(CLI::App& app); // flare compare (GPU ghosts against 
 void registerLensCommands(CLI::App& app);        // lens info|draw|convert (optics)
 void registerReferenceCommands(CLI::App& app);   // reference ghosts (optics)
 void registerBenchCommands(CLI::App& app);       // bench frame (and the flare benchmarks)
+void registerBenchFlareCommands(CLI::App& bench); // bench flare|stability (cmd_bench_flare.cpp)
 void registerValidationCommands(CLI::App& app);  // reference cycles, compare (after registerReferenceCommands)
 
 // The exit code a command asks main() to return (validation messages turn it non-zero).
