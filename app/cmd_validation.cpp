@@ -26,7 +26,7 @@ namespace fs = std::filesystem;
 struct CyclesArgs {
     std::string scene, out, scriptOnly, blender, shadows = "as-flarelab", iesGrid = "table";
     int camera = -1, samples = 64, width = 480, height = 270, maxBounces = 4, seed = 0;
-    double ev100 = 15.0;
+    double ev100 = 15.0, environmentNits = 0.0;
     CLI::Option* ev100Option = nullptr;
     bool keep = false, cyclesSmith = false;
 };
@@ -58,6 +58,9 @@ void runCycles(const CyclesArgs& a) {
     o.shadows = a.shadows == "none" ? validation::ShadowMode::None : validation::ShadowMode::AsFlarelab;
     o.geometryPath = fs::absolute(base.string() + ".geometry.bin").string();
     o.blenderExrPath = fs::absolute(base.string() + ".blender.exr").string();
+    o.environmentNits = a.environmentNits;
+    if (a.environmentNits > 0.0)
+        o.ambientExrPath = fs::absolute(base.string() + ".ambient.blender.exr").string();
     for (const std::string& note : validation::writeCyclesScript(s, o, script))
         std::fprintf(stderr, "flarelab: note: %s\n", note.c_str());
     std::printf("wrote %s (%zu lights, %zu materials)\n", script.c_str(), s.lights.size(), s.materials.size());
@@ -81,10 +84,12 @@ void runCycles(const CyclesArgs& a) {
         {"flarelab.shadows", a.shadows},
         {"flarelab.cyclesSeconds", std::to_string(seconds)},
     };
-    validation::convertCyclesExr(o.blenderExrPath, a.out, exposure, attributes);
+    validation::convertCyclesExr(o.blenderExrPath, a.out, exposure, attributes, o.ambientExrPath);
     if (!a.keep) {
         std::error_code ec;
         fs::remove(o.blenderExrPath, ec);
+        if (!o.ambientExrPath.empty())
+            fs::remove(o.ambientExrPath, ec);
         fs::remove(o.geometryPath, ec);
         if (a.scriptOnly.empty())
             fs::remove(script, ec);
@@ -249,6 +254,12 @@ void registerValidationCommands(CLI::App& app) {
                                              "samples) or on the file's own grid (Cycles then interpolates it "
                                              "cubically where flarelab does linearly)")
         ->check(CLI::IsMember({"table", "file"}));
+    cy->add_option("--environment-nits", a->environmentNits, "Also render the ambient term (layer ambient): a "
+                                                             "constant white world of this luminance, unoccluded, "
+                                                             "as render --environment CONSTANT_MAP "
+                                                             "--environment-nits N --ambient on")
+        ->check(finiteNumber())
+        ->check(CLI::NonNegativeNumber);
     cy->add_flag("--keep", a->keep, "Keep the script, geometry and Blender's own EXR next to --out");
     cy->callback([a] { runCycles(*a); });
 

@@ -5,7 +5,10 @@
 # exported to Cycles' IES Texture node). Also renders the point and spot lights with the clamped falloff,
 # which must NOT match (the blog's falloff bug), and reports the beauty of all lights together against
 # Cycles' full render (direct + indirect: "what the scene is missing") without judging it.
-#   scripts/validate.sh [OUT_DIR]    env: WIDTH HEIGHT SAMPLES SCENES FLARELAB
+# The ambient (image-based) term is compared with Cycles under a constant white world (AMBIENT_SCENES,
+# AMBIENT_NITS) and reported without judging: flarelab's split-sum ambient has approximations Cycles' node
+# graph cannot mirror (docs/VALIDATION.md).
+#   scripts/validate.sh [OUT_DIR]    env: WIDTH HEIGHT SAMPLES SCENES AMBIENT_SCENES AMBIENT_NITS FLARELAB
 # Writes OUT_DIR/report.md (the table in docs/VALIDATION.md) and side-by-side PNGs.
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -15,6 +18,8 @@ HEIGHT=${HEIGHT:-180}
 SAMPLES=${SAMPLES:-32}
 SCENES=${SCENES:-"scenes/validation.gltf scenes/light_room.gltf tests/validation/data/ies_plane.gltf"}
 FL=${FLARELAB:-build/bin/flarelab}
+AMBIENT_SCENES=${AMBIENT_SCENES:-"validation ies_plane"}
+AMBIENT_NITS=${AMBIENT_NITS:-500}
 MEAN=0.02
 P95=0.05
 mkdir -p "$OUT"
@@ -40,10 +45,20 @@ compare_row() {
         mismatch:0) result="FAIL (should differ)"; failures=$((failures + 1)) ;;
         mismatch:*) result="differs, as expected" ;;
         report:*) result="reported (indirect light: what the scene is missing)" ;;
+        ambient:*) result="reported (ambient: split-sum and Fresnel approximations)" ;;
     esac
     echo "| $name | $pass | $stats | $result |" | tee -a "$REPORT"
 }
 
+# A constant environment map (value 1 everywhere) for flarelab's --environment: Radiance RGBE, flat
+# scanlines, (128, 128, 128, 129) = 1.0.
+python3 - "$OUT/constant.hdr" <<'PY'
+import sys
+w, h = 64, 32
+with open(sys.argv[1], "wb") as f:
+    f.write(b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y %d +X %d\n" % (h, w))
+    f.write(bytes([128, 128, 128, 129]) * (w * h))
+PY
 start_all=$(date +%s)
 for scene in $SCENES; do
     start_scene=$(date +%s)
@@ -74,6 +89,21 @@ for scene in $SCENES; do
             compare_row "${name}_clamped" direct_diffuse "$OUT/$name.clamped.exr" "$OUT/$name.cycles.exr" mismatch
         fi
     done < "$OUT/$stem.variants"
+    # The ambient term, on the first variant (its light does not enter the ambient layers).
+    if [[ " $AMBIENT_SCENES " == *" $stem "* ]]; then
+        read -r v kind < "$OUT/$stem.variants"
+        name="${stem}_ambient"
+        if "$FL" reference cycles "$v" --out "$OUT/$name.cycles.exr" --width "$WIDTH" --height "$HEIGHT" \
+                --samples "$SAMPLES" --shadows none --environment-nits "$AMBIENT_NITS" > "$OUT/$name.cycles.log" 2>&1 &&
+            "$FL" render "$v" --out "$OUT/$name.flarelab.exr" --layers --width "$WIDTH" --height "$HEIGHT" \
+                --ambient on --environment "$OUT/constant.hdr" --environment-nits "$AMBIENT_NITS" --no-shadows \
+                --multiscatter off > "$OUT/$name.render.log" 2>&1; then
+            compare_row "$name" ambient "$OUT/$name.flarelab.exr" "$OUT/$name.cycles.exr" ambient
+        else
+            echo "ambient renders failed: $v"; tail -20 "$OUT/$name.cycles.log" "$OUT/$name.render.log"
+            failures=$((failures + 1))
+        fi
+    fi
     echo "$stem: $(( $(date +%s) - start_scene )) s" | tee -a "$OUT/times.txt"
 done
 echo "total: $(( $(date +%s) - start_all )) s (${WIDTH}x${HEIGHT}, $SAMPLES samples)" | tee -a "$OUT/times.txt"

@@ -252,6 +252,8 @@ nlohmann::json cyclesSceneData(const scene::Scene& s, const CyclesExportOptions&
     d["settings"] = {{"width", o.width}, {"height", o.height}, {"samples", o.samples}, {"seed", o.seed},
                      {"max_bounces", o.maxBounces}, {"blender_exr", o.blenderExrPath},
                      {"smith_correlated", o.smithCorrelated},
+                     {"world_strength", emissionStrengthFromNits(o.environmentNits)},
+                     {"ambient_exr", o.ambientExrPath},
                      {"emission_layer", emissive || lights.empty()}};
     d["camera"] = {{"position", vec(cam.positionWorld)}, {"forward", vec(cam.forwardWorld)},
                    {"up", vec(cam.upWorld)}, {"yfov_rad", cam.yfovRad}, {"znear", cam.znear}};

@@ -102,6 +102,12 @@ struct CyclesExportOptions {
     // G1(V) G1(L); glTF the height-correlated form). false: Cycles' own G, to measure the difference.
     bool smithCorrelated = true;
     IesGrid iesGrid = IesGrid::Table;
+    // > 0: also render the ambient term: a constant white world of this luminance (nits), the lights
+    // excluded, every object's shadow visibility off (flarelab's image-based ambient is unoccluded), in a
+    // second render of the same script to ambientExrPath (one world per Blender scene: the light layers
+    // must not see it).
+    double environmentNits = 0.0;
+    std::string ambientExrPath;
     std::string blenderExrPath;  // where Blender writes its multilayer EXR
     std::string geometryPath;    // the binary geometry file the script reads
 };

@@ -89,7 +89,7 @@ void runBlender(const std::string& blender, const std::string& scriptPath) {
 }
 
 void convertCyclesExr(const std::string& blenderExr, const std::string& outExr, double exposure,
-                      const std::map<std::string, std::string>& attributes) {
+                      const std::map<std::string, std::string>& attributes, const std::string& ambientExr) {
     const ExrImage in = readExr(blenderExr);
     std::vector<std::string> lightLayers;
     bool hasEmissionLayer = false;
@@ -161,7 +161,7 @@ void convertCyclesExr(const std::string& blenderExr, const std::string& outExr, 
                                combine("GlossInd", "GlossCol", emissionOnly));
     }
     const Terms firstView = {{hasEmissionLayer ? std::string("E") : lightLayers.front(), 1.0}};
-    const std::vector<std::pair<std::string, std::vector<float>>> layers = {
+    std::vector<std::pair<std::string, std::vector<float>>> layers = {
         {"", beauty},
         {"direct_diffuse", combine("DiffDir", "DiffCol", lights)},
         {"direct_specular", combine("GlossDir", "GlossCol", lights)},
@@ -169,6 +169,24 @@ void convertCyclesExr(const std::string& blenderExr, const std::string& outExr, 
         {"indirect_specular", indirectSpecular},
         {"emission", combine("Emit", "", firstView)},
     };
+    if (!ambientExr.empty()) {
+        const ExrImage w = readExr(ambientExr);
+        if (w.width != in.width || w.height != in.height)
+            throwUserError(ambientExr, 0, "size differs from " + blenderExr);
+        auto wpass = [&](const std::string& name) -> const std::vector<float>& {
+            auto it = w.rgba.find(name);
+            if (it == w.rgba.end())
+                throwUserError(ambientExr, 0, "missing pass " + name);
+            return it->second;
+        };
+        std::vector<float> amb(count, 1.0f);
+        const std::vector<float>&dd = wpass("WD.DiffDir"), &dc = wpass("WD.DiffCol"), &gd = wpass("WS.GlossDir"),
+                              &gc = wpass("WS.GlossCol");
+        for (size_t i = 0; i < count; ++i)
+            if (i % 4 != 3)
+                amb[i] = float(scale * (double(dd[i]) * dc[i] + double(gd[i]) * gc[i]));
+        layers.push_back({"ambient", std::move(amb)});
+    }
     std::vector<ExrLayer> exr;
     for (const auto& [name, pixels] : layers)
         exr.push_back({name, pixels.data()});

@@ -22,7 +22,10 @@ void runBlender(const std::string& blender, const std::string& scriptPath);
 // (Direct + Indirect) * Color). Direct passes: the sum over the light layers (in which emissive surfaces
 // glow for the camera only). Indirect passes: that sum plus all of the emission layer E's light (what
 // emissive surfaces cast, which flarelab does not compute). Emission: E's (else the first layer's).
+// ambientExr (may be empty): the second render's EXR with view layers "WD" (diffuse closures only) and
+// "WS" (glossy only) under a constant world, no lights, no shadows: layer `ambient` = WD's DiffDir *
+// DiffCol + WS's GlossDir * GlossCol, flarelab's ambient term.
 void convertCyclesExr(const std::string& blenderExr, const std::string& outExr, double exposure,
-                      const std::map<std::string, std::string>& attributes);
+                      const std::map<std::string, std::string>& attributes, const std::string& ambientExr = "");
 
 } // namespace fl::validation

@@ -142,6 +142,10 @@ def material(m, light):
     n = geo.outputs["Normal"]
     if light is None:
         l = v
+    elif light["type"] == "ambient":
+        # The world layer: the shader cannot see the sampled direction, so F is taken at N.V (L = the
+        # mirror direction, H = N), the usual approximation; see docs/VALIDATION.md.
+        l = vnode(t, "REFLECT", vec_node(t, "SCALE", v, -1.0, -1100), n, -1000)
     elif light["type"] == "sun":
         l = vnode(t, "NORMALIZE", [-c for c in light["direction"]], None, -1000)
     else:
@@ -164,7 +168,7 @@ def material(m, light):
     f0 = [f0d * (1.0 - metallic) + c * metallic for c in base]
     scol = vec_node(t, "ADD", vec_node(t, "SCALE", [1.0 - c for c in f0], m5, 400), f0, 550)
     alpha = m["cycles_roughness"] ** 2
-    if light is not None and D["settings"]["smith_correlated"]:
+    if light is not None and light["type"] != "ambient" and D["settings"]["smith_correlated"]:
         nv = math_node(t, "MAXIMUM", vnode(t, "DOT_PRODUCT", n, v, 0), 1e-4, 0)
         nl = math_node(t, "MAXIMUM", vnode(t, "DOT_PRODUCT", n, l, 0), 1e-4, 0)
         lv = smith_lambda(t, nv, alpha, 100)
@@ -176,10 +180,16 @@ def material(m, light):
     glossy = add_node(t, "ShaderNodeBsdfGlossy", (700, -200), distribution="GGX")
     glossy.inputs["Roughness"].default_value = m["cycles_roughness"]
     t.links.new(scol, glossy.inputs["Color"])
-    add = add_node(t, "ShaderNodeAddShader", (1000, 0))
-    t.links.new(diffuse.outputs[0], add.inputs[0])
-    t.links.new(glossy.outputs[0], add.inputs[1])
-    shader = add.outputs[0]
+    part = light.get("part") if light is not None else None
+    if part == "diffuse":      # one closure per layer: no closure-selection noise (ambient layers)
+        shader = diffuse.outputs[0]
+    elif part == "specular":
+        shader = glossy.outputs[0]
+    else:
+        add = add_node(t, "ShaderNodeAddShader", (1000, 0))
+        t.links.new(diffuse.outputs[0], add.inputs[0])
+        t.links.new(glossy.outputs[0], add.inputs[1])
+        shader = add.outputs[0]
     if m["emission_strength"] > 0.0:
         em = add_node(t, "ShaderNodeEmission", (1000, 300))
         em.inputs["Color"].default_value = list(m["emission_color"]) + [1.0]
@@ -376,18 +386,65 @@ def view_layers(scene, light_collections):
     return names
 
 
+def ambient(scene, meshes, layer_names):
+    """Second render: a constant white world of the given radiance, no punctual lights, objects invisible
+    to all but camera rays (flarelab's image-based ambient is unoccluded). View layer 'WD' holds the diffuse closures
+    only and 'WS' the glossy ones, so that Cycles does not pick between them per sample (noise); their
+    direct passes are the ambient term. A Blender scene has one world for all its view layers, hence the
+    separate render."""
+    s = D["settings"]
+    bg = scene.world.node_tree.nodes["Background"]
+    bg.inputs["Color"].default_value = (1.0, 1.0, 1.0, 1.0)
+    bg.inputs["Strength"].default_value = s["world_strength"]
+    # BSDF sampling only: for a constant, unoccluded world, cosine sampling of the Diffuse BSDF has zero
+    # variance and GGX's visible-normal sampling little; light sampling of the world (MIS) only adds noise.
+    # (A BSDF ray from the first surface that reaches the world still counts as direct light.)
+    scene.world.cycles.sampling_method = "NONE"
+    for n in layer_names:
+        scene.view_layers[n].use = False
+    for layer, part in (("WD", "diffuse"), ("WS", "specular")):
+        col = bpy.data.collections.new("ambient_" + part)
+        scene.collection.children.link(col)
+        marker = {"type": "ambient", "name": "ambient " + part, "part": part}
+        instance(meshes, col, [material(m, marker) for m in D["materials"]])
+        for obj in col.objects:
+            # Unoccluded, as flarelab's ambient: shadow rays and BSDF rays pass through every object
+            # (the camera still sees them), so each surface sees the whole world.
+            obj.visible_shadow = False
+            obj.visible_diffuse = False
+            obj.visible_glossy = False
+            obj.visible_transmission = False
+            obj.visible_volume_scatter = False
+        vl = scene.view_layers.new(layer)
+        vl.use_pass_combined = True
+        vl.use_pass_z = False
+        for attr in ("diffuse_direct", "diffuse_color", "glossy_direct", "glossy_color"):
+            setattr(vl, "use_pass_" + attr, True)
+    for layer, part in (("WD", "diffuse"), ("WS", "specular")):
+        for child in scene.view_layers[layer].layer_collection.children:
+            child.exclude = child.name not in ("ambient_" + part, "camera")
+    scene.render.filepath = s["ambient_exr"]
+    print("flarelab: ambient layers WD WS, world %.6g W/(m^2 sr)" % s["world_strength"])
+    sys.stdout.flush()
+    bpy.ops.render.render(write_still=True)
+    print("flarelab: wrote " + s["ambient_exr"])
+
+
 def main():
     scene = reset()
     render_settings(scene)
     cams = bpy.data.collections.new("camera")
     scene.collection.children.link(cams)
     camera(scene, cams)
-    names = view_layers(scene, lights(scene, geometry()))
+    meshes = geometry()
+    names = view_layers(scene, lights(scene, meshes))
     print("flarelab: view layers %s, %d samples, %dx%d" % (
         " ".join(names), D["settings"]["samples"], D["settings"]["width"], D["settings"]["height"]))
     sys.stdout.flush()
     bpy.ops.render.render(write_still=True)
     print("flarelab: wrote " + D["settings"]["blender_exr"])
+    if D["settings"]["world_strength"] > 0.0:
+        ambient(scene, meshes, names)
 
 
 main()

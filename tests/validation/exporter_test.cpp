@@ -274,6 +274,21 @@ TEST(CyclesExporter, IesFrameFollowsTheLightNode) {
         }
 }
 
+// The ambient reference: a constant world of N nits is a Cycles background of radiance N / 683.
+TEST(CyclesExporter, AmbientWorldRadianceIsNitsOver683) {
+    const fl::scene::Scene s = sceneWithOneLightOfEachKind();
+    fl::validation::CyclesExportOptions o;
+    fl::validation::CyclesGeometry g = fl::validation::cyclesGeometryFrom(s);
+    std::vector<std::string> notes;
+    nlohmann::json d = scriptData(fl::validation::cyclesScriptText(fl::validation::cyclesSceneData(s, o, g, notes)));
+    EXPECT_EQ(d["settings"]["world_strength"].get<double>(), 0.0); // no ambient render unless asked
+    o.environmentNits = 500.0;
+    o.ambientExrPath = "/tmp/ambient.exr";
+    d = scriptData(fl::validation::cyclesScriptText(fl::validation::cyclesSceneData(s, o, g, notes)));
+    EXPECT_NEAR(d["settings"]["world_strength"].get<double>(), 500.0 / 683.0, 1e-12);
+    EXPECT_EQ(d["settings"]["ambient_exr"], "/tmp/ambient.exr");
+}
+
 TEST(CyclesExporter, IesFileGridFallsBackToTheTableForTypeB) {
     fl::scene::Scene s = sceneWithOneLightOfEachKind();
     s.iesProfiles = {fl::scene::parseIes({"IESNA:LM-63-2002", "TILT=NONE", "1 -1 1 3 2 2 2 0 0 0", "1 1 10",
