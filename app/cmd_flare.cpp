@@ -1,18 +1,22 @@
-// flarelab flare ...: checks of the GPU ghosts against the optics core's brute-force reference.
+// flarelab flare ...: checks of the GPU ghosts against the optics core's brute-force reference, and of the
+// screen-space ghosts' paraxial sprites against the exact ray tracer (paraxial-compare).
 #include "commands.h"
 #include "frame_session.h"
 
 #include "capture/image_io.h"
 #include "core/error.h"
 #include "flare/compare.h"
+#include "flare_family/paraxial_compare.h"
 #include "gpu/context.h"
 #include "optics/ghosts.h"
 #include "optics/lens_io.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 
 namespace fl::app {
 
@@ -95,6 +99,103 @@ void runCompare(const CompareArgs& a) {
     }
 }
 
+struct ParaxialArgs {
+    std::string lens, angles = "0:25:1", dat;
+    std::vector<std::string> ghosts;
+    int config = 1;
+    flare_family::ParaxialCompareSettings settings;
+};
+
+std::vector<double> parseAngleRange(const std::string& text) {
+    // "A:B:STEP" or a comma list.
+    std::vector<double> out;
+    double a = 0, b = 0, step = 0;
+    if (std::sscanf(text.c_str(), "%lf:%lf:%lf", &a, &b, &step) == 3) {
+        if (!(step > 0.0) || b < a || (b - a) / step > 1000)
+            throwUserError("--angles '" + text + "': expected FROM:TO:STEP with STEP > 0, TO >= FROM");
+        for (int i = 0; a + i * step <= b + 1e-9; ++i) out.push_back(a + i * step);
+        return out;
+    }
+    size_t start = 0;
+    while (start <= text.size()) {
+        const size_t end = text.find(',', start);
+        double v = 0.0;
+        if (!parseDouble(trim(text.substr(start, end - start)), v) || std::abs(v) >= 89.0)
+            throwUserError("--angles '" + text + "': expected FROM:TO:STEP or angles below 89 degrees, comma separated");
+        out.push_back(v);
+        if (end == std::string::npos) break;
+        start = end + 1;
+    }
+    return out;
+}
+
+double median(std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+}
+
+// flarelab flare paraxial-compare: the screen-space ghosts' paraxial sprites against the exact ray tracer
+// (CPU, no GPU), per sun angle along +x and ghost: centre and rms size errors, clipping.
+void runParaxialCompare(const ParaxialArgs& a) {
+    const optics::Lens lens = optics::readLens(a.lens, {a.config});
+    flare_family::ParaxialCompareSettings s = a.settings;
+    for (const std::string& g : a.ghosts) s.ghosts.push_back(optics::parseGhost(lens, g));
+    const std::vector<double> angles = parseAngleRange(a.angles);
+    const auto rows = flare_family::compareParaxialWithTraced(lens, angles, s);
+    std::printf("lens %s, f-number %s, %zu ghosts, %d wavelengths, %d^2 traced rays per wavelength\n",
+                lens.name.c_str(), s.fNumber > 0 ? std::to_string(s.fNumber).c_str() : "as written",
+                rows.size() / std::max<size_t>(1, angles.size()), s.wavelengths, s.grid);
+    std::printf("centre error: |sprite - traced centroid| over max(traced distance from the centre, traced rms)\n");
+    std::printf("clipped: rays through the iris lost to another aperture; branch: traced energy entering beyond 1.5\n"
+                "paraxial pupil radii; incid: the paraxial marginal ray's largest angle of incidence (rad)\n");
+    std::printf("%6s %7s %7s %7s %6s %9s %9s %9s %8s %8s %8s %8s\n", "sun", "ghost", "clipped", "branch", "incid", "trace_x",
+                "sprite_x", "centre_e", "trace_r", "sprite_r", "size_e", "energy_e");
+    std::ofstream dat;
+    if (!a.dat.empty()) {
+        dat.open(a.dat);
+        if (!dat) throwUserError(a.dat + ": cannot write");
+        dat << "# flarelab flare paraxial-compare --lens " << a.lens << " --angles " << a.angles << "\n"
+            << "# per angle: sun_deg median_abs_size_err_pct median_centre_err_pct (unclipped ghosts)\n";
+    }
+    for (double angle : angles) {
+        std::vector<double> sizeErr, centreErr;
+        for (const auto& c : rows) {
+            if (c.sunAngleDeg != angle) continue;
+            const double centreScale = std::max(c.traced.extentMm, glm::length(c.traced.centroidMm));
+            const double ce = centreScale > 0.0 ? c.centroidErrorMm / centreScale : 0.0;
+            std::printf("%6.1f %7s %6.1f%% %6.1f%% %6.3f %9.3f %9.3f %8.1f%% %8.3f %8.3f %+7.1f%% %+7.1f%%\n", angle,
+                        optics::ghostLabel(c.ghost).c_str(), 100.0 * c.clippedFraction, 100.0 * c.outsidePupilFraction,
+                        c.marginalIncidenceRad,
+                        c.traced.centroidMm.x, c.paraxial.centroidMm.x, 100.0 * ce, c.traced.extentMm,
+                        c.paraxial.extentMm, 100.0 * c.extentError, 100.0 * c.energyError);
+            if (c.clipped || c.traced.energyMm2 <= 0.0) continue;
+            sizeErr.push_back(100.0 * std::abs(c.extentError));
+            centreErr.push_back(100.0 * ce);
+        }
+        std::printf("%6.1f median over %zu unclipped ghosts: size %.1f%%, centre %.1f%%\n", angle, sizeErr.size(),
+                    median(sizeErr), median(centreErr));
+        if (dat) dat << angle << " " << median(sizeErr) << " " << median(centreErr) << " " << sizeErr.size() << "\n";
+    }
+    if (dat) {
+        // One block per ghost: sun_deg size_err_pct centre_err_pct clipped_pct.
+        std::vector<optics::Ghost> seen;
+        for (const auto& c : rows)
+            if (std::find(seen.begin(), seen.end(), c.ghost) == seen.end()) seen.push_back(c.ghost);
+        for (const optics::Ghost& g : seen) {
+            dat << "\n\n\"" << optics::ghostLabel(g) << "\"\n";
+            for (const auto& c : rows) {
+                if (!(c.ghost == g)) continue;
+                const double centreScale = std::max(c.traced.extentMm, glm::length(c.traced.centroidMm));
+                dat << c.sunAngleDeg << " " << 100.0 * c.extentError << " "
+                    << (centreScale > 0.0 ? 100.0 * c.centroidErrorMm / centreScale : 0.0) << " "
+                    << 100.0 * c.clippedFraction << "\n";
+            }
+        }
+        std::printf("wrote %s\n", a.dat.c_str());
+    }
+}
+
 } // namespace
 
 void registerFlareCommands(CLI::App& app) {
@@ -124,8 +225,30 @@ void registerFlareCommands(CLI::App& app) {
     cmp->add_option("--threads", compare.settings.threads, "Reference threads")->check(CLI::Range(0, 256));
     cmp->add_option("--device", compare.device, "Vulkan device");
     cmp->add_flag("--validate", compare.validate, "Enable the validation layer");
+    cmp->add_flag("!--full-box", compare.settings.boxFromCoarse, "Trace the GPU's grid over the full entrance box "
+                                                                  "(not the coarse pass's)");
     cmp->add_option("--out", compare.out, "Folder for one EXR per ghost (layers gpu, reference, difference)");
     cmp->callback([] { runCompare(compare); });
+
+    static ParaxialArgs par;
+    CLI::App* pc = flareCmd->add_subcommand("paraxial-compare", "The screen-space ghosts' paraxial sprites against "
+                                                                "the exact ray tracer (CPU) across sun angles");
+    pc->add_option("--lens", par.lens, "Lens file")->required()->check(CLI::ExistingFile);
+    pc->add_option("--config", par.config, "Zemax configuration")->check(CLI::PositiveNumber);
+    pc->add_option("--angles", par.angles, "Sun angles along x, degrees: FROM:TO:STEP or a comma list");
+    pc->add_option("--top", par.settings.top, "How many of the brightest ghosts (paraxial estimate)")
+        ->check(CLI::Range(1, 1000));
+    pc->add_option("--ghost", par.ghosts, "Compare this ghost A,B instead (repeatable)");
+    pc->add_option("--f-number", par.settings.fNumber, "Open or close the stop to this f-number (0: as written)")
+        ->check(CLI::Range(0.0, 256.0));
+    pc->add_option("--grid", par.settings.grid, "Traced rays per side of each ghost's bundle, per wavelength")
+        ->check(CLI::Range(8, 2048));
+    pc->add_option("--wavelengths", par.settings.wavelengths, "Wavelengths (both sides)")->check(CLI::Range(1, 16));
+    pc->add_option("--max-clipped", par.settings.maxClippedFraction, "Share of the rays through the iris a clear "
+                                                                      "aperture may remove before a ghost counts as clipped")
+        ->check(CLI::Range(0.0, 1.0));
+    pc->add_option("--dat", par.dat, "gnuplot data file (scripts/plot_paraxial.sh draws it)");
+    pc->callback([] { runParaxialCompare(par); });
 }
 
 } // namespace fl::app

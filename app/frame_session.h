@@ -92,7 +92,19 @@ struct FlareHook {
         config.aperture.imagePath = f.apertureImage;
         config.targetFormat = render::Renderer::kHdrFormat;
         std::string ghostText;
-        view = flare::parseFlareView(f.view, ghostText);
+        // `--view starburst|screen|anamorphic`: that family part alone over black (parsed here, the ghosts'
+        // views by the flare renderer).
+        if (flare_family::parseFamilyView(f.view, familySettings.solo)) {
+            view = flare::FlareView::Beauty;
+        } else {
+            try {
+                view = flare::parseFlareView(f.view, ghostText);
+            } catch (const UserError& e) {
+                throwUserError(std::string(e.what()) + ", or one flare-family part: starburst, screen, anamorphic");
+            }
+        }
+        if (familySettings.solo != flare_family::FamilyPart::All)
+            familySettings.starburst = familySettings.screenGhosts = familySettings.anamorphic = true; // init picks
         renderer.init(session.context(), lens, config);
         composite.init(session.context(), f.resolutionDivisor);
         familyOn = familySettings.starburst || familySettings.screenGhosts || familySettings.anamorphic;
@@ -142,7 +154,8 @@ struct FlareHook {
         if (!enabled)
             return;
         std::vector<render::HdrPass> passes;
-        if (ghosts || view != flare::FlareView::Beauty)
+        const bool familySolo = familyOn && family.settings.solo != flare_family::FamilyPart::All;
+        if ((ghosts || view != flare::FlareView::Beauty) && !familySolo)
             passes.push_back(pass);
         if (familyOn && view == flare::FlareView::Beauty)
             passes.push_back(familyPass);
@@ -161,6 +174,9 @@ struct FlareHook {
                     "vertices, %u grids lowered, %u fold vertices\n",
                     st.ghosts.size(), st.drawn, st.culled, st.cutLevel, st.culledPeakSum, st.vertices, st.lowered,
                     st.folds);
+        if (familyOn && family.settings.starburst)
+            std::printf("flare: starburst spectrum once per aperture: FFT %.1f ms, spectrum + filter %.1f ms (wall)\n",
+                        family.starburst.fftMs(), family.starburst.spectrumFilterMs());
         if (!perGhost)
             return;
         std::printf("%8s %5s %6s %12s %12s %10s %8s\n", "ghost", "grid", "drawn", "energy_mm2", "peak_display",

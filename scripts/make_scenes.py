@@ -347,6 +347,54 @@ def outdoor():
     g.write(SCENES, "outdoor")
 
 
+def outdoor_night():
+    """The outdoor street after dark: no sun, a 0.25 lx full moon behind the camera, five 3000 K street lamps
+    (two points, three spots) whose heads face the camera, for the flare family's cheap flares."""
+    g = Gltf()
+    g.doc["images"] = [{"name": "checker", "uri": checker_uri()}]
+    g.doc["samplers"] = [{"magFilter": 9729, "minFilter": 9987, "wrapS": 10497, "wrapT": 10497}]
+    g.doc["textures"] = [{"sampler": 0, "source": 0}]
+    g.used.update({"KHR_texture_transform", "KHR_materials_emissive_strength"})
+    ground = g.material("Ground", (1, 1, 1, 1), 0.0, 0.95, **{"pbrMetallicRoughness": {
+        "baseColorFactor": [1, 1, 1, 1], "metallicFactor": 0.0, "roughnessFactor": 0.95,
+        "baseColorTexture": {"index": 0, "extensions": {"KHR_texture_transform": {"scale": [40, 40]}}}}})
+    g.node("Ground", mesh=g.mesh("Ground", plane(200, 200), ground))
+    concrete = g.material("Concrete", (0.55, 0.53, 0.5, 1), 0.0, 0.8)
+    glass = g.material("Glassy", (0.2, 0.25, 0.3, 1), 0.0, 0.05)
+    for k, (x, z, w, h, d) in enumerate([(-12, -40, 8, 14, 8), (14, -55, 10, 22, 10), (-25, -70, 12, 9, 12)]):
+        g.node("Building%d" % k, mesh=g.mesh("Building%d" % k, box((w, h, d)), concrete if k != 1 else glass),
+               translation=[x, h / 2, z])
+    g.node("Sphere", mesh=g.mesh("Sphere", uv_sphere(1.0, 32, 16), g.material("Chrome", (0.95, 0.95, 0.95, 1), 1.0, 0.1)),
+           translation=[2.0, 1.0, -8.0])
+    # The moon: behind and above the camera (it lights the street faintly and draws no flare).
+    elev = math.radians(35.0)
+    moon = g.light("Moon", "directional", 0.25, kelvin=4100, extras={"flarelab_sun": True})
+    g.node("Moon", rotation=look_rotation((0.2, -math.sin(elev), -math.cos(elev))), extensions=moon)
+    post_mesh = g.mesh("Post", box((0.15, 6.0, 0.15)), concrete)
+    head_mat = g.material("Lamp glass", (1, 1, 1, 1), 0.0, 0.5, emissiveFactor=[1.0, 0.85, 0.6],
+                          extensions={"KHR_materials_emissive_strength": {"emissiveStrength": 5000.0}})
+    head_mesh = g.mesh("LampHead", uv_sphere(0.2, 16, 8), head_mat)
+    # Spots aimed 60 degrees below the horizon toward the camera (+Z) so that their cones include it; in the
+    # post's frame (a quarter turn about +Y) the world's +Z is the local -X.
+    lamps = [(-4.0, -12.0, "point"), (5.0, -20.0, "spot"), (-6.0, -30.0, "spot"), (7.0, -42.0, "spot"),
+             (-3.5, -55.0, "point")]
+    for k, (x, z, kind) in enumerate(lamps):
+        post = g.node("LampPost%d" % k, translation=[x, 3.0, z], rotation=quat_axis_angle((0, 1, 0), 90))
+        g.node("PostBody%d" % k, parent=post, mesh=post_mesh)
+        head = g.node("LampHead%d" % k, parent=post, mesh=head_mesh, translation=[1.5 if x < 0 else -1.5, 3.0, 0.0])
+        light = g.light("Lamp%d" % k, kind, 4000.0, kelvin=3000, inner=math.radians(50), outer=math.radians(75))
+        aim = (-math.cos(math.radians(60)), -math.sin(math.radians(60)), 0.0)
+        g.node("LampLight%d" % k, parent=head, translation=[0.0, -0.25, 0.0],
+               rotation=look_rotation(aim) if kind == "spot" else None, extensions=light)
+    g.node("Camera", camera=g.camera("Camera", 55.0, 0.1, 1000.0), translation=[0.0, 1.7, 6.0],
+           rotation=look_rotation((0.0, 0.12, -1.0)))
+    for n in g.doc["nodes"]:
+        if n.get("rotation") is None:
+            n.pop("rotation", None)
+    g.exposure(3.0)
+    g.write(SCENES, "outdoor_night")
+
+
 # ---------------------------------------------------------------- test inputs
 def test_inputs():
     os.makedirs(TEST_DATA, exist_ok=True)
@@ -382,6 +430,7 @@ def main():
     validation()
     light_room()
     outdoor()
+    outdoor_night()
     test_inputs()
 
 

@@ -21,7 +21,7 @@ FL_CHECK_SIZE(GpuFlareSource, 32);
 struct GpuFlareSprite {
     vec4 centerHalfSize; // xy: centre in NDC, zw: half size in NDC (signed: a negative size flips the texture)
     vec4 color;          // rgb: value at the sprite's peak, w: source index (visibility)
-    vec4 params;         // x: kind (0 aperture ghost, 1 starburst, 2 halo), y: edge width (texture units),
+    vec4 params;         // x: kind (0 aperture ghost, 1 starburst, 2 halo, 3 disc ghost), y: edge width (texture units),
                          // z: halo ring radius (uv), w: halo ring width (uv)
 };
 FL_CHECK_SIZE(GpuFlareSprite, 48);

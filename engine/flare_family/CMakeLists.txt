@@ -9,6 +9,7 @@ target_sources(flarelab_engine PRIVATE
     screen_ghosts.cpp
     anamorphic.cpp
     paraxial_compare.cpp
+    traced_ghost.cpp
     flare_family.cpp)
 # VkFFT is header-only with static functions and many warnings: one translation unit (see fft_vkfft.cpp),
 # warnings off there.

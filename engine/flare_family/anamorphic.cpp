@@ -82,7 +82,8 @@ void AnamorphicPass::ensureImages(VkExtent2D extent) {
     extent_ = small;
 }
 
-void AnamorphicPass::record(VkCommandBuffer cmd, const render::HdrPassInfo& info, gpu::GpuTimer& timer) {
+void AnamorphicPass::record(VkCommandBuffer cmd, const render::HdrPassInfo& info, gpu::GpuTimer& timer,
+                            bool alone) {
     timer.begin(cmd, "anamorphic");
     ensureImages(info.extent);
     const gpu::Context& ctx = *ctx_;
@@ -109,9 +110,10 @@ void AnamorphicPass::record(VkCommandBuffer cmd, const render::HdrPassInfo& info
         VkDescriptorImageInfo dst{VK_NULL_HANDLE, streak_.view, VK_IMAGE_LAYOUT_GENERAL};
         gpu::pushDescriptors(ctx, cmd, blur_, {gpu::writeImage(0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, &src),
                                                gpu::writeImage(1, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, &dst)});
-        // Falloff in low-resolution texels; 64 taps each side with a stride that covers 4 falloff lengths.
+        // Falloff in low-resolution texels; taps one texel apart each side out to 4 falloff lengths (a stride
+        // above one texel draws a small highlight as a comb of copies), at least 64, at most 1024.
         const double falloff = settings_.lengthFraction * settings_.squeeze * extent_.width;
-        const int taps = 64;
+        const int taps = std::clamp(int(std::ceil(4.0 * falloff)), 64, 1024);
         const double stride = std::max(1.0, 4.0 * falloff / taps);
         const double a = settings_.angleDeg * std::numbers::pi / 180.0;
         const BlurPush p{int32_t(extent_.width), int32_t(extent_.height), float(std::cos(a) * stride),
@@ -122,7 +124,7 @@ void AnamorphicPass::record(VkCommandBuffer cmd, const render::HdrPassInfo& info
     gpu::transitionImage(cmd, streak_.image, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     gpu::transitionImage(cmd, info.hdrImage, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
                          VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
-    gpu::beginColorRendering(cmd, info.hdrView, info.extent);
+    gpu::beginColorRendering(cmd, info.hdrView, info.extent, alone ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_LOAD);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, composite_.pipeline);
     VkDescriptorImageInfo s{sampler_, streak_.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     gpu::pushDescriptors(ctx, cmd, composite_, {gpu::writeImage(0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, &s)});

@@ -34,7 +34,8 @@ class AnamorphicPass {
 public:
     void init(const gpu::Context& ctx, const AnamorphicSettings& settings);
     void destroy();
-    void record(VkCommandBuffer cmd, const render::HdrPassInfo& info, gpu::GpuTimer& timer);
+    // alone: clear the frame after reading its highlights, so that only the streak remains (its own view).
+    void record(VkCommandBuffer cmd, const render::HdrPassInfo& info, gpu::GpuTimer& timer, bool alone = false);
     const AnamorphicSettings& settings() const { return settings_; }
 
 private:

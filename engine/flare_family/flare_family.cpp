@@ -1,9 +1,25 @@
 #include "flare_family/flare_family.h"
 
+#include "gpu/resources.h"
+
 namespace fl::flare_family {
 
-void FlareFamily::init(const gpu::Context& ctx, const optics::Lens& lens, const FlareFamilySettings& s,
+bool parseFamilyView(const std::string& text, FamilyPart& part) {
+    if (text == "starburst") part = FamilyPart::Starburst;
+    else if (text == "screen") part = FamilyPart::Screen;
+    else if (text == "anamorphic") part = FamilyPart::Anamorphic;
+    else return false;
+    return true;
+}
+
+void FlareFamily::init(const gpu::Context& ctx, const optics::Lens& lens, const FlareFamilySettings& given,
                        double pupilMm) {
+    FlareFamilySettings s = given;
+    if (s.solo != FamilyPart::All) {
+        s.starburst = s.solo == FamilyPart::Starburst;
+        s.screenGhosts = s.solo == FamilyPart::Screen;
+        s.anamorphic = s.solo == FamilyPart::Anamorphic;
+    }
     settings = s;
     if (s.starburst || s.screenGhosts) visibility.init(ctx);
     if (s.starburst) starburst.init(ctx, s.starburstSettings, pupilMm);
@@ -25,9 +41,14 @@ void FlareFamily::record(VkCommandBuffer cmd, const render::HdrPassInfo& info, c
         visibility.record(cmd, info, frame);
         timer.end(cmd);
     }
+    if (settings.solo == FamilyPart::Starburst || settings.solo == FamilyPart::Screen) {
+        // The part alone: over black (opaque, as the ghost debug views).
+        gpu::beginColorRendering(cmd, info.hdrView, info.extent, VK_ATTACHMENT_LOAD_OP_CLEAR);
+        vkCmdEndRendering(cmd);
+    }
     if (settings.starburst) starburst.record(cmd, info, frame, visibility, timer);
     if (settings.screenGhosts) screen.record(cmd, info, frame, visibility, timer);
-    if (settings.anamorphic) anamorphic.record(cmd, info, timer);
+    if (settings.anamorphic) anamorphic.record(cmd, info, timer, settings.solo == FamilyPart::Anamorphic);
 }
 
 render::HdrPass flareFamilyHdrPass(FlareFamily& family, std::function<FlareFamilyFrame(const render::HdrPassInfo&)> frame) {

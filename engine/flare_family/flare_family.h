@@ -7,7 +7,8 @@
 //       return flareFamilyFrame(settings, scene.lights, info.extent, cam.frameWidthMm, cam.frameHeightMm,
 //                               cam.workingFNumber); })});
 // Timer scopes: "starburst", "screen flares", "anamorphic" (and the probe's
-// scope "flare visibility").
+// scope "flare visibility"). One part alone over black (`--view starburst|screen|anamorphic`): settings.solo;
+// the anamorphic view still reads the scene's highlights, then clears the frame before adding the streak.
 
 #include "flare_family/anamorphic.h"
 #include "flare_family/screen_ghosts.h"
@@ -17,8 +18,13 @@
 
 namespace fl::flare_family {
 
+enum class FamilyPart { All, Starburst, Screen, Anamorphic };
+// "starburst", "screen", "anamorphic" set `part` and return true; any other text returns false.
+bool parseFamilyView(const std::string& text, FamilyPart& part);
+
 struct FlareFamilySettings {
     bool starburst = true, screenGhosts = true, anamorphic = false;
+    FamilyPart solo = FamilyPart::All; // not All: only this part is drawn (switched on), over black
     StarburstSettings starburstSettings;
     ScreenGhostSettings screenSettings;
     AnamorphicSettings anamorphicSettings;

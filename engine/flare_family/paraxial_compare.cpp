@@ -1,10 +1,11 @@
 #include "flare_family/paraxial_compare.h"
 
 #include "flare/flare_lens.h"
-#include "flare/sensor_image.h"
+#include "flare_family/traced_ghost.h"
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace fl::flare_family {
 
@@ -57,10 +58,13 @@ ImageMoments paraxialMoments(const ParaxialGhostSet& set, const ParaxialGhost& g
     for (size_t k = 0; k < g.ratio.size(); ++k) {
         const double w = (set.weights[k].x + set.weights[k].y + set.weights[k].z) / 3.0;
         const double rMm = std::abs(g.scale[k]) * set.stopRadiusMm;
-        const double ek = w * g.ratio[k] * rMm * rMm * am.area;
+        // A ghost bounded by a lens rim is a disc (area pi, mean r^2 1/2 in its radii), else the iris's shape.
+        const bool iris = g.stopLimited[k];
+        const double area = iris ? am.area : std::numbers::pi, meanR2 = iris ? am.meanR2 : 0.5;
+        const double ek = w * g.ratio[k] * rMm * rMm * area;
         // Photograph orientation: minus the sensor position.
         const glm::dvec2 ck = -g.centerRatio[k] * set.directImagePerSlopeMm * slope;
-        centres.push_back(ck), energies.push_back(ek), rms2.push_back(rMm * rMm * am.meanR2);
+        centres.push_back(ck), energies.push_back(ek), rms2.push_back(rMm * rMm * meanR2);
         e += ek, c += ek * ck;
     }
     m.energyMm2 = e;
@@ -72,66 +76,56 @@ ImageMoments paraxialMoments(const ParaxialGhostSet& set, const ParaxialGhost& g
     return m;
 }
 
-std::vector<ParaxialComparison> compareParaxialWithTraced(const gpu::Context& ctx, const optics::Lens& lens,
+std::vector<ParaxialComparison> compareParaxialWithTraced(const optics::Lens& lensAsWritten,
                                                           const std::vector<double>& angles,
                                                           const ParaxialCompareSettings& settings) {
-    ParaxialGhostSet all = paraxialGhosts(lens, settings.wavelengths, settings.ghosts);
+    const optics::Lens lens = flare::lensAtFNumber(lensAsWritten, settings.fNumber);
+    const ParaxialGhostSet all = paraxialGhosts(lens, settings.wavelengths, settings.ghosts);
     std::vector<ParaxialGhost> chosen;
-    for (const ParaxialGhost& g : all.ghosts) {
-        double h = 0.0;
-        for (double v : g.maxRelativeHeight) h = std::max(h, v);
-        if (g.valid && (settings.maxRelativeHeight <= 0.0 || !settings.ghosts.empty() || h <= settings.maxRelativeHeight))
-            chosen.push_back(g);
-    }
+    for (const ParaxialGhost& g : all.ghosts)
+        if (g.valid) chosen.push_back(g);
     if (settings.ghosts.empty()) {
         // The brightest by paraxial energy (beam area at the entrance times R T).
-        auto energy = [&](const ParaxialGhost& g) { return paraxialMoments(all, g, {0, 0}, settings.aperture).energyMm2; };
         std::vector<std::pair<double, size_t>> order;
-        for (size_t i = 0; i < chosen.size(); ++i) order.push_back({energy(chosen[i]), i});
+        for (size_t i = 0; i < chosen.size(); ++i)
+            order.push_back({paraxialMoments(all, chosen[i], {0, 0}, settings.aperture).energyMm2, i});
         std::sort(order.begin(), order.end(), [](auto& a, auto& b) { return a.first > b.first; });
         std::vector<ParaxialGhost> top;
         for (size_t i = 0; i < order.size() && int(i) < settings.top; ++i) top.push_back(chosen[order[i].second]);
         chosen = top;
     }
-    flare::FlareConfig config;
-    config.targetFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
-    config.fixedGrid = settings.grid;
-    config.cullThreshold = 0.0;
-    config.wavelengths = int(all.wavelengthsNm.size());
-    config.aperture = settings.aperture;
-    for (const ParaxialGhost& g : chosen) config.ghosts.push_back(g.ghost);
-    flare::FlareRenderer renderer;
-    renderer.init(ctx, lens, config);
+    optics::ApertureShape shape;
+    shape.blades = settings.aperture.blades;
+    shape.rotationDeg = settings.aperture.rotationDeg;
     std::vector<ParaxialComparison> out;
     for (double angle : angles) {
         const glm::dvec3 light = flare::lightFromSunAngles(angle, 0.0);
         const glm::dvec2 slope(light.x / light.z, light.y / light.z);
-        for (size_t i = 0; i < chosen.size(); ++i) {
-            const flare::SensorImage img = flare::renderSensorImage(ctx, renderer, light, settings.width, 0, int(i));
+        for (const ParaxialGhost& g : chosen) {
+            // The paraxial entrance pupil at the d line's bin (the middle wavelength).
+            const size_t mid = g.pupilRadiusMm.size() / 2;
+            const TracedGhost traced =
+                traceGhostMoments(lens, g.ghost, all.wavelengthsNm, all.weights, light, shape, settings.grid,
+                                  settings.pilotGrid, g.pupilShiftPerSlopeMm[mid] * slope, g.pupilRadiusMm[mid]);
             ParaxialComparison c;
-            c.ghost = chosen[i].ghost;
+            c.ghost = g.ghost;
             c.sunAngleDeg = angle;
-            c.traced = imageMoments(img.rgba, img.width, img.height, img.pixelWidthMm, img.pixelHeightMm);
-            c.paraxial = paraxialMoments(all, chosen[i], slope, settings.aperture);
+            c.traced = traced.passing;
+            c.paraxial = paraxialMoments(all, g, slope, settings.aperture);
             c.centroidErrorMm = glm::length(c.paraxial.centroidMm - c.traced.centroidMm);
             c.centroidErrorRel = c.traced.extentMm > 0.0 ? c.centroidErrorMm / c.traced.extentMm : 0.0;
             c.extentError = c.traced.extentMm > 0.0 ? c.paraxial.extentMm / c.traced.extentMm - 1.0 : 0.0;
             c.energyError = c.traced.energyMm2 > 0.0 ? c.paraxial.energyMm2 / c.traced.energyMm2 - 1.0 : 0.0;
-            for (double h : chosen[i].maxRelativeHeight) c.maxRelativeHeight = std::max(c.maxRelativeHeight, h);
-            // Inside the sensor: nothing in the outermost pixel ring.
-            double border = 0.0, total = 0.0;
-            for (int y = 0; y < img.height; ++y)
-                for (int x = 0; x < img.width; ++x) {
-                    const float* p = &img.rgba[(size_t(y) * img.width + x) * 4];
-                    const double v = std::abs(p[0]) + std::abs(p[1]) + std::abs(p[2]);
-                    total += v;
-                    if (x == 0 || y == 0 || x == img.width - 1 || y == img.height - 1) border += v;
-                }
-            c.insideSensor = total > 0.0 && border < 1e-4 * total;
+            for (double h : g.maxRelativeHeight) c.maxRelativeHeight = std::max(c.maxRelativeHeight, h);
+            c.clippedFraction = traced.clippedFraction;
+            c.clipped = traced.clippedFraction > settings.maxClippedFraction;
+            c.outsidePupilFraction = traced.outsidePupilFraction;
+            c.otherBranch = traced.outsidePupilFraction > settings.maxClippedFraction;
+            for (double v : g.marginalIncidenceRad) c.marginalIncidenceRad = std::max(c.marginalIncidenceRad, v);
+            for (bool iris : g.stopLimited) c.irisLimited = c.irisLimited && iris;
             out.push_back(c);
         }
     }
-    renderer.destroy();
     return out;
 }
 

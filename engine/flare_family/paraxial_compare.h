@@ -1,13 +1,14 @@
 #pragma once
 // The cheap path against the physical one, for the sun: per ghost, the paraxial sprite (paraxial_ghosts.h,
-// moments computed exactly from the aperture) against the ray-traced ghost (flare::FlareRenderer in sensor
-// mode, flare/sensor_image.h, one ghost at a time on a fixed grid). Both in photograph orientation on the
-// sensor, channel mean of the irradiance ratio: centroid (mm), extent (rms radius about the centroid, mm)
-// and energy (image sum times pixel area, mm^2).
+// moments computed exactly from the aperture) against the ray-traced ghost (traced_ghost.h: the exact CPU
+// tracer on a regular grid of rays, moments from the ray hits on the unbounded sensor plane). Both measured the
+// same way: photograph orientation, channel mean of the irradiance ratio, centroid (mm), extent = rms radius
+// about the centroid (mm), energy (mm^2: power over the sun's irradiance). A ghost whose traced bundle loses
+// more than `maxClippedFraction` of its rays to a clear aperture other than the stop is flagged `clipped`: the
+// paraxial model knows only the stop, so it cannot agree there, and the comparison says so instead of hiding it.
 
 #include "flare/aperture.h"
 #include "flare_family/paraxial_ghosts.h"
-#include "gpu/context.h"
 
 #include <glm/glm.hpp>
 
@@ -30,17 +31,22 @@ struct ParaxialComparison {
     double extentError = 0.0;         // paraxial / traced - 1
     double energyError = 0.0;         // paraxial / traced - 1
     double maxRelativeHeight = 0.0;   // paraxial, on axis: > 1 means clipped by a clear aperture
-    bool insideSensor = false;        // the traced ghost lies within the sensor (moments not cropped)
+    double clippedFraction = 0.0;     // traced: share of the rays through the stop that a clear aperture removes
+    bool clipped = false;             // clippedFraction > settings.maxClippedFraction
+    double marginalIncidenceRad = 0.0; // paraxial: the marginal ray's largest angle of incidence (radians)
+    double outsidePupilFraction = 0.0; // traced: share of the energy entering beyond 1.5 paraxial pupil radii
+    bool otherBranch = false;          // outsidePupilFraction > maxClippedFraction: rays the model cannot know
+    bool irisLimited = true;          // paraxial: the iris bounds the beam (else a lens rim: a disc)
 };
 
 struct ParaxialCompareSettings {
     flare::ApertureSettings aperture;
-    std::vector<optics::Ghost> ghosts; // empty: the `top` brightest by the paraxial estimate
+    std::vector<optics::Ghost> ghosts; // empty: the `top` brightest by the paraxial energy estimate
     int top = 8;
-    double maxRelativeHeight = 0.9;    // choose among ghosts whose paraxial beam stays inside this fraction of
-                                       // every clear aperture on axis (unclipped); <= 0: any ghost
-    int width = 192;                   // sensor image width
-    int grid = 64;                     // the traced ghosts' fixed grid
+    double fNumber = 0.0;              // 0: the lens as written (flare::lensAtFNumber)
+    double maxClippedFraction = 0.01;  // above it a ghost is flagged clipped
+    int grid = 128;                    // traced rays per side of the bundle's box, per wavelength
+    int pilotGrid = 64;                // rays per side over the front aperture that find the box
     int wavelengths = 3;
 };
 
@@ -50,7 +56,8 @@ ImageMoments imageMoments(const std::vector<float>& rgba, int width, int height,
 ImageMoments paraxialMoments(const ParaxialGhostSet& set, const ParaxialGhost& ghost, const glm::dvec2& slope,
                              const flare::ApertureSettings& aperture);
 
-std::vector<ParaxialComparison> compareParaxialWithTraced(const gpu::Context& ctx, const optics::Lens& lens,
+// Sun angles along +x. The ghosts are chosen once (on axis) and followed across the angles.
+std::vector<ParaxialComparison> compareParaxialWithTraced(const optics::Lens& lens,
                                                           const std::vector<double>& sunAnglesDeg,
                                                           const ParaxialCompareSettings& settings = {});
 

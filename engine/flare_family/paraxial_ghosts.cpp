@@ -23,8 +23,10 @@ struct Ray {
 
 struct PathResult {
     Ray sensor;
-    std::vector<double> stopHeights; // y at each stop crossing
-    std::vector<double> heights;     // |y| / semi-aperture at each refracting/reflecting step
+    std::vector<double> heights;     // y at each clear aperture met (stop crossings included), in path order
+    std::vector<double> semis;       // that aperture's semi-aperture
+    std::vector<bool> isStop;
+    double maxIncidence = 0.0;       // largest |u + y c| (paraxial angle of incidence) over the steps
     double transmission = 1.0;       // product of T (and R at the two reflections)
 };
 
@@ -40,12 +42,14 @@ PathResult trace(const optics::Lens& lens, const std::vector<optics::PathStep>& 
         const optics::Surface& s = lens.surfaces[size_t(step.surface)];
         r.y += r.u * (z[size_t(step.surface)] - zNow);
         zNow = z[size_t(step.surface)];
-        if (s.isStop()) {
-            out.stopHeights.push_back(r.y);
-            continue;
+        if (s.semiApertureMm > 0.0) {
+            out.heights.push_back(r.y);
+            out.semis.push_back(s.semiApertureMm);
+            out.isStop.push_back(s.isStop());
         }
-        if (s.semiApertureMm > 0.0) out.heights.push_back(std::abs(r.y) / s.semiApertureMm);
+        if (s.isStop()) continue;
         const double c = paraxialCurvature(s);
+        out.maxIncidence = std::max(out.maxIncidence, std::abs(r.u + r.y * c));
         if (step.reflect) {
             r.u = -r.u - 2.0 * c * r.y;
             if (energy) out.transmission *= optics::surfaceReflectance(lens, step.surface, !forward, 1.0, lambdaNm);
@@ -75,8 +79,9 @@ ParaxialGhostSet paraxialGhosts(const optics::Lens& lens, int wavelengths, const
     {
         const PathResult a = trace(lens, direct, {1.0, 0.0}, optics::kDLineNm, false);
         const PathResult b = trace(lens, direct, {0.0, 1.0}, optics::kDLineNm, false);
-        const double as = a.stopHeights.empty() ? 1.0 : a.stopHeights[0];
-        const double bs = b.stopHeights.empty() ? 0.0 : b.stopHeights[0];
+        double as = 1.0, bs = 0.0;
+        for (size_t i = 0; i < a.heights.size(); ++i)
+            if (a.isStop[i]) as = a.heights[i], bs = b.heights[i];
         set.directImagePerSlopeMm = b.sensor.y - a.sensor.y * bs / as;
     }
     const std::vector<optics::Ghost> ghosts = list.empty() ? optics::enumerateGhosts(lens) : list;
@@ -89,12 +94,14 @@ ParaxialGhostSet paraxialGhosts(const optics::Lens& lens, int wavelengths, const
             const double lambda = set.wavelengthsNm[k];
             const PathResult a = trace(lens, path, {1.0, 0.0}, lambda, true);
             const PathResult b = trace(lens, path, {0.0, 1.0}, lambda, false);
-            // The most restrictive stop crossing bounds the beam.
-            size_t best = 0;
-            for (size_t i = 1; i < a.stopHeights.size(); ++i)
-                if (std::abs(a.stopHeights[i]) > std::abs(a.stopHeights[best])) best = i;
-            const double As = a.stopHeights.empty() ? 1.0 : a.stopHeights[best];
-            const double Bs = b.stopHeights.empty() ? 0.0 : b.stopHeights[best];
+            // The ghost path's aperture stop: the clear aperture (or stop crossing) that limits the axial
+            // beam, i.e. the largest |A_i| / semi-aperture_i (Born and Wolf 4.8; usually the iris).
+            size_t lim = 0;
+            for (size_t i = 1; i < a.heights.size(); ++i)
+                if (std::abs(a.heights[i]) / a.semis[i] > std::abs(a.heights[lim]) / a.semis[lim]) lim = i;
+            const double As = a.heights.empty() ? 1.0 : a.heights[lim];
+            const double Bs = b.heights.empty() ? 0.0 : b.heights[lim];
+            const double semi = a.heights.empty() ? set.stopRadiusMm : a.semis[lim];
             const double Ag = a.sensor.y, Bg = b.sensor.y;
             if (std::abs(As) < 1e-9 || std::abs(Ag) < 1e-9 || !std::isfinite(Ag) || !std::isfinite(Bg)) {
                 pg.valid = false;
@@ -102,12 +109,21 @@ ParaxialGhostSet paraxialGhosts(const optics::Lens& lens, int wavelengths, const
             }
             const double centre = Bg - Ag * Bs / As;
             pg.centerRatio.push_back(centre / set.directImagePerSlopeMm);
-            pg.scale.push_back(Ag / As);
+            pg.scale.push_back(Ag / As * semi / set.stopRadiusMm);
+            pg.stopLimited.push_back(a.heights.empty() || a.isStop[lim]);
+            // The entrance pupil (at the first vertex): the beam of slope t enters within semi / |A_s| of
+            // -B_s t / A_s.
+            pg.pupilRadiusMm.push_back(semi / std::abs(As));
+            pg.pupilShiftPerSlopeMm.push_back(-Bs / As);
             pg.ratio.push_back(a.transmission / (Ag * Ag));
-            // On axis the marginal beam enters at y = r_stop / As: heights scale linearly.
-            double worst = 0.0;
-            for (double h : a.heights) worst = std::max(worst, h * set.stopRadiusMm / std::abs(As));
-            pg.maxRelativeHeight.push_back(worst);
+            // The next most restrictive aperture, relative to the limiting one (on axis <= 1 by construction;
+            // near 1 the ghost is vignetted as soon as the light leaves the axis).
+            double next = 0.0;
+            for (size_t i = 0; i < a.heights.size(); ++i)
+                if (i != lim) next = std::max(next, std::abs(a.heights[i]) / a.semis[i] * semi / std::abs(As));
+            pg.maxRelativeHeight.push_back(next);
+            // The marginal ray (entrance height semi / |A_s|, parallel): its largest angle of incidence.
+            pg.marginalIncidenceRad.push_back(a.maxIncidence * semi / std::abs(As));
             pg.peakRgb += set.weights[k] * pg.ratio.back();
         }
         set.ghosts.push_back(pg);

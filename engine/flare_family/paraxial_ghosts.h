@@ -12,6 +12,11 @@
 // stop crossings (b < stop < a) the most restrictive crossing (largest |A_s|) bounds the beam.
 // Formulas in the slope form are direction-independent: refraction n2 u2 = n1 u1 - y c (n2 - n1),
 // reflection u2 = -u1 - 2 c y, transfer y2 = y1 + u dz (dz < 0 going back).
+// The aperture that bounds the beam is the ghost path's own aperture stop: among every clear aperture on the
+// path and every crossing of the iris, the one with the largest |A_i| / semi-aperture_i (the textbook rule
+// for a system's aperture stop). Usually the iris: then the ghost is the iris's image (its blades); when a
+// lens rim limits the beam (a ghost whose path images the iris larger than the front element) the ghost is a
+// disc, the image of that rim, centred by the same formula with that rim's (A_i, B_i).
 
 #include "optics/ghosts.h"
 #include "optics/lens.h"
@@ -25,10 +30,19 @@ namespace fl::flare_family {
 struct ParaxialGhost {
     optics::Ghost ghost;
     std::vector<double> centerRatio;   // per wavelength: ghost centre / direct image position
-    std::vector<double> scale;         // per wavelength: sensor mm per stop mm (signed)
+    std::vector<double> scale;         // per wavelength: the sprite's radius over the iris radius (signed:
+                                       // negative = point-mirrored); sensor mm per iris mm when stopLimited
+    std::vector<double> pupilRadiusMm;       // per wavelength: the ghost's entrance pupil at the first vertex
+    std::vector<double> pupilShiftPerSlopeMm; // per wavelength: its centre per unit slope t of the light
+    std::vector<bool> stopLimited;     // per wavelength: the iris bounds the beam (else a lens rim: a disc)
     std::vector<double> ratio;         // per wavelength: irradiance ratio g inside the ghost
-    std::vector<double> maxRelativeHeight; // per wavelength: on axis, largest |y| / semi-aperture of the
-                                           // marginal beam over the path's surfaces but the stop (> 1: clipped)
+    std::vector<double> maxRelativeHeight; // per wavelength: on axis, the next most restrictive aperture's
+                                           // |y| / semi-aperture for the marginal beam (<= 1; near 1: vignetted
+                                           // as soon as the light leaves the axis)
+    std::vector<double> marginalIncidenceRad; // per wavelength: on axis, the marginal ray's largest paraxial
+                                              // angle of incidence |u + y c| over the path: the model's own
+                                              // measure of how paraxial the ghost is (aberrations grow as its
+                                              // square)
     bool valid = false;                // false: the stop is imaged to a point or at infinity (A_s ~ 0)
     glm::dvec3 peakRgb{0.0};           // sum_k weight_k g_k (an upper bound of the ghost's peak)
 };

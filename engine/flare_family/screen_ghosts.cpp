@@ -61,7 +61,8 @@ void ScreenGhostPass::appendSprites(const FlareSource& s, uint32_t index, const 
             sp.centerHalfSize = glm::vec4(glm::vec2(s.ndc * g.centerRatio[k]), float(-2.0 * halfMm / frame.frameWidthMm),
                                           float(2.0 * halfMm / frame.frameHeightMm));
             sp.color = glm::vec4(glm::vec3(color), float(index));
-            sp.params = glm::vec4(0.0f, float(edge), 0.0f, 0.0f);
+            // kind 0: the iris's image (aperture texture); 3: a lens rim bounds the beam (a disc).
+            sp.params = glm::vec4(g.stopLimited[k] ? 0.0f : 3.0f, float(edge), 0.0f, 0.0f);
             if (out.size() < size_t(settings_.maxSprites)) out.push_back(sp);
         }
     }

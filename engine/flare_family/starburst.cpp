@@ -6,6 +6,7 @@
 #include "optics/spectrum.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -161,7 +162,11 @@ void StarburstPass::build() {
         c[2 * i] = transmission_[i];
         c[2 * i + 1] = 0.0f;
     }
+    // Wall times of the once-per-aperture work (submitted and waited: on lavapipe the GPU work itself).
+    const auto fftStart = std::chrono::steady_clock::now();
     fftForward2D(ctx, fft_, uint32_t(n));
+    const auto fftEnd = std::chrono::steady_clock::now();
+    fftMs_ = std::chrono::duration<double, std::milli>(fftEnd - fftStart).count();
 
     // Wavelengths and their RGB weights; the angle of one frequency bin scales exactly with lambda.
     std::vector<double> lambdas = settings_.wavelengthsNm.empty()
@@ -187,6 +192,7 @@ void StarburstPass::build() {
     raw_ = gpu::createImage2D(ctx, {uint32_t(m), uint32_t(m)}, VK_FORMAT_R32G32B32A32_SFLOAT, usage);
     filtered_ = gpu::createImage2D(ctx, {uint32_t(m), uint32_t(m)}, VK_FORMAT_R32G32B32A32_SFLOAT, usage);
     const uint32_t groups = uint32_t((m + 7) / 8);
+    const auto filterStart = std::chrono::steady_clock::now();
     gpu::submitNow(ctx, [&](VkCommandBuffer cmd) {
         imageBarrier(cmd, raw_.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL);
         imageBarrier(cmd, filtered_.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL);
@@ -215,6 +221,7 @@ void StarburstPass::build() {
         vkCmdDispatch(cmd, groups, groups, 1);
         imageBarrier(cmd, filtered_.image, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     });
+    spectrumFilterMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - filterStart).count();
     gpu::destroyBuffer(ctx, lambdaBuffer);
 
     // Threshold reference: the mean over the ring at a quarter of the half angle.

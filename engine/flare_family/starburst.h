@@ -59,6 +59,10 @@ public:
     // The pattern's value (sr^-1) on the ring at a quarter of halfAngleRad (threshold reference).
     double ringValue() const { return ringValue_; }
     uint32_t spritesDrawn() const { return sprites_; }
+    // Wall time of the last aperture change's work: the FFT (VkFFT plan and transform) and the spectrum and
+    // filter dispatches, each submitted and waited for.
+    double fftMs() const { return fftMs_; }
+    double spectrumFilterMs() const { return spectrumFilterMs_; }
     // For tests: |F|^2 (n x n, unshifted, as VkFFT wrote it), the transmission, the raw and filtered texture.
     std::vector<float> readPowerSpectrum() const;
     const std::vector<float>& transmission() const { return transmission_; }
@@ -70,7 +74,7 @@ private:
     void build();
     const gpu::Context* ctx_ = nullptr;
     StarburstSettings settings_;
-    double pupilMm_ = 0.0, halfAngleRad_ = 0.0, ringValue_ = 0.0;
+    double pupilMm_ = 0.0, halfAngleRad_ = 0.0, ringValue_ = 0.0, fftMs_ = 0.0, spectrumFilterMs_ = 0.0;
     std::vector<float> transmission_;
     gpu::Buffer fft_;
     gpu::Image raw_, filtered_, dummyField_;

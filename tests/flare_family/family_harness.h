@@ -6,6 +6,7 @@
 #include "optics/lens_io.h"
 #include "render/session.h"
 
+#include <filesystem>
 #include <functional>
 
 namespace fl::test {
@@ -63,6 +64,42 @@ inline FamilyRender renderFamily(const std::string& scenePath, uint32_t w, uint3
     render::tearDownScene(session.context(), session.renderer(), *scene);
     out.validationMessages = session.shutdown();
     return out;
+}
+
+// A ground plane (y = 0) seen from y = 1 looking along -Z; point lights at the given positions.
+inline std::string sceneWithLights(const std::string& name, const std::vector<glm::dvec3>& lights,
+                                   double intensityCd = 2000.0) {
+    TestScene s;
+    s.materials.push_back({{"pbrMetallicRoughness", {{"baseColorFactor", {0.5, 0.5, 0.5, 1.0}}, {"metallicFactor", 0.0}}}});
+    for (size_t i = 0; i < lights.size(); ++i) {
+        s.lights.push_back({{"type", "point"}, {"intensity", intensityCd}, {"color", {1.0, 1.0, 1.0}}});
+        s.extraNodes.push_back({{"translation", {lights[i].x, lights[i].y, lights[i].z}},
+                                {"extensions", {{"KHR_lights_punctual", {{"light", int(i)}}}}}});
+    }
+    const std::string dir = std::filesystem::temp_directory_path() / ("flarelab_ff_" + name);
+    std::filesystem::create_directories(dir);
+    return writeTestScene(dir, s);
+}
+
+inline void lookAlongMinusZ(render::FrameSettings& s) {
+    s.camera.positionWorld = {0.0f, 1.0f, 0.0f};
+    s.camera.targetWorld = {0.0f, 1.0f, -10.0f};
+    s.camera.upWorld = {0.0f, 1.0f, 0.0f};
+    s.camera.verticalFovDeg = 40.0f;
+}
+
+inline flare_family::FlareFamilySettings nothing() {
+    flare_family::FlareFamilySettings fs;
+    fs.starburst = fs.screenGhosts = fs.anamorphic = false;
+    return fs;
+}
+
+inline flare_family::FlareFamilySettings screenOnly() {
+    flare_family::FlareFamilySettings fs;
+    fs.starburst = false;
+    fs.screenGhosts = true;
+    fs.screenSettings.cullThreshold = 1e-6;
+    return fs;
 }
 
 } // namespace fl::test
