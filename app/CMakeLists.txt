@@ -9,7 +9,11 @@ add_executable(flarelab
     cmd_capture_script.cpp
     cmd_lens.cpp
     cmd_reference.cpp
-    cmd_validation.cpp)
+    cmd_validation.cpp
+    viewer.cpp
+    viewer_camera.cpp
+    viewer_keys.cpp
+    viewer_overlay.cpp)
 target_link_libraries(flarelab PRIVATE flarelab_engine CLI11::CLI11)
 target_compile_options(flarelab PRIVATE -Wno-deprecated-declarations)
 add_dependencies(flarelab flarelab_shaders)

@@ -1,10 +1,11 @@
-// `flarelab capture` (headless, a folder of frames), `flarelab render` (headless, one file) and
-// `flarelab view` (window): the same frame through two presenters.
+// `flarelab capture` (headless, a folder of frames) and `flarelab render` (headless, one file); `flarelab view`
+// (the same frame in a window) is app/viewer.cpp.
 #include "cli_checks.h"
 #include "commands.h"
 #include "frame_options.h"
 #include "frame_session.h"
 #include "capture_script.h"
+#include "viewer.h"
 
 #include "capture/image_io.h"
 #include "overlay/overlay.h"
@@ -18,9 +19,6 @@
 #include "render/scene_setup.h"
 #include "render/session.h"
 #include "scene/exposure.h"
-
-#define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h>
 
 #include <algorithm>
 #include <optional>
@@ -113,6 +111,8 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
     cmd->add_option("--coating-offset-nm", f.coatingOffsetNm, "Added to the thickness of every coating layer (nm)")
         ->check(finiteNumber())
         ->check(CLI::Range(-500.0, 500.0));
+    cmd->add_option("--coatings", f.coatings, "Lens coatings: on (as the prescription) or off (bare surfaces)")
+        ->check(CLI::IsMember({"on", "off"}));
     cmd->add_option("--flare-resolution", f.resolutionDivisor,
                     "Draw the ghosts at 1/N of the frame size and upsample (1, 2, 4 or 8; default 4)")
         ->check(CLI::IsMember({1, 2, 4, 8}));
@@ -181,17 +181,21 @@ void printMedianTimings(HeadlessFrame& frame, int frames) {
     }
 }
 
-void runCapture(const FrameOptions& o) {
+void runCapture(const FrameOptions& o, const ViewerExtras& extras) {
     namespace fs = std::filesystem;
     std::error_code ec;
     fs::create_directories(o.out, ec);
     if (!fs::is_directory(o.out))
         throwUserError(o.out, 0, "--out: cannot create this folder");
     auto start = std::chrono::steady_clock::now();
+    CaptureExtras overlayAndCompare;
+    overlayAndCompare.load(extras);
     HeadlessFrame frame(o);
+    overlayAndCompare.attach(frame, extras);
     frame.draw();
     std::vector<float> hdr = frame.session.renderer().readbackHdr();
     std::vector<uint8_t> ldr = frame.session.presenter().readbackRgba8(frame.target);
+    overlayAndCompare.detach(frame);
     checkFinite(hdr, o.out);
     std::string exrPath = (fs::path(o.out) / "frame_0000.exr").string();
     std::string pngPath = (fs::path(o.out) / "frame_0000.png").string();
@@ -256,317 +260,6 @@ void runRender(const FrameOptions& o, bool termLayers) {
     commandExitCode() = frame.finish();
 }
 
-struct ViewState {
-    bool reloadRequested = false;
-    bool screenshotRequested = false;
-    bool help = false;
-    bool overlay = true;
-    bool nextLens = false;
-    std::string shaderError; // the last failed shader reload, shown in the overlay until a reload works
-    std::vector<std::pair<int, int>> pending; // key presses (key, mods) since the last frame
-};
-
-// Keys of the viewer (also the help panel's text).
-const char* kViewerHelp[] = {
-    "H / F1   this help",        "O        overlay on/off",
-    "V        next debug view",  "N        next ghost alone (B: all ghosts)",
-    "arrows   move the sun",     "+ / -    exposure +-0.5 EV",
-    "T        next tone mapper", "L        next lens of lenses/",
-    "R        reload shaders",
-    "P        screenshot (PNG)", "Esc      quit",
-};
-
-int keyFromName(const std::string& name) {
-    static const std::map<std::string, int> names = {
-        {"V", GLFW_KEY_V},         {"N", GLFW_KEY_N},     {"B", GLFW_KEY_B},         {"H", GLFW_KEY_H},
-        {"O", GLFW_KEY_O},         {"T", GLFW_KEY_T},     {"R", GLFW_KEY_R},         {"P", GLFW_KEY_P},
-        {"Left", GLFW_KEY_LEFT},   {"Right", GLFW_KEY_RIGHT}, {"Up", GLFW_KEY_UP},   {"Down", GLFW_KEY_DOWN},
-        {"L", GLFW_KEY_L}, {"Plus", GLFW_KEY_EQUAL},  {"Minus", GLFW_KEY_MINUS}, {"F1", GLFW_KEY_F1},   {"Escape", GLFW_KEY_ESCAPE}};
-    auto it = names.find(name);
-    if (it == names.end())
-        throwUserError("--keys: unknown key '" + name + "' (V N B H O T R P Left Right Up Down Plus Minus F1 Escape)");
-    return it->second;
-}
-
-void buildViewerOverlay(overlay::OverlayBuilder& ov, const ViewState& st, const render::FrameSettings& settings,
-                        const FlareHook& flare, const std::vector<gpu::GpuTimer::Scope>& timings, VkExtent2D extent) {
-    ov.clear();
-    if (!st.overlay)
-        return;
-    const glm::vec4 white(1.0f), dim(0.0f, 0.0f, 0.0f, 0.6f), accent(1.0f, 0.8f, 0.3f, 1.0f);
-    std::vector<std::string> lines;
-    char line[256];
-    if (flare.enabled) {
-        glm::dvec2 sun = flare::sunAnglesDeg(flare::lightDirectionLens(settings));
-        std::snprintf(line, sizeof(line), "%s  f %.1f mm  N %.2f", flare.renderer.lens().name.c_str(), flare.camera.eflMm,
-                      flare.camera.workingFNumber);
-        lines.push_back(line);
-        std::snprintf(line, sizeof(line), "sun %.1f, %.1f deg (visible %.0f%%)  view %s%s", sun.x, sun.y,
-                      100.0 * flare.sunVisibility, flare::flareViewName(flare.view),
-                      flare.solo >= 0 ? (" ghost " + optics::ghostLabel(flare.renderer.upload().ghostList[size_t(flare.solo)])).c_str() : "");
-        lines.push_back(line);
-    }
-    std::snprintf(line, sizeof(line), "EV100 %.1f  exposure %.3g", settings.ev100, settings.exposure);
-    lines.push_back(line);
-    double total = 0.0;
-    std::string passes;
-    for (const gpu::GpuTimer::Scope& t : timings) {
-        total += t.milliseconds;
-        char p[96];
-        std::snprintf(p, sizeof(p), "%s %.1f  ", t.name.c_str(), t.milliseconds);
-        passes += p;
-    }
-    std::snprintf(line, sizeof(line), "GPU %.1f ms", total);
-    lines.push_back(line);
-    if (!passes.empty())
-        lines.push_back(passes);
-    lines.push_back("H: help");
-    float y = 8.0f, width = 0.0f;
-    for (const std::string& l : lines)
-        width = std::max(width, overlay::OverlayBuilder::textSize(l, 2.0f).x);
-    ov.rect(4.0f, 4.0f, width + 12.0f, float(lines.size()) * 22.0f + 8.0f, dim);
-    for (const std::string& l : lines) {
-        ov.text(10.0f, y, l, white, 2.0f);
-        y += 22.0f;
-    }
-    if (!st.shaderError.empty()) {
-        // The compiler's first lines, in red along the bottom: the old shaders keep running meanwhile.
-        std::vector<std::string> errorLines{"shader reload failed (old shaders kept):"};
-        std::string rest = st.shaderError;
-        while (!rest.empty() && errorLines.size() < 6) {
-            size_t nl = rest.find('\n');
-            errorLines.push_back(rest.substr(0, nl));
-            rest = nl == std::string::npos ? "" : rest.substr(nl + 1);
-        }
-        float ey = float(extent.height) - 22.0f * float(errorLines.size()) - 8.0f;
-        ov.rect(0.0f, ey - 4.0f, float(extent.width), 22.0f * float(errorLines.size()) + 12.0f,
-                glm::vec4(0.25f, 0.0f, 0.0f, 0.85f));
-        for (const std::string& l : errorLines) {
-            ov.text(8.0f, ey, l, glm::vec4(1.0f, 0.45f, 0.4f, 1.0f), 2.0f);
-            ey += 22.0f;
-        }
-    }
-    if (st.help) {
-        const float h = 50.0f + 22.0f * float(std::size(kViewerHelp));
-        float hx = float(extent.width) * 0.5f - 230.0f, hy = float(extent.height) * 0.5f - h * 0.5f;
-        ov.rect(hx, hy, 460.0f, h, glm::vec4(0.0f, 0.0f, 0.0f, 0.8f));
-        ov.text(hx + 12.0f, hy + 10.0f, "flarelab viewer keys", accent, 2.0f);
-        for (size_t i = 0; i < std::size(kViewerHelp); ++i)
-            ov.text(hx + 12.0f, hy + 40.0f + float(i) * 22.0f, kViewerHelp[i], white, 2.0f);
-    }
-}
-
-// Applies one key press to the viewer's state.
-void handleKey(int key, int mods, ViewState& st, render::Session& session, render::FrameSettings& settings,
-               FlareHook& flare, render::LoadedScene& scene) {
-    switch (key) {
-    case GLFW_KEY_ESCAPE: glfwSetWindowShouldClose(session.window(), GLFW_TRUE); break;
-    case GLFW_KEY_R: st.reloadRequested = true; break;
-    case GLFW_KEY_P: st.screenshotRequested = true; break;
-    case GLFW_KEY_H:
-    case GLFW_KEY_F1: st.help = !st.help; break;
-    case GLFW_KEY_O: st.overlay = !st.overlay; break;
-    case GLFW_KEY_L: st.nextLens = true; break;
-    case GLFW_KEY_T:
-        settings.tonemapper = render::Tonemapper((int(settings.tonemapper) + 1) % 3);
-        break;
-    case GLFW_KEY_EQUAL:
-    case GLFW_KEY_KP_ADD:
-    case GLFW_KEY_MINUS:
-    case GLFW_KEY_KP_SUBTRACT: {
-        settings.ev100 += (key == GLFW_KEY_MINUS || key == GLFW_KEY_KP_SUBTRACT) ? 0.5 : -0.5; // brighter on +
-        settings.exposure = scene::exposureFromEv100(float(settings.ev100));
-        break;
-    }
-    case GLFW_KEY_V:
-        if (flare.enabled) {
-            static const flare::FlareView order[] = {flare::FlareView::Beauty, flare::FlareView::Flare,
-                                                     flare::FlareView::Reldist, flare::FlareView::Area,
-                                                     flare::FlareView::Aperture, flare::FlareView::Grid};
-            size_t i = 0;
-            while (i < std::size(order) && order[i] != flare.view)
-                ++i;
-            flare.view = order[(i + 1) % std::size(order)];
-            flare.attach(session);
-        }
-        break;
-    case GLFW_KEY_N:
-    case GLFW_KEY_B:
-        if (flare.enabled) {
-            const int count = int(flare.renderer.upload().ghostList.size());
-            flare.solo = key == GLFW_KEY_B ? -1 : (flare.solo + 1) % std::max(count, 1);
-            flare.view = flare.solo >= 0 ? flare::FlareView::Ghost : flare::FlareView::Beauty;
-            flare.attach(session);
-        }
-        break;
-    case GLFW_KEY_LEFT:
-    case GLFW_KEY_RIGHT:
-    case GLFW_KEY_UP:
-    case GLFW_KEY_DOWN: {
-        // Turn the sun about the camera's up or right axis by 1 degree (5 with Shift).
-        const double step = glm::radians((mods & GLFW_MOD_SHIFT) ? 5.0 : 1.0);
-        glm::dvec3 forward = glm::normalize(glm::dvec3(settings.camera.targetWorld - settings.camera.positionWorld));
-        glm::dvec3 up(settings.camera.upWorld);
-        glm::dvec3 right = glm::normalize(glm::cross(forward, up));
-        glm::dvec3 axis = (key == GLFW_KEY_LEFT || key == GLFW_KEY_RIGHT) ? glm::cross(right, forward) : right;
-        double angle = (key == GLFW_KEY_LEFT || key == GLFW_KEY_DOWN) ? step : -step;
-        if (key == GLFW_KEY_UP || key == GLFW_KEY_DOWN)
-            angle = -angle;
-        glm::dvec3 d(settings.sun.directionToSunWorld);
-        d = d * std::cos(angle) + glm::cross(axis, d) * std::sin(angle) + axis * glm::dot(axis, d) * (1 - std::cos(angle));
-        settings.sun.directionToSunWorld = glm::vec3(glm::normalize(d));
-        if (scene.gpu && settings.sunLight >= 0)
-            scene.gpu->lights[size_t(settings.sunLight)].directionWorld = -settings.sun.directionToSunWorld;
-        break;
-    }
-    default: break;
-    }
-}
-
-void runView(const FrameOptions& options, uint32_t maxFrames, bool noVsync, const std::string& screenshot,
-             const std::string& keys, bool noOverlay, const std::string& scriptPath) {
-    // A capture script previewed in the window: its scene, lens and size, its frames in a loop.
-    std::optional<CaptureScript> script;
-    if (!scriptPath.empty())
-        script = loadCaptureScript(scriptPath);
-    FrameOptions o = script ? optionsFor(*script, options) : options;
-    std::vector<int> scriptedKeys;
-    for (size_t start = 0; !keys.empty() && start <= keys.size();) {
-        size_t end = keys.find(',', start);
-        scriptedKeys.push_back(keyFromName(trim(keys.substr(start, end == std::string::npos ? std::string::npos : end - start))));
-        if (end == std::string::npos)
-            break;
-        start = end + 1;
-    }
-    render::SessionOptions so = sessionOptions(o, true);
-    so.vsync = !noVsync;
-    render::Session session;
-    session.init(so);
-    render::FrameSettings settings;
-    render::SceneSetupOptions setup;
-    setup.scenePath = o.scene;
-    setup.cameraIndex = o.camera;
-    setup.environmentPath = o.environment;
-    setup.environmentNits = o.environmentNits;
-    std::unique_ptr<render::LoadedScene> scene =
-        render::setUpScene(session.context(), session.renderer(), setup, settings);
-    applyFrameOptions(o, *scene, settings);
-    if (script && script->ev100) {
-        settings.ev100 = *script->ev100;
-        settings.exposure = scene::exposureFromEv100(float(settings.ev100));
-    }
-    const render::Camera sceneCamera = settings.camera;
-    FlareHook flareHook;
-    flareHook.occluders = &scene->cpu;
-    flareHook.lights = scene->gpu ? &scene->gpu->lights : nullptr;
-    flareHook.init(o, session, settings);
-    FrameOptions lensOptions = o; // the viewer's current lens (L cycles it)
-    std::error_code lensError;
-    auto lensTime = lensOptions.flare.lens.empty() ? std::filesystem::file_time_type{}
-                                                   : std::filesystem::last_write_time(lensOptions.flare.lens, lensError);
-
-    ViewState state;
-    state.overlay = !noOverlay;
-    glfwSetWindowUserPointer(session.window(), &state);
-    glfwSetKeyCallback(session.window(), [](GLFWwindow* w, int key, int, int action, int mods) {
-        auto* st = static_cast<ViewState*>(glfwGetWindowUserPointer(w));
-        if (action == GLFW_PRESS || action == GLFW_REPEAT)
-            st->pending.push_back({key, mods});
-    });
-    overlay::OverlayBuilder overlayBuilder;
-    session.renderer().setOverlay(&overlayBuilder);
-
-    uint32_t frames = 0;
-    gpu::PresentTarget last;
-    bool haveLast = false;
-    while (session.presenter().pollEvents()) {
-        // Simulated key presses (--keys): one a frame from the second frame on, as a user would type them.
-        if (frames >= 1 && !scriptedKeys.empty() && frames - 1 < scriptedKeys.size())
-            state.pending.push_back({scriptedKeys[frames - 1], 0});
-        if (script)
-            applyScriptFrame(evaluateFrame(*script, int(frames % uint32_t(script->frameCount))), sceneCamera, lensOptions,
-                             session, settings, flareHook, *scene);
-        for (const auto& [key, mods] : state.pending)
-            handleKey(key, mods, state, session, settings, flareHook, *scene);
-        state.pending.clear();
-        // The lens: the next one of lenses/ on L, and the same one again when its file changed on disk.
-        std::error_code ec;
-        const bool changed = !lensOptions.flare.lens.empty() &&
-                             std::filesystem::last_write_time(lensOptions.flare.lens, ec) != lensTime && !ec;
-        if (state.nextLens || changed) {
-            if (state.nextLens) {
-                std::vector<std::string> lenses;
-                for (const auto& e : std::filesystem::directory_iterator(dataDir() / "lenses", ec))
-                    if (e.path().extension() == ".lens")
-                        lenses.push_back(e.path().string());
-                std::sort(lenses.begin(), lenses.end());
-                if (!lenses.empty()) {
-                    auto it = std::find(lenses.begin(), lenses.end(), lensOptions.flare.lens);
-                    lensOptions.flare.lens = (it == lenses.end() || it + 1 == lenses.end()) ? lenses.front() : *(it + 1);
-                }
-            }
-            state.nextLens = false;
-            session.frameLoop().waitIdle();
-            flareHook.destroy();
-            try {
-                flareHook.init(lensOptions, session, settings);
-                std::fprintf(stderr, "flarelab: lens %s\n", lensOptions.flare.lens.c_str());
-            } catch (const UserError& e) {
-                // A lens file with a mistake (being edited): say so and keep running without flare.
-                std::fprintf(stderr, "flarelab: %s\n", e.what());
-                FlareHook::detach(session);
-            }
-            lensTime = std::filesystem::last_write_time(lensOptions.flare.lens, ec);
-        }
-        if (state.reloadRequested) {
-            state.reloadRequested = false;
-            std::string log, error;
-            bool compiled = gpu::recompileShaders(log);
-            if (!compiled || !session.renderer().reloadPipelines(error)) {
-                std::string message = compiled ? error : log;
-                std::fprintf(stderr, "flarelab: shader reload failed, keeping the old shaders:\n%s\n", message.c_str());
-                glfwSetWindowTitle(session.window(), "flarelab - shader error (see terminal)");
-                state.shaderError = message;
-            } else {
-                std::fprintf(stderr, "flarelab: shaders reloaded\n");
-                glfwSetWindowTitle(session.window(), so.title.c_str());
-                state.shaderError.clear();
-            }
-        }
-        buildViewerOverlay(overlayBuilder, state, settings, flareHook, session.frameLoop().lastTimings(),
-                           session.presenter().extent());
-        bool drawn = session.frameLoop().runFrame(
-            [&](VkCommandBuffer cmd, const gpu::PresentTarget& t, gpu::GpuTimer& timer) {
-                session.renderer().record(cmd, t, timer, settings);
-            },
-            &last);
-        if (!drawn) {
-            glfwWaitEventsTimeout(0.05);
-            continue;
-        }
-        haveLast = true;
-        ++frames;
-        if (state.screenshotRequested) {
-            state.screenshotRequested = false;
-            std::vector<uint8_t> pixels = session.presenter().readbackRgba8(last);
-            writePng("flarelab-screenshot.png", int(last.extent.width), int(last.extent.height), pixels);
-            std::fprintf(stderr, "flarelab: wrote flarelab-screenshot.png\n");
-        }
-        if (maxFrames && frames >= maxFrames)
-            break;
-    }
-    session.frameLoop().waitIdle();
-    if (!screenshot.empty() && haveLast) {
-        std::vector<uint8_t> pixels = session.presenter().readbackRgba8(last);
-        writePng(screenshot, int(last.extent.width), int(last.extent.height), pixels);
-        std::printf("wrote %s after %u frames\n", screenshot.c_str(), frames);
-    }
-    session.renderer().setOverlay(nullptr);
-    flareHook.destroy();
-    render::tearDownScene(session.context(), session.renderer(), *scene);
-    commandExitCode() = finish(session);
-}
-
 } // namespace
 
 void registerFrameCommands(CLI::App& app) {
@@ -576,13 +269,18 @@ void registerFrameCommands(CLI::App& app) {
     capture->add_option("--out", captureOptions.out, "Output folder")->required();
     static std::string captureFrames;
     static bool captureResume = false;
+    static ViewerExtras captureExtras;
+    addViewerExtras(capture, captureExtras);
     capture->add_option("--frames", captureFrames, "Capture scripts: render only frames A-B (e.g. 0-11)");
     capture->add_flag("--resume", captureResume, "Capture scripts: skip frames whose files are already there");
     capture->callback([] {
-        if (std::filesystem::path(captureOptions.scene).extension() == ".json")
+        if (std::filesystem::path(captureOptions.scene).extension() == ".json") {
+            if (captureExtras.crossSection || !captureExtras.reference.empty())
+                throwUserError("--cross-section and --reference: for one frame, not for capture scripts");
             runScriptCapture(captureOptions.scene, captureOptions, captureFrames, captureResume);
-        else
-            runCapture(captureOptions);
+        } else {
+            runCapture(captureOptions, captureExtras);
+        }
     });
 
     static FrameOptions renderOptions;
@@ -594,23 +292,7 @@ void registerFrameCommands(CLI::App& app) {
                                              "ambient terms as layers");
     render->callback([] { runRender(renderOptions, termLayers); });
 
-    static FrameOptions viewOptions;
-    static uint32_t maxFrames = 0;
-    static bool noVsync = false;
-    static std::string screenshot;
-    static bool viewNoOverlay = false;
-    CLI::App* view = app.add_subcommand("view", "Open the viewer window");
-    addFrameOptions(view, viewOptions);
-    view->add_option("--frames", maxFrames, "Quit after this many frames (0: run until closed)");
-    view->add_flag("--no-vsync", noVsync, "Present without waiting for vertical sync");
-    view->add_option("--screenshot", screenshot, "Write the last frame as PNG when the viewer quits");
-    static std::string viewScript;
-    view->add_option("--script", viewScript, "Preview a capture script (scripts/README.md) in a loop")
-        ->check(CLI::ExistingFile);
-    static std::string keys;
-    view->add_option("--keys", keys, "Simulated key presses, one a frame, e.g. V,V,Right,N (for scripted checks)");
-    view->add_flag("--no-overlay", viewNoOverlay, "Start with the overlay hidden (O toggles it)");
-    view->callback([] { runView(viewOptions, maxFrames, noVsync, screenshot, keys, viewNoOverlay, viewScript); });
+    registerViewCommand(app);
 
 }
 

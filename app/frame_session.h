@@ -55,6 +55,9 @@ struct FlareHook {
             return;
         optics::Lens lens = optics::readLens(f.lens, {f.config});
         lens.coatingThicknessOffsetNm = f.coatingOffsetNm;
+        if (f.coatings == "off")
+            for (optics::Surface& surface : lens.surfaces)
+                surface.coating = {};
         flare_family::FlareFamilySettings familySettings;
         familySettings.anamorphic = flare_family::defaultAnamorphic(lens);
         if (f.parts != "auto") {

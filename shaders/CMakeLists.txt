@@ -11,6 +11,7 @@ set(FLARELAB_SHADERS
     shadow.frag
     overlay.vert
     overlay.frag
+    image_compare.frag
     test_flat.vert
     test_flat.frag
     flare_trace.comp

@@ -1,40 +1,14 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #include "shared.h"
+#include "tonemap_curves.h"
 // Pre-exposed HDR -> display. The output image has an sRGB format, so the hardware encodes; we write linear.
 layout(set = 0, binding = 0) uniform Frame { FrameConstants frame; };
 layout(set = 0, binding = 1) uniform sampler2D hdr;
 layout(location = 0) in vec2 inUv;
 layout(location = 0) out vec4 outColor;
 
-// Khronos PBR Neutral tone mapper (Khronos 3D Formats WG, 2024 reference).
-vec3 pbrNeutral(vec3 color) {
-    const float startCompression = 0.8 - 0.04;
-    const float desaturation = 0.15;
-    float x = min(color.r, min(color.g, color.b));
-    float offset = x < 0.08 ? x - 6.25 * x * x : 0.04;
-    color -= offset;
-    float peak = max(color.r, max(color.g, color.b));
-    if (peak < startCompression)
-        return color;
-    const float d = 1.0 - startCompression;
-    float newPeak = 1.0 - d * d / (peak + d - startCompression);
-    color *= newPeak / peak;
-    float g = 1.0 - 1.0 / (desaturation * (peak - newPeak) + 1.0);
-    return mix(color, vec3(newPeak), g);
-}
-
-// Narkowicz 2015 fit of the ACES RRT+ODT.
-vec3 acesFit(vec3 x) {
-    return clamp((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14), 0.0, 1.0);
-}
-
 void main() {
-    vec3 color = max(texelFetch(hdr, ivec2(gl_FragCoord.xy), 0).rgb, vec3(0.0));
-    int mapper = int(frame.display.y);
-    if (mapper == FL_TONEMAP_PBR_NEUTRAL)
-        color = pbrNeutral(color);
-    else if (mapper == FL_TONEMAP_ACES_FIT)
-        color = acesFit(color);
-    outColor = vec4(clamp(color, 0.0, 1.0), 1.0);
+    vec3 color = texelFetch(hdr, ivec2(gl_FragCoord.xy), 0).rgb;
+    outColor = vec4(toneMap(color, int(frame.display.y)), 1.0);
 }

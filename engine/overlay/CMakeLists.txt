@@ -1,2 +1,4 @@
 target_sources(flarelab_engine PRIVATE
-    overlay.cpp)
+    overlay.cpp
+    lens_panel.cpp
+    time_graph.cpp)

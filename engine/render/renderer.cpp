@@ -446,6 +446,11 @@ void Renderer::record(VkCommandBuffer cmd, const gpu::PresentTarget& target, gpu
                           gpu::writeImage(1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, &hdrInfo)});
     vkCmdDraw(cmd, 3, 1, 0, 0);
     timer.end(cmd);
+    if (displayPass_) {
+        timer.begin(cmd, "compare");
+        displayPass_(cmd, DisplayPassInfo{hdr_.view, target.extent, ubo.buffer});
+        timer.end(cmd);
+    }
     if (overlay_ && !overlay_->empty()) {
         timer.begin(cmd, "overlay");
         recordOverlay(cmd, target.extent, slot);

@@ -66,6 +66,15 @@ struct HdrPassInfo {
 };
 using HdrPass = std::function<void(VkCommandBuffer, const HdrPassInfo&, gpu::GpuTimer&)>;
 
+// What a pass drawn over the tone-mapped frame (before the overlay) gets: the output attachment is bound
+// (the presenter's format), the HDR target can be sampled (SHADER_READ_ONLY_OPTIMAL).
+struct DisplayPassInfo {
+    VkImageView hdrView;
+    VkExtent2D extent;
+    VkBuffer frameUniform;   // FrameConstants
+};
+using DisplayPass = std::function<void(VkCommandBuffer, const DisplayPassInfo&)>;
+
 class Renderer {
 public:
     static constexpr VkFormat kHdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
@@ -85,6 +94,8 @@ public:
     void setOverlay(const overlay::OverlayBuilder* overlay) { overlay_ = overlay; }
     // Passes drawn into the HDR target after the scene, before tone mapping (lens flare).
     void setHdrPasses(std::vector<HdrPass> passes) { hdrPasses_ = std::move(passes); }
+    // Drawn over the tone-mapped frame, before the overlay (the viewer's reference comparison); {}: none.
+    void setDisplayPass(DisplayPass pass) { displayPass_ = std::move(pass); }
     // Records the whole frame into `cmd`, leaving target.image in target.finalLayout.
     void record(VkCommandBuffer cmd, const gpu::PresentTarget& target, gpu::GpuTimer& timer,
                 const FrameSettings& settings);
@@ -119,6 +130,7 @@ private:
     gpu::Image blackEnvironment_; // bound to the sky pass when there is no environment map
     VkSampler shadowSampler_ = VK_NULL_HANDLE;
     std::vector<HdrPass> hdrPasses_;
+    DisplayPass displayPass_;
     const overlay::OverlayBuilder* overlay_ = nullptr;
     std::array<gpu::Buffer, gpu::FrameLoop::kFramesInFlight> overlayBuffers_;
     void recordOverlay(VkCommandBuffer cmd, VkExtent2D extent, uint32_t slot);

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 
@@ -63,6 +64,56 @@ TEST(WindowXvfb, KeyPressesSwitchViewGhostAndOverlay) {
     EXPECT_GT(differing(plain, ghost), 1000u);
     EXPECT_GT(differing(plain, bare), 100u);
     EXPECT_GT(differing(plain, lens), 1000u);
+}
+
+// The cross-section panel (C) is drawn in the bottom-right corner and nowhere else; the ghost browser steps
+// to the next ghost by energy (N twice shows another ghost than N once); f-number (F) and fly (W) keys
+// change the frame. The overlay's text is off (its GPU times change from run to run).
+TEST(WindowXvfb, CrossSectionGhostBrowserAndControls) {
+    const int w = 320, h = 180;
+    std::string out = makeTempDir("window-panel");
+    auto shot = [&](const std::string& keys, const std::string& name) {
+        std::vector<std::string> args = {"xvfb-run", "-a", "-s", "-screen 0 640x480x24", FLARELAB_EXE, "view",
+                                         repoPath("scenes/outdoor.gltf"), "--lens", repoPath("lenses/dgauss-50mm.lens"),
+                                         "--frames", "6", "--width", std::to_string(w), "--height", std::to_string(h),
+                                         "--no-vsync", "--no-overlay", "--screenshot", out + "/" + name};
+        if (!keys.empty()) {
+            args.push_back("--keys");
+            args.push_back(keys);
+        }
+        CliResult r = runProcess(args, {"FLARELAB_VALIDATE=1"});
+        EXPECT_EQ(r.exitCode, 0) << r.output;
+        return readPng(out + "/" + name).rgba8;
+    };
+    // The panel: 0.4 x 0.34 of the frame (at least 160 x 90), 8 pixels from the bottom-right corner.
+    const int pw = std::max(160, int(0.4f * w)), ph = std::max(90, int(0.34f * h));
+    const int px0 = w - pw - 8, py0 = h - ph - 8;
+    auto inPanel = [&](size_t i) {
+        const int x = int((i / 4) % size_t(w)), y = int((i / 4) / size_t(w));
+        return x >= px0 - 2 && x <= px0 + pw + 2 && y >= py0 - 2 && y <= py0 + ph + 2;
+    };
+    std::vector<uint8_t> plain = shot("", "plain.png");
+    std::vector<uint8_t> panel = shot("C", "panel.png");
+    size_t insideChanged = 0, outsideChanged = 0;
+    for (size_t i = 0; i < plain.size() && i < panel.size(); ++i)
+        (inPanel(i) ? insideChanged : outsideChanged) += plain[i] != panel[i];
+    EXPECT_GT(insideChanged, size_t(pw * ph / 2));
+    EXPECT_EQ(outsideChanged, 0u);
+
+    auto differing = [](const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
+        size_t n = 0;
+        for (size_t i = 0; i < a.size() && i < b.size(); ++i)
+            n += a[i] != b[i];
+        return n;
+    };
+    std::vector<uint8_t> first = shot("N", "ghost1.png");
+    std::vector<uint8_t> second = shot("N,N", "ghost2.png");
+    std::vector<uint8_t> back = shot("N,N,Shift+N", "ghost1again.png");
+    EXPECT_GT(differing(plain, first), 1000u);
+    EXPECT_GT(differing(first, second), 100u);
+    EXPECT_EQ(differing(first, back), 0u); // Shift+N steps back to the brightest ghost
+    EXPECT_GT(differing(plain, shot("F", "fnumber.png")), 1000u);
+    EXPECT_GT(differing(plain, shot("W", "fly.png")), 1000u);
 }
 
 // `view --script` previews a capture script: its scene, lens and frame size.

@@ -1,0 +1,4 @@
+add_executable(flarelab_overlay_tests lens_panel_test.cpp)
+target_include_directories(flarelab_overlay_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../optics)
+target_link_libraries(flarelab_overlay_tests PRIVATE flarelab_engine flarelab_test_support GTest::gtest_main)
+gtest_discover_tests(flarelab_overlay_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
