@@ -17,13 +17,6 @@ uint lowerGrid(uint n) {
     return best;
 }
 
-uvec2 indexRange(uint n) {
-    for (uint k = 0u; k < FL_FLARE_GRID_SIZES; ++k)
-        if (header.gridN[k / 4u][k % 4u] == n)
-            return uvec2(6u * (n - 1u) * (n - 1u), header.gridFirstIndex[k / 4u][k % 4u]);
-    return uvec2(0u);
-}
-
 void main() {
     uint ghostCount = header.counts.y, K = header.counts.z;
     bool cullOn = frame.config.z != 0u;
@@ -59,12 +52,13 @@ void main() {
             if (n == 0u) keep = false;
         }
         if (plans[g].misc.z != 0u) lowered++;
-        uvec2 range = keep ? indexRange(n) : uvec2(0u);
+        uint drawVertices = keep ? 6u * (n - 1u) * (n - 1u) : 0u;
         plans[g].grid = uvec4(n, vertexCount, keep ? 1u : 0u, 0u);
-        plans[g].misc.xy = range;
-        draws[g * 5u + 0u] = range.x;
+        plans[g].misc.xy = uvec2(drawVertices, 0u);
+        // VkDrawIndirectCommand (non-indexed: the raster pass pulls each triangle's corners), 5-uint stride.
+        draws[g * 5u + 0u] = drawVertices;
         draws[g * 5u + 1u] = keep ? K : 0u;
-        draws[g * 5u + 2u] = range.y;
+        draws[g * 5u + 2u] = 0u;
         draws[g * 5u + 3u] = 0u;
         draws[g * 5u + 4u] = 0u;
         if (!keep) continue;

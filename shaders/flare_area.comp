@@ -1,8 +1,9 @@
 #version 460
-// Area pass (its own dispatch after the trace, so no vertex is read while it is written): each vertex's
-// irradiance scale = entrance area * cos(sun) / sensor area over its valid neighbouring quads, with the
-// exact quad area (half the cross product of the diagonals). Mixed orientations around a vertex mark a
-// fold (a caustic); the scale is clamped there (FlareLensHeader.entrance.y).
+// Area pass (its own dispatch after the trace, so no vertex is read while it is written): the irradiance
+// scale entrance area * cos(sun) / sensor area of each triangle the raster pass draws, from the exact
+// triangle areas, and each vertex's scale over its valid neighbouring quads (exact quad areas: half the cross
+// product of the diagonals). Mixed orientations around a vertex mark a fold (a caustic); scales are clamped
+// where a triangle collapses (FlareLensHeader.entrance.y).
 #extension GL_GOOGLE_include_directive : require
 #include "flare_common.h"
 
@@ -50,14 +51,17 @@ void main() {
         atomicAdd(plans[it.ids.x].grid.w, 1u);
         atomicAdd(counters.misc.y, 1u);
     }
-    vec2 position = vertices[v].sensor.xy;
-    if (!valid(v)) { // collapse onto a valid neighbour so that dead triangles cover few pixels
-        for (int k = 0; k < 4; ++k) {
-            int ni = i + (k == 0 ? 1 : k == 1 ? -1 : 0), nj = j + (k == 2 ? 1 : k == 3 ? -1 : 0);
-            if (ni < 0 || nj < 0 || ni >= int(n) || nj >= int(n)) continue;
-            uint q = first + uint(nj) * n + uint(ni);
-            if (valid(q)) { position = vertices[q].sensor.xy; break; }
-        }
+    // The two triangles this vertex owns (the raster pass's split of the quad).
+    float tri[2] = float[2](0.0, 0.0);
+    if (i + 1 < int(n) && j + 1 < int(n)) {
+        uint q00 = v, q10 = v + 1u, q01 = v + n, q11 = v + n + 1u;
+        float triEntrance = 0.5 * entranceArea, floorArea = triEntrance / header.entrance.y;
+        vec2 p00 = vertices[q00].sensor.xy, p10 = vertices[q10].sensor.xy, p01 = vertices[q01].sensor.xy,
+             p11 = vertices[q11].sensor.xy;
+        vec2 e1 = p10 - p00, e2 = p01 - p00, e3 = p11 - p10, e4 = p01 - p10;
+        float a0 = 0.5 * abs(e1.x * e2.y - e1.y * e2.x), a1 = 0.5 * abs(e3.x * e4.y - e3.y * e4.x);
+        if (valid(q00) && valid(q10) && valid(q01)) tri[0] = triEntrance / max(a0, floorArea);
+        if (valid(q10) && valid(q11) && valid(q01)) tri[1] = triEntrance / max(a1, floorArea);
     }
-    areas[v].value = vec4(scale, fold ? 1.0 : 0.0, position);
+    areas[v].value = vec4(tri[0], tri[1], scale, fold ? 1.0 : 0.0);
 }

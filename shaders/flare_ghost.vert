@@ -1,6 +1,12 @@
 #version 460
-// Ghost raster pass: each ghost's grid drawn as one mesh per wavelength (the instance), its vertices pulled
-// from the trace and area passes. Sensor mm -> NDC by FlareFrame.ndcFromSensorMm (photograph orientation).
+// Ghost raster pass: each ghost's grid drawn triangle by triangle (non-indexed, 6 (n - 1)^2 vertices per
+// wavelength instance), the vertices pulled from the trace and area passes. Every vertex of a triangle reads
+// all three corners and emits the same flat data (corners in target pixels, their attributes, the triangle's
+// flux), so the fragment shader can integrate the triangle exactly over its pixel (flare_ghost.frag). To
+// reach every pixel the triangle touches, the drawn triangle is a slightly larger one that contains the
+// triangle grown by half a pixel diagonal (conservative rasterisation by hand: the edges moved out, or for a
+// needle-thin triangle a right triangle around its bounding rectangle, whichever is smaller).
+// Sensor mm -> NDC by FlareFrame.ndcFromSensorMm (photograph orientation).
 #extension GL_GOOGLE_include_directive : require
 #include "flare_shared.h"
 
@@ -11,20 +17,88 @@ layout(std430, set = 0, binding = 3) readonly buffer VertexBuf { FlareVertex ver
 layout(std430, set = 0, binding = 4) readonly buffer AreaBuf { FlareAreaOut areas[]; };
 layout(push_constant) uniform Push { FlarePush push; };
 
-layout(location = 0) out vec4 outStopA;
-layout(location = 1) out vec4 outStopB;       // xy: crossing 3, z: reldist, w: valid
-layout(location = 2) out vec2 outWeight;      // x: area scale * throughput, y: area scale
-layout(location = 3) flat out vec3 outColour; // the wavelength's RGB weight times the sun
+layout(location = 0) flat out vec4 outTri;      // xy: corner 0, zw: corner 1 (target pixels)
+layout(location = 1) flat out vec4 outTri2;     // xy: corner 2; z: entrance area * cos / pixel area (flux in
+                                                // pixel units); w: irradiance scale (area pass)
+layout(location = 2) flat out vec4 outStop[3];  // per corner: stop coordinates at crossings 1 (xy) and 2 (zw)
+layout(location = 5) flat out vec4 outRest[3];  // per corner: xy stop crossing 3, z max relative radius, w throughput
+layout(location = 8) flat out vec3 outColour;   // the wavelength's RGB weight times the sun
+
+const float kReach = 0.7072; // half a pixel diagonal: a pixel overlapping the triangle has its centre this near
+
+float cross2(vec2 a, vec2 b) { return a.x * b.y - a.y * b.x; }
+
+vec2 toPixels(vec2 sensorMm) { return (sensorMm * frame.ndcFromSensorMm.xy * 0.5 + 0.5) * frame.target.xy; }
+
+// The three corners of a triangle that contains the triangle p grown by kReach.
+void containingTriangle(vec2 p[3], out vec2 q[3]) {
+    // A right triangle around the rectangle that bounds p along its longest edge, grown by kReach.
+    vec2 e[3] = vec2[3](p[1] - p[0], p[2] - p[1], p[0] - p[2]);
+    int longest = dot(e[0], e[0]) >= dot(e[1], e[1]) ? 0 : 1;
+    if (dot(e[2], e[2]) > dot(e[longest], e[longest])) longest = 2;
+    float len = length(e[longest]);
+    vec2 u = len > 0.0 ? e[longest] / len : vec2(1.0, 0.0), v = vec2(-u.y, u.x);
+    vec2 lo = vec2(1e30), hi = vec2(-1e30);
+    for (int k = 0; k < 3; ++k) {
+        vec2 s = vec2(dot(p[k], u), dot(p[k], v));
+        lo = min(lo, s);
+        hi = max(hi, s);
+    }
+    lo -= kReach;
+    hi += kReach;
+    vec2 size = hi - lo;
+    q[0] = lo.x * u + lo.y * v;
+    q[1] = (lo.x + 2.0 * size.x) * u + lo.y * v;
+    q[2] = lo.x * u + (lo.y + 2.0 * size.y) * v;
+    float boxArea = 2.0 * size.x * size.y;
+    // The triangle with every edge moved out by kReach, when it is smaller (no needle-sharp corner).
+    float a2 = cross2(e[0], -e[2]);
+    if (abs(a2) < 1e-6) return;
+    float s = a2 > 0.0 ? 1.0 : -1.0;
+    vec2 n[3];
+    float c[3];
+    for (int k = 0; k < 3; ++k) {
+        float l = length(e[k]);
+        if (l <= 0.0) return;
+        n[k] = s * vec2(e[k].y, -e[k].x) / l; // outward
+        c[k] = dot(n[k], p[k]) + kReach;
+    }
+    vec2 m[3];
+    for (int k = 0; k < 3; ++k) { // corner k: where the lines of edges k - 1 and k meet
+        int j = (k + 2) % 3;
+        float det = cross2(n[j], n[k]);
+        if (abs(det) < 1e-4) return;
+        m[k] = vec2(c[j] * n[k].y - c[k] * n[j].y, n[j].x * c[k] - n[k].x * c[j]) / det;
+    }
+    if (0.5 * abs(cross2(m[1] - m[0], m[2] - m[0])) < boxArea) q = m;
+}
 
 void main() {
     FlareGhostPlan plan = plans[push.args.x];
     uint n = plan.grid.x;
-    uint v = plan.grid.y + uint(gl_InstanceIndex) * n * n + uint(gl_VertexIndex);
-    FlareVertex fv = vertices[v];
-    vec4 area = areas[v].value;
-    gl_Position = vec4(area.zw * frame.ndcFromSensorMm.xy, 0.0, 1.0);
-    outStopA = fv.stopA;
-    outStopB = vec4(fv.stopB.xy, fv.sensor.z, fv.sensor.w);
-    outWeight = vec2(area.x * fv.stopB.z, area.x);
+    uint t = uint(gl_VertexIndex) / 3u, corner = uint(gl_VertexIndex) % 3u;
+    uint quad = t / 2u, side = t % 2u;
+    uint v00 = plan.grid.y + uint(gl_InstanceIndex) * n * n + (quad / (n - 1u)) * n + quad % (n - 1u);
+    uint ids[3] = side == 0u ? uint[3](v00, v00 + 1u, v00 + n) : uint[3](v00 + 1u, v00 + n + 1u, v00 + n);
+    float scale = areas[v00].value[side];
+    vec2 p[3];
+    bool alive = scale > 0.0;
+    for (int k = 0; k < 3; ++k) {
+        FlareVertex fv = vertices[ids[k]];
+        alive = alive && fv.sensor.w > 0.5;
+        p[k] = toPixels(fv.sensor.xy);
+        outStop[k] = fv.stopA;
+        outRest[k] = vec4(fv.stopB.xy, fv.sensor.z, fv.stopB.z);
+    }
+    outTri = vec4(p[0], p[1]);
+    vec2 cell = (plan.box.zw - plan.box.xy) / float(n - 1u);
+    outTri2 = vec4(p[2], 0.5 * abs(cell.x * cell.y) * frame.lightDirection.w / frame.target.z, scale);
     outColour = header.rgbWeight[gl_InstanceIndex].rgb * frame.sunScale.rgb;
+    if (!alive) { // a triangle touching a missed ray, or a collapsed one: nothing to draw
+        gl_Position = vec4(0.0, 0.0, 0.0, 1.0);
+        return;
+    }
+    vec2 q[3] = p;
+    if (frame.config.w != FL_FLARE_VIEW_GRID) containingTriangle(p, q);
+    gl_Position = vec4(q[corner] / frame.target.xy * 2.0 - 1.0, 0.0, 1.0);
 }

@@ -20,7 +20,7 @@ using uvec4 = glm::uvec4;
 #endif
 
 #define FL_FLARE_MAX_WAVELENGTHS 16
-#define FL_FLARE_GRID_SIZES 6      // entries of FlareLensHeader.gridN / gridFirstIndex
+#define FL_FLARE_GRID_SIZES 6      // entries of FlareLensHeader.gridN
 #define FL_FLARE_REFLECTANCE_SAMPLES 128 // per (wavelength, surface, side): R at cos = j / (samples - 1)
 #define FL_FLARE_GROUP 64
 
@@ -48,12 +48,11 @@ struct FlareLensHeader {
     uvec4 counts;            // x: surfaces, y: ghosts, z: wavelengths, w: stop index (0xffffffff: none)
     vec4 sensor;             // x: sensor plane z, y: width mm, z: height mm, w: entrance plane z
     vec4 entrance;           // x: half size of the full entrance box (mm), y: max irradiance scale (fold clamp)
-    uvec4 gridN[2];          // grid sizes with an index range in the shared index buffer (0: unused)
-    uvec4 gridFirstIndex[2];
+    uvec4 gridN[2];          // the grid sizes a ghost may get (0: unused)
     vec4 wavelengthNm[FL_FLARE_MAX_WAVELENGTHS / 4];
     vec4 rgbWeight[FL_FLARE_MAX_WAVELENGTHS]; // spectralRgbWeights of the wavelengths (sum (1,1,1))
 };
-FL_CHECK_SIZE(FlareLensHeader, 16 * 7 + 16 * 4 + 16 * 16);
+FL_CHECK_SIZE(FlareLensHeader, 16 * 5 + 16 * 4 + 16 * 16);
 
 struct FlareGhost {
     uvec4 ids;               // x: a, y: b (indices into the surfaces), z: 1 when it crosses the stop thrice
@@ -70,8 +69,9 @@ struct FlareFrame {
     uvec4 config;            // x: coarse grid, y: fixed grid (0: adaptive), z: culling on, w: view
     vec4 cull;               // x: threshold (display units), y: fine vertex capacity, z: box from coarse (1)
     uvec4 select;            // x: solo ghost index (0xffffffff: all), y: max adaptive grid, z: active (0: skip)
+    vec4 target;             // x, y: target size (pixels), z: sensor area of one target pixel (mm^2)
 };
-FL_CHECK_SIZE(FlareFrame, 7 * 16);
+FL_CHECK_SIZE(FlareFrame, 8 * 16);
 
 // One traced grid vertex.
 struct FlareVertex {
@@ -81,10 +81,13 @@ struct FlareVertex {
 };
 FL_CHECK_SIZE(FlareVertex, 48);
 
-// Written by the area pass for each FlareVertex (a separate buffer: no read-write race).
+// Written by the area pass for each FlareVertex (a separate buffer: no read-write race). The vertex at grid
+// (i, j) owns the quad (i..i+1, j..j+1) and its two triangles, (i,j)(i+1,j)(i,j+1) and (i+1,j)(i+1,j+1)(i,j+1),
+// the ones the raster pass draws.
 struct FlareAreaOut {
-    vec4 value;              // x: irradiance scale (entrance area * cos / sensor area), y: 1 at a fold,
-                             // zw: draw position (sensor mm; a missed vertex takes a valid neighbour's)
+    vec4 value;              // x, y: irradiance scale of the quad's two triangles (entrance area * cos over the
+                             // exact sensor area, clamped where the bundle folds to a line); z: the vertex's own
+                             // scale (over its valid neighbouring quads); w: 1 where orientations mix (a fold)
 };
 FL_CHECK_SIZE(FlareAreaOut, 16);
 
@@ -100,7 +103,7 @@ struct FlareGhostPlan {
     vec4 box;                // entrance box of the fine grid
     vec4 stats;              // x: energy estimate (mm^2, all wavelengths), y: peak irradiance ratio,
                              // z: area-scale variation (coefficient of variation), w: peak in display units
-    uvec4 misc;              // x: index count, y: first index, z: 1 when the grid was lowered to fit
+    uvec4 misc;              // x: vertices drawn per wavelength (6 (n - 1)^2), z: 1 when the grid was lowered to fit
 };
 FL_CHECK_SIZE(FlareGhostPlan, 64);
 
@@ -113,7 +116,7 @@ struct FlareCounters {
 FL_CHECK_SIZE(FlareCounters, 64);
 
 struct FlarePush {
-    uvec4 args;              // compute: x mode (0 coarse, 1 fine); draw: x ghost index, y wireframe
+    uvec4 args;              // compute: x mode (0 coarse, 1 fine); draw: x ghost index
 };
 FL_CHECK_SIZE(FlarePush, 16);
 

@@ -92,6 +92,7 @@ std::vector<GhostComparison> compareWithReference(const gpu::Context& ctx, const
     FlareConfig config;
     config.wavelengths = s.wavelengths;
     config.fixedGrid = s.grid;
+    config.boxFromCoarse = s.boxFromCoarse;
     config.cullThreshold = 0.0;
     config.ghosts = ghosts;
     config.aperture = apertureFor(s.aperture);

@@ -15,6 +15,7 @@ struct CompareSettings {
     double sunXDeg = 0.0, sunYDeg = 0.0;
     double sunDiameterDeg = 0.0;  // the GPU traces a point sun; the reference may blur by the disc
     int grid = 64;                // the GPU's fixed grid
+    bool boxFromCoarse = true;    // the GPU's fine grid over the coarse pass's box (else the full entrance box)
     long rays = 400000;           // reference rays per ghost (two halves of different seeds)
     long selectionRays = 20000;   // reference rays per ghost when finding the brightest ghosts
     int top = 10;                 // how many of the brightest ghosts (per the reference)

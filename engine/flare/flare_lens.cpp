@@ -65,14 +65,6 @@ uint32_t surfaceKind(const optics::Surface& s) {
     return FL_SURFACE_FLAT;
 }
 
-void appendGrid(std::vector<uint32_t>& indices, uint32_t n) {
-    for (uint32_t j = 0; j + 1 < n; ++j)
-        for (uint32_t i = 0; i + 1 < n; ++i) {
-            const uint32_t v = j * n + i;
-            indices.insert(indices.end(), {v, v + 1, v + n, v + 1, v + n + 1, v + n});
-        }
-}
-
 } // namespace
 
 LensUpload buildLensUpload(const optics::Lens& lens, const std::vector<optics::Ghost>& ghosts, int wavelengths,
@@ -127,8 +119,6 @@ LensUpload buildLensUpload(const optics::Lens& lens, const std::vector<optics::G
     for (size_t k = 0; k < gridSizes.size(); ++k) {
         const uint32_t n = uint32_t(gridSizes[k]);
         h.gridN[k / 4][int(k % 4)] = n;
-        h.gridFirstIndex[k / 4][int(k % 4)] = uint32_t(up.indices.size());
-        appendGrid(up.indices, n);
     }
     for (int w = 0; w < wavelengths; ++w) {
         h.wavelengthNm[w / 4][w % 4] = float(up.wavelengthsNm[size_t(w)]);

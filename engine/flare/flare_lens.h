@@ -1,6 +1,6 @@
 #pragma once
 // CPU side of the GPU ghosts, no Vulkan: what the flare passes upload for a lens (surfaces, per-wavelength
-// indices, reflectance tables of every coating, the ghost list) and the per-frame geometry (the sun's light
+// reflectance tables of every coating, the ghost list) and the per-frame geometry (the sun's light
 // direction in lens space, the entrance box). Reuses the optics definitions (optics/*.h) throughout.
 
 #include "optics/ghosts.h"
@@ -29,11 +29,10 @@ struct LensUpload {
     std::vector<float> reflectance;      // [((w * S + s) * 2 + side) * samples + j], side 1: from the image side
     std::vector<gpu::FlareGhost> ghosts;
     std::vector<optics::Ghost> ghostList;
-    std::vector<uint32_t> indices;       // the shared index buffer: one triangle grid per size in the header
     std::vector<double> wavelengthsNm;
 };
 
-// maxAreaScale: fold clamp of the irradiance scale. gridSizes: sizes that get an index range (at most 6).
+// maxAreaScale: fold clamp of the irradiance scale. gridSizes: the grid sizes a ghost may get (at most 6).
 LensUpload buildLensUpload(const optics::Lens& lens, const std::vector<optics::Ghost>& ghosts, int wavelengths,
                            const std::vector<int>& gridSizes, double maxAreaScale);
 

@@ -88,7 +88,6 @@ void FlareRenderer::createBuffers() {
     iors_ = uploadBuffer(ctx, upload_.iors, kStorage);
     reflectance_ = uploadBuffer(ctx, upload_.reflectance, kStorage);
     ghosts_ = uploadBuffer(ctx, upload_.ghosts, kStorage);
-    indices_ = uploadBuffer(ctx, upload_.indices, VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
     auto storage = [&](VkDeviceSize bytes, VkBufferUsageFlags extra = 0) {
         return gpu::createBuffer(ctx, std::max<VkDeviceSize>(bytes, 64),
                                  kStorage | VK_BUFFER_USAGE_TRANSFER_DST_BIT | extra, gpu::MemoryKind::DeviceLocal);
@@ -147,7 +146,7 @@ void FlareRenderer::createPipelines() {
     d.fragmentShader = "flare_ghost.frag";
     d.colorFormats = {config_.targetFormat};
     d.pushConstantBytes = sizeof(gpu::FlarePush);
-    d.bindings = {gpu::binding(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT),
+    d.bindings = {gpu::binding(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vf),
                   gpu::binding(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vf),
                   gpu::binding(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT),
                   gpu::binding(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT),
@@ -168,7 +167,7 @@ void FlareRenderer::destroy() {
     for (gpu::Pipeline* p : {&trace_, &plan_, &alloc_, &area_, &rasterAdd_, &rasterGrid_})
         gpu::destroyPipeline(ctx, *p);
     for (gpu::Buffer* b : {&header_, &frame_, &surfaces_, &iors_, &reflectance_, &ghosts_, &items_, &counters_,
-                           &coarse_, &vertices_, &plans_, &areas_, &draws_, &indices_})
+                           &coarse_, &vertices_, &plans_, &areas_, &draws_})
         gpu::destroyBuffer(ctx, *b);
     gpu::destroyImage(ctx, aperture_);
     if (sampler_) vkDestroySampler(ctx.device, sampler_, nullptr);
@@ -237,7 +236,10 @@ void FlareRenderer::record(VkCommandBuffer cmd, VkImageView target, VkExtent2D e
     // The coarse grid underestimates peaks (caustics between its vertices): cull against a quarter of the
     // threshold so that the promise holds on the fine image (measured by the culling test).
     constexpr double kPeakSafety = 4.0;
-    f.cull = glm::vec4(float(std::max(0.0, config_.cullThreshold) / kPeakSafety), float(capacity_), config_.boxFromCoarse ? 1.0f : 0.0f, 0.0f);
+    f.cull = glm::vec4(float(std::max(0.0, config_.cullThreshold) / kPeakSafety), float(capacity_),
+                       config_.boxFromCoarse ? 1.0f : 0.0f, 0.0f);
+    const double pixelAreaMm2 = (in.frameWidthMm / std::max(1u, extent.width)) * (in.frameHeightMm / std::max(1u, extent.height));
+    f.target = glm::vec4(float(extent.width), float(extent.height), float(pixelAreaMm2), 0.0f);
     f.select = glm::uvec4(in.soloGhost >= 0 ? uint32_t(in.soloGhost) : 0xffffffffu,
                           uint32_t(config_.maxAdaptiveGrid), active ? 1u : 0u, 0u);
 
@@ -285,14 +287,13 @@ void FlareRenderer::record(VkCommandBuffer cmd, VkImageView target, VkExtent2D e
     VkDescriptorImageInfo image{sampler_, aperture_.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     writes.push_back(gpu::writeImage(5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, &image));
     gpu::pushDescriptors(*ctx_, cmd, p, writes);
-    vkCmdBindIndexBuffer(cmd, indices_.buffer, 0, VK_INDEX_TYPE_UINT32);
     if (active)
         for (uint32_t gi = 0; gi < ghostCount; ++gi) {
             if (in.soloGhost >= 0 && gi != uint32_t(in.soloGhost)) continue;
             gpu::FlarePush push{glm::uvec4(gi, 0u, 0u, 0u)};
             vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                                sizeof(push), &push);
-            vkCmdDrawIndexedIndirect(cmd, draws_.buffer, VkDeviceSize(gi) * 5 * sizeof(uint32_t), 1, 0);
+            vkCmdDrawIndirect(cmd, draws_.buffer, VkDeviceSize(gi) * 5 * sizeof(uint32_t), 1, 0);
         }
     vkCmdEndRendering(cmd);
     timer.end(cmd);
@@ -332,6 +333,25 @@ FlareStats FlareRenderer::readStats() const {
         s.ghosts.push_back(g);
     }
     return s;
+}
+
+FlareRenderer::FineGrid FlareRenderer::readFineGrid(int ghost, int wavelength) const {
+    FineGrid out;
+    if (ghost < 0 || size_t(ghost) >= upload_.ghostList.size() || wavelength < 0 || wavelength >= wavelengthCount())
+        return out;
+    const std::vector<uint8_t> p = readBuffer(plans_);
+    gpu::FlareGhostPlan plan;
+    std::memcpy(&plan, p.data() + size_t(ghost) * sizeof(plan), sizeof(plan));
+    if (plan.grid.z == 0 || plan.grid.x < 2) return out;
+    out.n = int(plan.grid.x);
+    out.box = glm::dvec4(plan.box);
+    const std::vector<uint8_t> v = readBuffer(vertices_);
+    const size_t count = size_t(out.n) * size_t(out.n);
+    const size_t first = size_t(plan.grid.y) + size_t(wavelength) * count;
+    if ((first + count) * sizeof(gpu::FlareVertex) > v.size()) return FineGrid{};
+    out.vertices.resize(count);
+    std::memcpy(out.vertices.data(), v.data() + first * sizeof(gpu::FlareVertex), count * sizeof(gpu::FlareVertex));
+    return out;
 }
 
 std::vector<float> FlareRenderer::readOutputs() const {

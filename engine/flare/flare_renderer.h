@@ -76,6 +76,14 @@ public:
                 gpu::GpuTimer& timer);
     // After the recorded frame completed (the queue idle).
     FlareStats readStats() const;
+    // The fine grid of one (ghost, wavelength) of the last frame: its traced vertices (n * n, row j = y) over
+    // the entrance box (x0, y0, x1, y1); empty when the ghost was culled. For checks against the CPU tracer.
+    struct FineGrid {
+        int n = 0;
+        glm::dvec4 box{0.0};
+        std::vector<gpu::FlareVertex> vertices;
+    };
+    FineGrid readFineGrid(int ghost, int wavelength) const;
     // Every output buffer of the last frame as floats (vertices, areas, plans, counters), for NaN checks.
     std::vector<float> readOutputs() const;
 
@@ -99,7 +107,7 @@ private:
     LensUpload upload_;
     uint32_t capacity_ = 0;
     gpu::Buffer header_, frame_, surfaces_, iors_, reflectance_, ghosts_, items_, counters_, coarse_, vertices_,
-        plans_, areas_, draws_, indices_;
+        plans_, areas_, draws_;
     gpu::Image aperture_;
     VkSampler sampler_ = VK_NULL_HANDLE;
     gpu::Pipeline trace_, plan_, alloc_, area_, rasterAdd_, rasterGrid_;
