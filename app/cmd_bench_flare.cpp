@@ -26,6 +26,7 @@ struct BenchStabilityArgs {
     bench::StabilitySettings settings;
     std::string out, device;
     long refRays = 2000000;
+    int pilotGrid = 16;
     bool noPlot = false, validate = false;
 };
 
@@ -104,6 +105,7 @@ void runBenchStability(BenchStabilityArgs& a) {
     s.reference.raysPerHalf = a.refRays;
     s.reference.minRaysPerGhost = 1024;
     s.reference.pilotRaysPerGhost = 1024;
+    s.reference.pilotGrid = a.pilotGrid;
     s.log = logLine;
     withContext(a.device, a.validate, [&](const gpu::Context& ctx) {
         const bench::StabilityResult r = bench::runStability(ctx, s);
@@ -179,6 +181,8 @@ void registerBenchFlareCommands(CLI::App& bench) {
     s->add_option("--methods", st.settings.methods, "Method names of bench flare (comma list)")->delimiter(',');
     s->add_option("--ref-rays", st.refRays, "Reference rays per half over all ghosts")
         ->check(CLI::Range(1L, 100000000000L));
+    s->add_option("--ref-pilot-grid", st.pilotGrid, "Reference entrance-box search grid per side (default 16: cheap)")
+        ->check(CLI::Range(4, 1024));
     s->add_option("--compare-width", st.settings.compareWidth, "Width of the error images (px)")
         ->check(CLI::Range(8, 4096));
     s->add_option("--jump-l1", st.settings.jumpL1, "Rise of total L1 counted as a jump")->check(CLI::Range(0.0, 100.0));

@@ -14,6 +14,7 @@ target_link_libraries(flarelab_test_support PUBLIC GTest::gtest)
 
 add_subdirectory(cli)
 add_subdirectory(capture)
+add_subdirectory(bench)
 add_subdirectory(gpu)
 add_subdirectory(flare)
 add_subdirectory(flare_family)

@@ -1,0 +1,130 @@
+// `flarelab bench flare` on a tiny sweep, as a user runs it: every column of its CSV is filled (numbers
+// finite), the charts are drawn, and a deliberately wrong ghost (the front element's index of refraction
+// altered in the lens the methods render) shows a large error against the reference of the true lens.
+#include "support/run_cli.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace fl::test {
+namespace {
+
+std::vector<std::string> splitCsvLine(const std::string& line, std::vector<bool>& quoted) {
+    std::vector<std::string> out;
+    quoted.clear();
+    std::string cur;
+    bool inQuotes = false, wasQuoted = false;
+    for (char c : line) {
+        if (c == '"') inQuotes = !inQuotes, wasQuoted = true;
+        else if (c == ',' && !inQuotes) out.push_back(cur), quoted.push_back(wasQuoted), cur.clear(), wasQuoted = false;
+        else cur += c;
+    }
+    out.push_back(cur), quoted.push_back(wasQuoted);
+    return out;
+}
+
+using Row = std::map<std::string, std::string>;
+
+// Reads a CSV; fails the test when a row has a different number of fields than the header, an empty field
+// or an unquoted field that is not a finite number.
+std::vector<Row> readCsv(const std::string& path) {
+    std::ifstream in(path);
+    EXPECT_TRUE(in.good()) << path;
+    std::string line;
+    std::vector<bool> quoted;
+    std::getline(in, line);
+    const std::vector<std::string> header = splitCsvLine(line, quoted);
+    std::vector<Row> rows;
+    while (std::getline(in, line)) {
+        const std::vector<std::string> f = splitCsvLine(line, quoted);
+        EXPECT_EQ(f.size(), header.size()) << path << ": " << line;
+        Row row;
+        for (size_t i = 0; i < f.size() && i < header.size(); ++i) {
+            EXPECT_FALSE(f[i].empty()) << path << ": empty " << header[i] << " in " << line;
+            if (!quoted[i]) {
+                char* end = nullptr;
+                const double v = std::strtod(f[i].c_str(), &end);
+                EXPECT_TRUE(end && *end == '\0' && std::isfinite(v)) << path << ": " << header[i] << " = " << f[i];
+            }
+            row[header[i]] = f[i];
+        }
+        rows.push_back(row);
+    }
+    return rows;
+}
+
+const Row* findRow(const std::vector<Row>& rows, const std::string& method, double sun) {
+    for (const Row& r : rows)
+        if (r.at("method") == method && std::abs(std::stod(r.at("sun_deg")) - sun) < 1e-9) return &r;
+    return nullptr;
+}
+
+std::vector<std::string> tinyArgs(const std::string& out, const std::string& sun) {
+    return {"bench", "flare", "--lens", repoPath("lenses/nikon-28-75mm.lens"), "--sun-deg", sun, "--out", out,
+            "--quick", "--grids", "8,16", "--wavelengths", "1", "--culls", "1e-3", "--size", "128x72", "--flare-resolution", "1",
+            "--frames", "2", "--warmup", "1", "--compare-width", "48", "--top", "2", "--ref-rays", "400000",
+            "--ref-min-rays", "256", "--ref-pilot-rays", "256", "--ref-pilot-grid", "16", "--ref-wavelengths", "8"};
+}
+
+TEST(BenchFlare, TinySweepFillsEveryColumnAndAWrongGhostShows) {
+    const std::string out = makeTempDir("bench-flare");
+    const CliResult r = runFlarelab(tinyArgs(out, "5,15"));
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    const std::vector<Row> rows = readCsv(out + "/results.csv");
+    // baseline, fixed 8 and 16 at 1 wavelength, adaptive 1e-3, paraxial 1e-3; two angles
+    EXPECT_EQ(rows.size(), 10u);
+    EXPECT_FALSE(readCsv(out + "/ghosts.csv").empty());
+    EXPECT_EQ(readCsv(out + "/references.csv").size(), 2u);
+    EXPECT_TRUE(std::filesystem::exists(out + "/results.json"));
+    for (const std::string ext : {".png", ".svg"})
+        EXPECT_TRUE(std::filesystem::exists(out + "/chart-nikon-28-75mm-us5835272-15deg" + ext)) << r.output;
+    for (const Row& row : rows) {
+        EXPECT_EQ(row.at("non_finite"), "0") << row.at("method");
+        EXPECT_GT(std::stod(row.at("wall_frame_ms")), 0.0) << row.at("method");
+    }
+    const Row* good = findRow(rows, "adaptive-c1e-03", 15.0);
+    ASSERT_NE(good, nullptr);
+    const double goodL1 = std::stod(good->at("l1"));
+
+    // The wrong lens: surface 1's glass (n_d 1.603) made 1.75; the same surfaces, so the same ghosts.
+    std::ifstream lensIn(repoPath("lenses/nikon-28-75mm.lens"));
+    std::stringstream text;
+    text << lensIn.rdbuf();
+    std::string lens = text.str();
+    const size_t at = lens.find("medium 1.603 65.42");
+    ASSERT_NE(at, std::string::npos);
+    lens.replace(at, std::string("medium 1.603").size(), "medium 1.75");
+    const std::string wrongLens = out + "/wrong.lens";
+    std::ofstream(wrongLens) << lens;
+    const std::string outWrong = out + "/wrong";
+    std::vector<std::string> args = tinyArgs(outWrong, "15");
+    args.insert(args.end(), {"--method-lens", wrongLens, "--no-plot"});
+    const CliResult w = runFlarelab(args);
+    ASSERT_EQ(w.exitCode, 0) << w.output;
+    const std::vector<Row> wrongRows = readCsv(outWrong + "/results.csv");
+    const Row* bad = findRow(wrongRows, "adaptive-c1e-03", 15.0);
+    ASSERT_NE(bad, nullptr);
+    const double badL1 = std::stod(bad->at("l1"));
+    EXPECT_GT(badL1, 0.5) << "correct lens " << goodL1;
+    EXPECT_GT(badL1, 3.0 * goodL1);
+}
+
+TEST(BenchFlare, BadArgumentsFailWithAClearMessage) {
+    const std::string out = makeTempDir("bench-flare-bad");
+    CliResult r = runFlarelab({"bench", "flare", "--lens", repoPath("lenses/nikon-28-75mm.lens"), "--sun-deg", "95",
+                               "--out", out, "--quick"});
+    EXPECT_EQ(r.exitCode, 1) << r.output;
+    EXPECT_NE(r.output.find("--sun-deg"), std::string::npos) << r.output;
+    r = runFlarelab({"bench", "flare", "--lens", repoPath("lenses/nikon-28-75mm.lens"), "--sun-deg", "10", "--out",
+                     out, "--size", "12x7"});
+    EXPECT_EQ(r.exitCode, 1) << r.output;
+    EXPECT_NE(r.output.find("--size"), std::string::npos) << r.output;
+}
+
+} // namespace
+} // namespace fl::test
