@@ -1,8 +1,9 @@
 #version 460
-// Plan pass, part 1: one invocation per ghost reads its coarse grids (all wavelengths) and estimates what
-// the full computation would give: the entrance box of the rays that pass every aperture (plus one coarse
-// cell), the energy on the sensor, the peak irradiance ratio (from the exact quad areas), and how much the
-// bundle deforms (coefficient of variation of the area scale), which picks the fine grid.
+// Plan pass, part 1: one invocation per ghost reads its coarse grids (all wavelengths), in two rounds: a
+// pilot over the full entrance box finds where the ghost's rays pass, then over that pilot box it estimates
+// what the full computation would give: the entrance box of the rays that pass every aperture (plus 1.5
+// coarse cells), the energy on the sensor, the peak irradiance ratio (from the exact quad areas), and how
+// much the bundle deforms (coefficient of variation of the area scale), which picks the fine grid.
 #extension GL_GOOGLE_include_directive : require
 #include "flare_common.h"
 
@@ -13,24 +14,64 @@ float signedQuadArea(vec2 p00, vec2 p10, vec2 p01, vec2 p11) {
     return 0.5 * (d1.x * d2.y - d1.y * d2.x); // half the cross product of the diagonals: exact
 }
 
-void main() {
-    uint g = globalInvocation();
-    if (g >= header.counts.y) return;
+layout(push_constant) uniform Push { FlarePush push; };
+
+// How far a vertex is from passing every aperture (<= 0: it passes): the worse of the relative radius over 1
+// and the stop's SDF (stop radii); +inf for a ray that missed.
+float missBy(FlareVertex v) { return v.sensor.w > 0.5 ? max(v.sensor.z - 1.0, v.stopB.w) : 1e30; }
+
+// Mode 0 (pilot): over the coarse grids of the full entrance box, the box of the rays that pass (plus 1.5
+// cells) or, when none passes, 1.5 cells around the ray that came nearest: a bundle narrower than a coarse
+// cell slips between the vertices, and the second coarse pass, over this box, finds it. An empty box when
+// no ray arrives at all.
+void pilot(uint g) {
     uint G = frame.config.x, K = header.counts.z;
     vec4 full = frame.fullBox;
     vec2 cell = (full.zw - full.xy) / float(G - 1u);
+    vec2 lo = vec2(1e30), hi = vec2(-1e30), nearest = vec2(0.0);
+    float best = 1e30;
+    for (uint w = 0u; w < K; ++w) {
+        uint base = (g * K + w) * G * G;
+        for (uint j = 0u; j < G; ++j)
+            for (uint i = 0u; i < G; ++i) {
+                FlareVertex v = vertices[base + j * G + i];
+                vec2 e = full.xy + cell * vec2(float(i), float(j));
+                float m = missBy(v);
+                if (m <= 0.0 && vertexPasses(v)) {
+                    lo = min(lo, e);
+                    hi = max(hi, e);
+                }
+                if (m < best) {
+                    best = m;
+                    nearest = e;
+                }
+            }
+    }
+    vec4 box = vec4(0.0);
+    if (lo.x <= hi.x) box = vec4(lo - 1.5 * cell, hi + 1.5 * cell);
+    else if (best < 1e29) box = vec4(nearest - 1.5 * cell, nearest + 1.5 * cell);
+    if (box.x < box.z) box = vec4(max(full.xy, box.xy), min(full.zw, box.zw));
+    plans[g].box = box;
+}
+
+// Mode 1: the estimates, over the coarse grids of each ghost's pilot box.
+void estimate(uint g) {
+    uint G = frame.config.x, K = header.counts.z;
+    vec4 pilotBox = plans[g].box;
+    bool traced = pilotBox.x < pilotBox.z && pilotBox.y < pilotBox.w;
+    vec2 cell = (pilotBox.zw - pilotBox.xy) / float(G - 1u);
     float entranceArea = cell.x * cell.y * frame.lightDirection.w;
     vec2 lo = vec2(1e30), hi = vec2(-1e30);
     float energy = 0.0, peakDisplay = 0.0, peakRatio = 0.0;
     float sum = 0.0, sumSq = 0.0, count = 0.0;
-    for (uint w = 0u; w < K; ++w) {
+    for (uint w = 0u; w < K && traced; ++w) {
         uint base = (g * K + w) * G * G;
         float peakW = 0.0;
         for (uint j = 0u; j < G; ++j)
             for (uint i = 0u; i < G; ++i) {
                 FlareVertex v = vertices[base + j * G + i];
                 if (vertexPasses(v)) {
-                    vec2 e = full.xy + cell * vec2(float(i), float(j));
+                    vec2 e = pilotBox.xy + cell * vec2(float(i), float(j));
                     lo = min(lo, e);
                     hi = max(hi, e);
                 }
@@ -45,9 +86,10 @@ void main() {
                 float t = 0.25 * (v.stopB.z + v10.stopB.z + v01.stopB.z + v11.stopB.z);
                 energy += entranceArea * t * passing * 0.25 / float(K);
                 // Quads only partly inside still carry the local irradiance: they count for the peak, so a
-                // bundle narrower than a coarse cell is not underestimated.
+                // bundle narrower than a coarse cell is not underestimated. The peak is of the irradiance over
+                // at least one target pixel (a focused ghost puts its flux into one pixel, not a point).
                 float a = abs(signedQuadArea(v.sensor.xy, v10.sensor.xy, v01.sensor.xy, v11.sensor.xy));
-                float scale = min(entranceArea / max(a, 1e-20), header.entrance.y);
+                float scale = min(entranceArea / max(a, frame.target.z), header.entrance.y);
                 peakW = max(peakW, scale * t);
                 sum += scale;
                 sumSq += scale * scale;
@@ -60,10 +102,10 @@ void main() {
     float mean = count > 0.0 ? sum / count : 0.0;
     float variation = count > 1.0 ? sqrt(max(0.0, sumSq / count - mean * mean)) / max(mean, 1e-30) : 0.0;
 
-    vec4 box = full;
+    vec4 box = frame.fullBox;
     if (frame.cull.z > 0.5 && lo.x <= hi.x) {
-        box.xy = max(full.xy, lo - 1.5 * cell);
-        box.zw = min(full.zw, hi + 1.5 * cell);
+        box.xy = max(box.xy, lo - 1.5 * cell);
+        box.zw = min(box.zw, hi + 1.5 * cell);
     }
     uint n = frame.config.y;
     if (n == 0u) {
@@ -74,4 +116,11 @@ void main() {
     plans[g].box = box;
     plans[g].stats = vec4(energy, peakRatio, variation, peakDisplay);
     plans[g].misc = uvec4(0u);
+}
+
+void main() {
+    uint g = globalInvocation();
+    if (g >= header.counts.y) return;
+    if (push.args.x == 0u) pilot(g);
+    else estimate(g);
 }

@@ -12,7 +12,7 @@ void main() {
     uint v = globalInvocation();
     uint ghost, w, n, first;
     vec4 box;
-    if (push.args.x == 0u) {
+    if (push.args.x != 1u) { // the coarse grids: 0 over the full entrance box, 2 over each ghost's pilot box
         n = frame.config.x;
         uint perItem = n * n;
         uint item = v / perItem;
@@ -20,7 +20,11 @@ void main() {
         ghost = item / header.counts.z;
         w = item % header.counts.z;
         first = item * perItem;
-        box = frame.fullBox;
+        box = push.args.x == 0u ? frame.fullBox : plans[ghost].box;
+        if (!(box.x < box.z && box.y < box.w)) { // the pilot found nothing: no ray to trace
+            vertices[v] = FlareVertex(vec4(0.0), vec4(0.0), vec4(0.0));
+            return;
+        }
     } else {
         if (v >= counters.counts.y) return;
         uint lo = 0u, hi = counters.counts.x - 1u;

@@ -233,9 +233,9 @@ void FlareRenderer::record(VkCommandBuffer cmd, VkImageView target, VkExtent2D e
     if (in.view == FlareView::Grid) view = FL_FLARE_VIEW_GRID;
     f.config = glm::uvec4(uint32_t(config_.coarseGrid), uint32_t(std::max(0, config_.fixedGrid)),
                           config_.cullThreshold > 0.0 ? 1u : 0u, view);
-    // The coarse grid underestimates peaks (caustics between its vertices): cull against a quarter of the
+    // The coarse grid underestimates peaks (caustics between its vertices): cull against half the
     // threshold so that the promise holds on the fine image (measured by the culling test).
-    constexpr double kPeakSafety = 4.0;
+    constexpr double kPeakSafety = 2.0;
     f.cull = glm::vec4(float(std::max(0.0, config_.cullThreshold) / kPeakSafety), float(capacity_),
                        config_.boxFromCoarse ? 1.0f : 0.0f, 0.0f);
     const double pixelAreaMm2 = (in.frameWidthMm / std::max(1u, extent.width)) * (in.frameHeightMm / std::max(1u, extent.height));
@@ -255,9 +255,14 @@ void FlareRenderer::record(VkCommandBuffer cmd, VkImageView target, VkExtent2D e
 
     timer.begin(cmd, "flare.coarse");
     const uint64_t g = uint64_t(config_.coarseGrid);
+    // Pilot round over the full entrance box, then the estimating round over each ghost's pilot box.
     dispatchCompute(cmd, trace_, 0, groupsFor(uint64_t(ghostCount) * k * g * g), coarse_, false);
     barrier(cmd, cs, rw, cs, rw);
     dispatchCompute(cmd, plan_, 0, groupsFor(ghostCount), coarse_, false);
+    barrier(cmd, cs, rw, cs, rw);
+    dispatchCompute(cmd, trace_, 2, groupsFor(uint64_t(ghostCount) * k * g * g), coarse_, false);
+    barrier(cmd, cs, rw, cs, rw);
+    dispatchCompute(cmd, plan_, 1, groupsFor(ghostCount), coarse_, false);
     barrier(cmd, cs, rw, cs, rw);
     dispatchCompute(cmd, alloc_, 0, 1, coarse_, false);
     barrier(cmd, cs, rw, cs | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT, rw | VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT);

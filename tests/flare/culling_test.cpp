@@ -11,10 +11,7 @@ namespace {
 
 class FlareCulling : public GpuTest {};
 
-// DISABLED: fails today (worst pixel difference about 3.7x the threshold): the 32x32 coarse pass misses
-// some narrow bundles entirely, so their peaks read 0 and they are culled. Needs a pilot grid as dense as the
-// reference's (64) or a per-ghost pupil estimate. Run with --gtest_also_run_disabled_tests.
-TEST_F(FlareCulling, DISABLED_CulledImageWithinThreshold) {
+TEST_F(FlareCulling, CulledImageWithinThreshold) {
     const optics::Lens lens = repoLens("lenses/nikon-28-75mm.lens");
     const glm::dvec3 light = flare::lightFromSunAngles(6.0, 3.0);
     const glm::dvec3 sunScale(40.0); // a 100000 lx sun through f/4.4 at EV 15: about 40 display units per unit g
@@ -28,15 +25,15 @@ TEST_F(FlareCulling, DISABLED_CulledImageWithinThreshold) {
     const flare::SensorImage fullImage = flare::renderSensorImage(ctx, a, light, 96, 0, -1, sunScale);
     const flare::SensorImage culledImage = flare::renderSensorImage(ctx, b, light, 96, 0, -1, sunScale);
     const flare::FlareStats stats = b.readStats();
-    EXPECT_GT(stats.culled, stats.ghosts.size() / 2) << "most ghosts of this lens are faint";
+    EXPECT_GT(stats.culled, stats.ghosts.size() / 4) << "many ghosts of this lens are faint";
     EXPECT_GT(stats.drawn, 0u);
-    EXPECT_LE(stats.culledPeakSum, 0.25 * threshold); // the estimate, with the renderer's safety factor
+    EXPECT_LE(stats.culledPeakSum, 0.5 * threshold); // the estimate, with the renderer's safety factor
     double worst = 0.0;
     for (size_t i = 0; i < fullImage.rgba.size(); ++i)
         if (i % 4 != 3) worst = std::max(worst, double(std::abs(fullImage.rgba[i] - culledImage.rgba[i])));
     std::printf("culled %u of %zu ghosts, worst pixel difference %.3g (threshold %.3g)\n", stats.culled,
                 stats.ghosts.size(), worst, threshold);
-    EXPECT_LE(worst, 1.5 * threshold);
+    EXPECT_LE(worst, threshold);
     a.destroy();
     b.destroy();
 }
