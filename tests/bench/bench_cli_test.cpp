@@ -65,7 +65,7 @@ const Row* findRow(const std::vector<Row>& rows, const std::string& method, doub
 }
 
 std::vector<std::string> tinyArgs(const std::string& out, const std::string& sun) {
-    return {"bench", "flare", "--lens", repoPath("lenses/nikon-28-75mm.lens"), "--sun-deg", sun, "--out", out,
+    return {"bench", "flare", "--lens", repoPath("lenses/dgauss-50mm.lens"), "--sun-deg", sun, "--out", out,
             "--quick", "--grids", "8,16", "--wavelengths", "1", "--culls", "1e-3", "--size", "128x72", "--flare-resolution", "1",
             "--frames", "2", "--warmup", "1", "--compare-width", "48", "--top", "2", "--ref-rays", "400000",
             "--ref-min-rays", "256", "--ref-pilot-rays", "256", "--ref-pilot-grid", "16", "--ref-wavelengths", "8"};
@@ -82,7 +82,7 @@ TEST(BenchFlare, TinySweepFillsEveryColumnAndAWrongGhostShows) {
     EXPECT_EQ(readCsv(out + "/references.csv").size(), 2u);
     EXPECT_TRUE(std::filesystem::exists(out + "/results.json"));
     for (const std::string ext : {".png", ".svg"})
-        EXPECT_TRUE(std::filesystem::exists(out + "/chart-nikon-28-75mm-us5835272-15deg" + ext)) << r.output;
+        EXPECT_TRUE(std::filesystem::exists(out + "/chart-dgauss.50mm-15deg" + ext)) << r.output;
     for (const Row& row : rows) {
         EXPECT_EQ(row.at("non_finite"), "0") << row.at("method");
         EXPECT_GT(std::stod(row.at("wall_frame_ms")), 0.0) << row.at("method");
@@ -91,14 +91,14 @@ TEST(BenchFlare, TinySweepFillsEveryColumnAndAWrongGhostShows) {
     ASSERT_NE(good, nullptr);
     const double goodL1 = std::stod(good->at("l1"));
 
-    // The wrong lens: surface 1's glass (n_d 1.603) made 1.75; the same surfaces, so the same ghosts.
-    std::ifstream lensIn(repoPath("lenses/nikon-28-75mm.lens"));
+    // The wrong lens: the first element's glass (n_d 1.67) made 1.85; the same surfaces, so the same ghosts.
+    std::ifstream lensIn(repoPath("lenses/dgauss-50mm.lens"));
     std::stringstream text;
     text << lensIn.rdbuf();
     std::string lens = text.str();
-    const size_t at = lens.find("medium 1.603 65.42");
+    const size_t at = lens.find("medium 1.67");
     ASSERT_NE(at, std::string::npos);
-    lens.replace(at, std::string("medium 1.603").size(), "medium 1.75");
+    lens.replace(at, std::string("medium 1.67").size(), "medium 1.85");
     const std::string wrongLens = out + "/wrong.lens";
     std::ofstream(wrongLens) << lens;
     const std::string outWrong = out + "/wrong";

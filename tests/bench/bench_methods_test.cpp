@@ -12,7 +12,7 @@ namespace {
 class BenchMethods : public GpuTest {};
 
 TEST_F(BenchMethods, AConfigurationAgainstItselfHasNoError) {
-    const optics::Lens lens = optics::readLens(repoPath("lenses/nikon-28-75mm.lens"));
+    const optics::Lens lens = optics::readLens(repoPath("lenses/dgauss-50mm.lens")); // 45 ghosts: short on lavapipe
     bench::MethodListOptions mo;
     mo.quick = true;
     const std::vector<bench::BenchMethod> methods = bench::benchMethods(mo, optics::enumerateGhosts(lens).size());
