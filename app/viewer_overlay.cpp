@@ -3,6 +3,7 @@
 #include "viewer.h"
 
 #include "flare/flare_camera.h"
+#include "flare_colormap.h"
 #include "optics/ghosts.h"
 #include "overlay/lens_panel.h"
 
@@ -143,6 +144,40 @@ void drawCompareLabels(overlay::OverlayBuilder& ov, const render::CompareSetting
     }
 }
 
+// The colour legend of the current flare debug view (bottom left), in the colours the view's shader uses
+// (shaders/flare_colormap.h). The overlay draws over the tone-mapped frame, so the bars show the same hues.
+void drawViewLegend(overlay::OverlayBuilder& ov, flare::FlareView view, VkExtent2D extent) {
+    if (view != flare::FlareView::Reldist && view != flare::FlareView::Area && view != flare::FlareView::Aperture)
+        return;
+    const float x = 12.0f, w = 390.0f, barH = 16.0f, y = float(extent.height) - 92.0f;
+    ov.rect(x - 8.0f, y - 30.0f, 520.0f, 110.0f, kDim);
+    constexpr int kSteps = 60;
+    const float step = w / kSteps;
+    auto bar = [&](auto colourAt) {
+        for (int i = 0; i < kSteps; ++i)
+            ov.rect(x + float(i) * step, y, step + 0.5f, barH, glm::vec4(colourAt((float(i) + 0.5f) / kSteps), 1.0f));
+    };
+    if (view == flare::FlareView::Reldist) {
+        ov.text(x, y - 24.0f, "max relative radius r (of clear apertures)", kWhite, 2.0f);
+        bar([](float t) { return gpu::flareReldistColour(t); });
+        ov.text(x, y + barH + 4.0f, "0", kWhite, 2.0f);
+        ov.text(x + w - 10.0f, y + barH + 4.0f, "1", kWhite, 2.0f);
+        ov.rect(x, y + barH + 28.0f, 16.0f, 16.0f, glm::vec4(gpu::flareReldistColour(1.0f), 1.0f));
+        ov.text(x + 22.0f, y + barH + 28.0f, "r >= 1: outside   black: missed", kWhite, 2.0f);
+    } else if (view == flare::FlareView::Area) {
+        ov.text(x, y - 24.0f, "irradiance scale (entrance / sensor area)", kWhite, 2.0f);
+        bar([](float t) { return gpu::flareLogColourMap(t); });
+        for (int d = -3; d <= 2; ++d)
+            ov.text(x + w * float(d + 3) / 5.0f - (d == 2 ? 36.0f : 0.0f), y + barH + 4.0f, format("1e%d", d), kWhite, 2.0f);
+        ov.text(x, y + barH + 28.0f, "dim: cut by an aperture; red: caustics", kWhite, 2.0f);
+    } else {
+        ov.text(x, y - 24.0f, "aperture coordinates at the stop", kWhite, 2.0f);
+        bar([](float t) { return glm::vec3(t, 0.5f, 1.0f); });
+        ov.text(x, y + barH + 4.0f, "red: x -1..1   green: y -1..1", kWhite, 2.0f);
+        ov.text(x, y + barH + 28.0f, "blue: through the stop; dim: outside", kWhite, 2.0f);
+    }
+}
+
 void buildViewerOverlay(overlay::OverlayBuilder& ov, const OverlayContent& content, const render::FrameSettings& settings,
                         const FlareHook& flare, const std::vector<gpu::GpuTimer::Scope>& timings, VkExtent2D extent) {
     ov.clear();
@@ -201,6 +236,8 @@ void buildViewerOverlay(overlay::OverlayBuilder& ov, const OverlayContent& conte
         content.graph->draw(ov, 4.0f, 4.0f + boxH + 6.0f, 240.0f, 64.0f);
     if (flare.enabled && content.browser && !content.browser->ranked.empty())
         drawBrowser(ov, *content.browser, flare, extent);
+    if (flare.enabled)
+        drawViewLegend(ov, flare.view, extent);
 
     if (!content.shaderError.empty()) {
         // The compiler's first lines, in red along the bottom: the old shaders keep running meanwhile.

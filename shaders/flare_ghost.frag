@@ -9,6 +9,7 @@
 // at most one pixel) and passed the stop at every crossing (the aperture SDF, the worst crossing).
 #extension GL_GOOGLE_include_directive : require
 #include "flare_shared.h"
+#include "flare_colormap.h"
 
 layout(std430, set = 0, binding = 1) readonly buffer FrameBuf { FlareFrame frame; };
 layout(set = 0, binding = 5) uniform sampler2D apertureSdf;
@@ -19,6 +20,7 @@ layout(location = 1) flat in vec4 inTri2;
 layout(location = 2) flat in vec4 inStop[3];
 layout(location = 5) flat in vec4 inRest[3];
 layout(location = 8) flat in vec3 inColour;
+layout(location = 9) flat in uint inPoint;
 layout(location = 0) out vec4 outColour;
 
 const float kApertureDomain = 1.25;
@@ -58,13 +60,6 @@ float clipToPixel(vec2 a, vec2 b, vec2 c, out vec2 mid) {
     return 0.5 * abs(area2);
 }
 
-vec3 logColourMap(float x) { // x in [0, 1]: blue, cyan, green, yellow, red
-    vec3 c0 = vec3(0.1, 0.1, 0.9), c1 = vec3(0.0, 0.8, 0.9), c2 = vec3(0.1, 0.9, 0.1), c3 = vec3(1.0, 0.9, 0.0),
-         c4 = vec3(1.0, 0.1, 0.0);
-    float t = clamp(x, 0.0, 1.0) * 4.0;
-    return t < 1.0 ? mix(c0, c1, t) : t < 2.0 ? mix(c1, c2, t - 1.0) : t < 3.0 ? mix(c2, c3, t - 2.0) : mix(c3, c4, t - 3.0);
-}
-
 void main() {
     uint view = frame.config.w;
     if (view == FL_FLARE_VIEW_GRID) { // wireframe of the true triangles
@@ -75,14 +70,30 @@ void main() {
     vec2 a = inTri.xy - pixel, b = inTri.zw - pixel, c = inTri2.xy - pixel;
     float a2 = cross2(b - a, c - a);
     float areaPx = 0.5 * abs(a2);
-    bool tiny = areaPx < kTinyAreaPx;
+    bool tiny = inPoint != 0u || areaPx < kTinyAreaPx;
     vec2 q;
     float covered; // the triangle's area inside this pixel (pixels)
-    if (tiny) {
+    if (inPoint != 0u) { // drawn into its centroid's pixel only (flare_ghost.vert)
+        q = (a + b + c) / 3.0;
+        covered = areaPx;
+    } else if (tiny) {
         q = (a + b + c) / 3.0;
         covered = all(greaterThanEqual(q, vec2(0.0))) && all(lessThan(q, vec2(1.0))) ? areaPx : 0.0;
     } else {
-        covered = clipToPixel(a, b, c, q);
+        // The common case first: the whole pixel inside the triangle (all four corners inside every edge).
+        float s = a2 > 0.0 ? 1.0 : -1.0;
+        vec2 ea = b - a, eb = c - b, ec = a - c;
+        bool inside = true;
+        for (int k = 0; k < 4 && inside; ++k) {
+            vec2 p = vec2(float(k & 1), float(k >> 1));
+            inside = s * cross2(ea, p - a) >= 0.0 && s * cross2(eb, p - b) >= 0.0 && s * cross2(ec, p - c) >= 0.0;
+        }
+        if (inside) {
+            q = vec2(0.5);
+            covered = 1.0;
+        } else {
+            covered = clipToPixel(a, b, c, q);
+        }
     }
     // Barycentric coordinates of q and the gradient (per pixel) of the relative radius.
     vec3 l = tiny ? vec3(1.0 / 3.0) : vec3(cross2(b - q, c - q), cross2(c - q, a - q), cross2(a - q, b - q)) / a2;
@@ -97,7 +108,7 @@ void main() {
     float sdf = max(aperture(stopA.xy), max(aperture(stopA.zw), aperture(rest.xy)));
     float wa = max(frame.ndcFromSensorMm.w, min(fwidth(sdf), kMaxEdgeRamp)); // before any lane leaves
     float insideStop = clamp(0.5 - sdf / wa, 0.0, 1.0);
-    if (covered <= 0.0) discard;
+    if (covered <= 0.0 && inPoint == 0u) discard;
     float share = tiny ? 1.0 : covered / areaPx; // of the triangle's flux, in this pixel
     if (view == FL_FLARE_VIEW_BEAUTY) {
         outColour = vec4(inColour * (inTri2.z * share * throughput * insideLens * insideStop), 0.0);
@@ -110,11 +121,10 @@ void main() {
     float strength = clamp(dot(abs(irradiance), vec3(0.2126, 0.7152, 0.0722)) * 20.0, 0.02, 1.0);
     vec3 col;
     if (view == FL_FLARE_VIEW_RELDIST) {
-        vec3 green = vec3(0.1, 0.9, 0.2), orange = vec3(1.0, 0.45, 0.0);
-        col = reldist < 1.0 ? mix(green, orange, reldist) : 0.3 * orange;
+        col = flareReldistColour(reldist);
     } else if (view == FL_FLARE_VIEW_AREA) {
         float decades = log(max(inTri2.w, 1e-8)) / log(10.0); // 1e-3 .. 1e2
-        col = logColourMap((decades + 3.0) / 5.0) * (0.3 + 0.7 * insideLens * insideStop);
+        col = flareLogColourMap((decades + 3.0) / 5.0) * (0.3 + 0.7 * insideLens * insideStop);
     } else { // FL_FLARE_VIEW_APERTURE
         col = vec3(0.5 + 0.5 * rest.xy, insideStop) * (0.3 + 0.7 * insideLens);
     }

@@ -23,7 +23,9 @@ layout(location = 1) flat out vec4 outTri2;     // xy: corner 2; z: entrance are
 layout(location = 2) flat out vec4 outStop[3];  // per corner: stop coordinates at crossings 1 (xy) and 2 (zw)
 layout(location = 5) flat out vec4 outRest[3];  // per corner: xy stop crossing 3, z max relative radius, w throughput
 layout(location = 8) flat out vec3 outColour;   // the wavelength's RGB weight times the sun
+layout(location = 9) flat out uint outPoint;    // 1: the triangle is a point, drawn into its centroid's pixel
 
+const float kPointEdgePx = 0.25; // a triangle whose edges are all shorter is a point (its flux to one pixel)
 const float kReach = 0.7072; // half a pixel diagonal: a pixel overlapping the triangle has its centre this near
 
 float cross2(vec2 a, vec2 b) { return a.x * b.y - a.y * b.x; }
@@ -98,7 +100,20 @@ void main() {
         gl_Position = vec4(0.0, 0.0, 0.0, 1.0);
         return;
     }
+    outPoint = 0u;
     vec2 q[3] = p;
-    if (frame.config.w != FL_FLARE_VIEW_GRID) containingTriangle(p, q);
+    if (frame.config.w != FL_FLARE_VIEW_GRID) {
+        vec2 e0 = p[1] - p[0], e1 = p[2] - p[1], e2 = p[0] - p[2];
+        if (max(dot(e0, e0), max(dot(e1, e1), dot(e2, e2))) < kPointEdgePx * kPointEdgePx) {
+            // Far smaller than a pixel: all its flux goes to the pixel of its centroid (moved by less than
+            // its size), drawn as a speck around that pixel's centre: one fragment instead of a grown triangle.
+            outPoint = 1u;
+            vec2 centre = floor((p[0] + p[1] + p[2]) / 3.0) + 0.5;
+            vec2 speck[3] = vec2[3](vec2(-0.05, -0.05), vec2(0.1, -0.05), vec2(-0.05, 0.1));
+            gl_Position = vec4((centre + speck[corner]) / frame.target.xy * 2.0 - 1.0, 0.0, 1.0);
+            return;
+        }
+        containingTriangle(p, q);
+    }
     gl_Position = vec4(q[corner] / frame.target.xy * 2.0 - 1.0, 0.0, 1.0);
 }

@@ -61,7 +61,7 @@ void estimate(uint g) {
     bool traced = pilotBox.x < pilotBox.z && pilotBox.y < pilotBox.w;
     vec2 cell = (pilotBox.zw - pilotBox.xy) / float(G - 1u);
     float entranceArea = cell.x * cell.y * frame.lightDirection.w;
-    vec2 lo = vec2(1e30), hi = vec2(-1e30);
+    vec2 lo = vec2(1e30), hi = vec2(-1e30), sensorLo = vec2(1e30), sensorHi = vec2(-1e30);
     float energy = 0.0, peakDisplay = 0.0, peakRatio = 0.0;
     float sum = 0.0, sumSq = 0.0, count = 0.0;
     for (uint w = 0u; w < K && traced; ++w) {
@@ -74,6 +74,8 @@ void estimate(uint g) {
                     vec2 e = pilotBox.xy + cell * vec2(float(i), float(j));
                     lo = min(lo, e);
                     hi = max(hi, e);
+                    sensorLo = min(sensorLo, v.sensor.xy);
+                    sensorHi = max(sensorHi, v.sensor.xy);
                 }
                 if (i + 1u >= G || j + 1u >= G) continue;
                 FlareVertex v10 = vertices[base + j * G + i + 1u];
@@ -111,6 +113,14 @@ void estimate(uint g) {
     if (n == 0u) {
         n = variation < 0.03 ? 8u : variation < 0.1 ? 16u : variation < 0.3 ? 32u : variation < 0.8 ? 64u : 128u;
         n = min(n, frame.select.y);
+        // No finer than the ghost's size in target pixels needs: about two grid cells per pixel across it
+        // (the raster integrates each triangle over its pixels, so finer cells only cost vertices).
+        if (sensorLo.x <= sensorHi.x) {
+            vec2 extent = (sensorHi - sensorLo) / sqrt(frame.target.z);
+            float need = 2.0 * max(extent.x, extent.y);
+            uint cap = need <= 8.0 ? 8u : need <= 16.0 ? 16u : need <= 32.0 ? 32u : need <= 64.0 ? 64u : 128u;
+            n = min(n, cap);
+        }
     }
     plans[g].grid = uvec4(n, 0u, 0u, 0u);
     plans[g].box = box;
