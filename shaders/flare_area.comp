@@ -1,9 +1,8 @@
 #version 460
 // Area pass (its own dispatch after the trace, so no vertex is read while it is written): the irradiance
 // scale entrance area * cos(sun) / sensor area of each triangle the raster pass draws, from the exact
-// triangle areas, and each vertex's scale over its valid neighbouring quads (exact quad areas: half the cross
-// product of the diagonals). Mixed orientations around a vertex mark a fold (a caustic); scales are clamped
-// where a triangle collapses (FlareLensHeader.entrance.y).
+// triangle areas, clamped where a triangle collapses (FlareLensHeader.entrance.y). Mixed orientations of the
+// quads around a vertex mark a fold (a caustic): counted per ghost and in total (FlareStats::folds).
 #extension GL_GOOGLE_include_directive : require
 #include "flare_common.h"
 
@@ -24,7 +23,6 @@ void main() {
     int i = int((v - first) % n), j = int((v - first) / n);
     vec2 cell = (it.box.zw - it.box.xy) / float(n - 1u);
     float entranceArea = abs(cell.x * cell.y) * frame.lightDirection.w;
-    float sensorSum = 0.0, quads = 0.0;
     bool positive = false, negative = false;
     for (int dj = -1; dj <= 0; ++dj)
         for (int di = -1; di <= 0; ++di) {
@@ -33,19 +31,11 @@ void main() {
             uint q00 = first + uint(qj) * n + uint(qi);
             uint q10 = q00 + 1u, q01 = q00 + n, q11 = q00 + n + 1u;
             if (!valid(q00) || !valid(q10) || !valid(q01) || !valid(q11)) continue;
-            vec2 d1 = vertices[q11].sensor.xy - vertices[q00].sensor.xy;
-            vec2 d2 = vertices[q01].sensor.xy - vertices[q10].sensor.xy;
-            float a = 0.5 * (d1.x * d2.y - d1.y * d2.x);
+            float a = signedQuadArea(vertices[q00].sensor.xy, vertices[q10].sensor.xy, vertices[q01].sensor.xy,
+                                     vertices[q11].sensor.xy);
             positive = positive || a > 0.0;
             negative = negative || a < 0.0;
-            sensorSum += abs(a);
-            quads += 1.0;
         }
-    float scale = 0.0;
-    if (quads > 0.0) {
-        float maxScale = header.entrance.y;
-        scale = quads * entranceArea / max(sensorSum, quads * entranceArea / maxScale);
-    }
     bool fold = positive && negative;
     if (fold) {
         atomicAdd(plans[it.ids.x].grid.w, 1u);
@@ -63,5 +53,5 @@ void main() {
         if (valid(q00) && valid(q10) && valid(q01)) tri[0] = triEntrance / max(a0, floorArea);
         if (valid(q10) && valid(q11) && valid(q01)) tri[1] = triEntrance / max(a1, floorArea);
     }
-    areas[v].value = vec4(tri[0], tri[1], scale, fold ? 1.0 : 0.0);
+    areas[v].value = vec4(tri[0], tri[1], 0.0, fold ? 1.0 : 0.0);
 }

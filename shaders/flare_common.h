@@ -212,6 +212,12 @@ FlareVertex traceGhost(uint ghost, uint w, vec2 entrance) {
     return v;
 }
 
+// Signed area of the grid quad p00 p10 p11 p01: half the cross product of its diagonals (exact).
+float signedQuadArea(vec2 p00, vec2 p10, vec2 p01, vec2 p11) {
+    vec2 d1 = p11 - p00, d2 = p01 - p10;
+    return 0.5 * (d1.x * d2.y - d1.y * d2.x);
+}
+
 bool vertexPasses(FlareVertex v) { return v.sensor.w > 0.5 && v.sensor.z < 1.0 && v.stopB.w < 0.0; }
 
 #endif

@@ -9,11 +9,6 @@
 
 layout(local_size_x = FL_FLARE_GROUP) in;
 
-float signedQuadArea(vec2 p00, vec2 p10, vec2 p01, vec2 p11) {
-    vec2 d1 = p11 - p00, d2 = p01 - p10;
-    return 0.5 * (d1.x * d2.y - d1.y * d2.x); // half the cross product of the diagonals: exact
-}
-
 layout(push_constant) uniform Push { FlarePush push; };
 
 // How far a vertex is from passing every aperture (<= 0: it passes): the worse of the relative radius over 1

@@ -86,8 +86,8 @@ FL_CHECK_SIZE(FlareVertex, 48);
 // the ones the raster pass draws.
 struct FlareAreaOut {
     vec4 value;              // x, y: irradiance scale of the quad's two triangles (entrance area * cos over the
-                             // exact sensor area, clamped where the bundle folds to a line); z: the vertex's own
-                             // scale (over its valid neighbouring quads); w: 1 where orientations mix (a fold)
+                             // exact sensor area, clamped where the bundle folds to a line); z: 0; w: 1 where
+                             // the orientations of the quads around the vertex mix (a fold)
 };
 FL_CHECK_SIZE(FlareAreaOut, 16);
 
