@@ -15,10 +15,7 @@ void FlareComposite::init(const gpu::Context& ctx, int divisor) {
     divisor_ = divisor;
     if (divisor_ == 1)
         return;
-    VkSamplerCreateInfo info{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
-    info.magFilter = info.minFilter = VK_FILTER_LINEAR;
-    info.addressModeU = info.addressModeV = info.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-    VK_CHECK(vkCreateSampler(ctx.device, &info, nullptr, &sampler_));
+    sampler_ = gpu::createClampSampler(ctx, VK_FILTER_LINEAR);
     gpu::GraphicsPipelineDesc desc;
     desc.vertexShader = "fullscreen.vert";
     desc.fragmentShader = "flare_composite.frag";

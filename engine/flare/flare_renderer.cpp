@@ -116,12 +116,7 @@ void FlareRenderer::createBuffers() {
     desc.format = VK_FORMAT_R32_SFLOAT;
     desc.usage = VK_IMAGE_USAGE_SAMPLED_BIT;
     aperture_ = gpu::createTextureWithData(ctx, desc, {bytes}, 4);
-    VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
-    si.magFilter = si.minFilter = VK_FILTER_LINEAR;
-    si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
-    si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-    si.maxLod = 0.0f;
-    VK_CHECK(vkCreateSampler(ctx.device, &si, nullptr, &sampler_));
+    sampler_ = gpu::createClampSampler(ctx, VK_FILTER_LINEAR);
 }
 
 void FlareRenderer::createPipelines() {

@@ -54,6 +54,17 @@ Image createImage2D(const Context& ctx, VkExtent2D extent, VkFormat format, VkIm
     return createImage(ctx, desc);
 }
 
+VkSampler createClampSampler(const Context& ctx, VkFilter filter) {
+    VkSamplerCreateInfo info{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+    info.magFilter = info.minFilter = filter;
+    info.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+    info.addressModeU = info.addressModeV = info.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+    info.maxLod = 0.0f;
+    VkSampler sampler = VK_NULL_HANDLE;
+    VK_CHECK(vkCreateSampler(ctx.device, &info, nullptr, &sampler));
+    return sampler;
+}
+
 Image createImage(const Context& ctx, const ImageDesc& desc) {
     const VkExtent2D extent = desc.extent;
     const VkFormat format = desc.format;

@@ -43,6 +43,8 @@ struct ImageDesc {
     VkImageViewType viewType = VK_IMAGE_VIEW_TYPE_2D;
 };
 Image createImage(const Context& ctx, const ImageDesc& desc);
+// A sampler of one mip level, clamped to the edge, with `filter` both ways (full-screen passes, lookup tables).
+VkSampler createClampSampler(const Context& ctx, VkFilter filter);
 // A sampled texture filled from host data: levels[m] holds mip m of every layer, tightly packed, layer after
 // layer. Leaves the image in SHADER_READ_ONLY_OPTIMAL.
 Image createTextureWithData(const Context& ctx, ImageDesc desc, const std::vector<std::vector<uint8_t>>& levels,

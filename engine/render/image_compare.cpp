@@ -36,10 +36,7 @@ void ImageCompare::init(gpu::Context& ctx, VkFormat outputFormat, int width, int
     std::vector<uint8_t> bytes(rgba.size() * sizeof(float));
     std::memcpy(bytes.data(), rgba.data(), bytes.size());
     reference_ = gpu::createTextureWithData(ctx, desc, {bytes}, 16);
-    VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
-    si.magFilter = si.minFilter = VK_FILTER_NEAREST;
-    si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-    VK_CHECK(vkCreateSampler(ctx.device, &si, nullptr, &sampler_));
+    sampler_ = gpu::createClampSampler(ctx, VK_FILTER_NEAREST);
     gpu::GraphicsPipelineDesc p;
     p.vertexShader = "fullscreen.vert";
     p.fragmentShader = "image_compare.frag";
