@@ -104,6 +104,9 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
                                                          "(display white = 1; 0: off)")
         ->check(finiteNumber())
         ->check(CLI::Range(0.0, 1.0));
+    cmd->add_option("--ghost-raster", f.ghostRaster, "How the ghosts' beauty is drawn: splat (compute, exact "
+                                                     "coverage) or triangles (the rasteriser, the same image)")
+        ->check(CLI::IsMember({"splat", "triangles"}));
     cmd->add_flag("--flare-layers", f.layers, "EXR: also write the flare, reldist, area, aperture and grid views");
     cmd->add_flag("--flare-stats", f.stats, "Print the plan of every ghost (grid, energy, peak, culled)");
     cmd->add_option("--flare", f.parts, "Flare parts, comma separated: ghosts (ray-traced, the sun), starburst, "

@@ -24,6 +24,7 @@ struct FlareOptions {
     std::string apertureImage;
     double fNumber = 0.0;
     double cullThreshold = 1e-3;    // display units; 0: off
+    std::string ghostRaster = "splat"; // --ghost-raster splat|triangles: how the ghosts' beauty is drawn
     bool layers = false;            // --flare-layers: EXR layers flare, reldist, area, aperture, grid
     bool stats = false;             // --flare-stats: per-ghost plan table
     int resolutionDivisor = 4;      // --flare-resolution: ghosts drawn at 1/N of the frame size

@@ -85,6 +85,7 @@ struct FlareHook {
         config.wavelengths = f.wavelengths;
         config.fixedGrid = f.grid > 0 ? f.grid : (f.adaptiveGrid == "off" ? 64 : 0);
         config.cullThreshold = f.cullThreshold;
+        config.splat = f.ghostRaster == "splat";
         config.fNumber = f.fNumber;
         config.aperture.blades = f.apertureBlades;
         config.aperture.rotationDeg = f.apertureRotationDeg;

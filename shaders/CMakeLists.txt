@@ -20,6 +20,8 @@ set(FLARELAB_SHADERS
     flare_area.comp
     flare_ghost.vert
     flare_ghost.frag
+    flare_splat.comp
+    flare_resolve.frag
     flare_composite.frag)
 
 # The flare family (engine/flare_family, docs/FLARE_FAMILY.md).

@@ -9,6 +9,7 @@
 // Sensor mm -> NDC by FlareFrame.ndcFromSensorMm (photograph orientation).
 #extension GL_GOOGLE_include_directive : require
 #include "flare_shared.h"
+#include "flare_coverage.h"
 
 layout(std430, set = 0, binding = 0) readonly buffer HeaderBuf { FlareLensHeader header; };
 layout(std430, set = 0, binding = 1) readonly buffer FrameBuf { FlareFrame frame; };
@@ -24,11 +25,9 @@ layout(location = 2) flat out vec4 outStop[3];  // per corner: stop coordinates 
 layout(location = 5) flat out vec4 outRest[3];  // per corner: xy stop crossing 3, z max relative radius, w throughput
 layout(location = 8) flat out vec3 outColour;   // the wavelength's RGB weight times the sun
 layout(location = 9) flat out uint outPoint;    // 1: the triangle is a point, drawn into its centroid's pixel
+layout(location = 10) flat out vec3 outSdf;     // per corner: the worst aperture SDF
 
-const float kPointEdgePx = 0.25; // a triangle whose edges are all shorter is a point (its flux to one pixel)
 const float kReach = 0.7072; // half a pixel diagonal: a pixel overlapping the triangle has its centre this near
-
-float cross2(vec2 a, vec2 b) { return a.x * b.y - a.y * b.x; }
 
 vec2 toPixels(vec2 sensorMm) { return (sensorMm * frame.ndcFromSensorMm.xy * 0.5 + 0.5) * frame.target.xy; }
 
@@ -54,7 +53,7 @@ void containingTriangle(vec2 p[3], out vec2 q[3]) {
     q[2] = lo.x * u + (lo.y + 2.0 * size.y) * v;
     float boxArea = 2.0 * size.x * size.y;
     // The triangle with every edge moved out by kReach, when it is smaller (no needle-sharp corner).
-    float a2 = cross2(e[0], -e[2]);
+    float a2 = flareCross2(e[0], -e[2]);
     if (abs(a2) < 1e-6) return;
     float s = a2 > 0.0 ? 1.0 : -1.0;
     vec2 n[3];
@@ -68,11 +67,11 @@ void containingTriangle(vec2 p[3], out vec2 q[3]) {
     vec2 m[3];
     for (int k = 0; k < 3; ++k) { // corner k: where the lines of edges k - 1 and k meet
         int j = (k + 2) % 3;
-        float det = cross2(n[j], n[k]);
+        float det = flareCross2(n[j], n[k]);
         if (abs(det) < 1e-4) return;
         m[k] = vec2(c[j] * n[k].y - c[k] * n[j].y, n[j].x * c[k] - n[k].x * c[j]) / det;
     }
-    if (0.5 * abs(cross2(m[1] - m[0], m[2] - m[0])) < boxArea) q = m;
+    if (0.5 * abs(flareCross2(m[1] - m[0], m[2] - m[0])) < boxArea) q = m;
 }
 
 void main() {
@@ -91,6 +90,7 @@ void main() {
         p[k] = toPixels(fv.sensor.xy);
         outStop[k] = fv.stopA;
         outRest[k] = vec4(fv.stopB.xy, fv.sensor.z, fv.stopB.z);
+        outSdf[k] = fv.stopB.w;
     }
     outTri = vec4(p[0], p[1]);
     vec2 cell = (plan.box.zw - plan.box.xy) / float(n - 1u);
@@ -104,7 +104,7 @@ void main() {
     vec2 q[3] = p;
     if (frame.config.w != FL_FLARE_VIEW_GRID) {
         vec2 e0 = p[1] - p[0], e1 = p[2] - p[1], e2 = p[0] - p[2];
-        if (max(dot(e0, e0), max(dot(e1, e1), dot(e2, e2))) < kPointEdgePx * kPointEdgePx) {
+        if (max(dot(e0, e0), max(dot(e1, e1), dot(e2, e2))) < kFlarePointEdgePx * kFlarePointEdgePx) {
             // Far smaller than a pixel: all its flux goes to the pixel of its centroid (moved by less than
             // its size), drawn as a speck around that pixel's centre: one fragment instead of a grown triangle.
             outPoint = 1u;

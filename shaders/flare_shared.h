@@ -23,6 +23,11 @@ using uvec4 = glm::uvec4;
 #define FL_FLARE_GRID_SIZES 6      // entries of FlareLensHeader.gridN
 #define FL_FLARE_REFLECTANCE_SAMPLES 128 // per (wavelength, surface, side): R at cos = j / (samples - 1)
 #define FL_FLARE_GROUP 64
+// The splat pass's sums: for each wavelength a plane of pixels, each a 64-bit fixed-point pair of uints
+// (lo: fraction * 2^32, hi: whole part) of g * FL_FLARE_SPLAT_SCALE, g the pixel's irradiance ratio (the
+// resolve weights the planes by rgbWeight and sunScale): range 2^32 / 256 = 1.7e7, resolution 2^-40 = 9e-13.
+#define FL_FLARE_SPLAT_WORDS 2u
+#define FL_FLARE_SPLAT_SCALE 256.0
 
 #define FL_SURFACE_SPHERICAL 0
 #define FL_SURFACE_FLAT 1

@@ -40,7 +40,7 @@ const char* flareViewName(FlareView v) {
 
 namespace {
 
-constexpr uint32_t kComputeBindings = 13;
+constexpr uint32_t kComputeBindings = 14; // 0..11 storage buffers, 12 aperture SDF, 13 splat sums
 constexpr VkBufferUsageFlags kStorage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT;
 
 template <class T> gpu::Buffer uploadBuffer(const gpu::Context& ctx, const std::vector<T>& data, VkBufferUsageFlags usage) {
@@ -122,9 +122,10 @@ void FlareRenderer::createBuffers() {
 void FlareRenderer::createPipelines() {
     const gpu::Context& ctx = *ctx_;
     std::vector<VkDescriptorSetLayoutBinding> cb;
-    for (uint32_t i = 0; i < kComputeBindings - 1; ++i)
+    for (uint32_t i = 0; i < 12; ++i)
         cb.push_back(gpu::binding(i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT));
     cb.push_back(gpu::binding(12, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_COMPUTE_BIT));
+    cb.push_back(gpu::binding(13, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT));
     std::string error;
     auto compute = [&](const char* name, gpu::Pipeline& out) {
         if (!gpu::createComputePipeline(ctx, name, cb, sizeof(gpu::FlarePush), out, error))
@@ -134,6 +135,7 @@ void FlareRenderer::createPipelines() {
     compute("flare_plan.comp", plan_);
     compute("flare_alloc.comp", alloc_);
     compute("flare_area.comp", area_);
+    compute("flare_splat.comp", splatPass_);
 
     const VkShaderStageFlags vf = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
     gpu::GraphicsPipelineDesc d;
@@ -154,16 +156,39 @@ void FlareRenderer::createPipelines() {
     };
     graphics(gpu::BlendMode::Additive, VK_POLYGON_MODE_FILL, rasterAdd_);
     graphics(gpu::BlendMode::Additive, VK_POLYGON_MODE_LINE, rasterGrid_);
+
+    gpu::GraphicsPipelineDesc r;
+    r.vertexShader = "fullscreen.vert";
+    r.fragmentShader = "flare_resolve.frag";
+    r.colorFormats = {config_.targetFormat};
+    r.blend = gpu::BlendMode::Additive;
+    r.bindings = {gpu::binding(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT),
+                  gpu::binding(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT),
+                  gpu::binding(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT)};
+    if (!gpu::createGraphicsPipeline(ctx, r, resolve_, error)) throw std::runtime_error(std::string("flare: ") + error);
+}
+
+void FlareRenderer::ensureSplatCapacity(VkExtent2D extent) {
+    const VkDeviceSize need = VkDeviceSize(extent.width) * extent.height * FL_FLARE_SPLAT_WORDS *
+                              upload_.wavelengthsNm.size() * sizeof(uint32_t);
+    if (splat_.buffer && splat_.size >= need) return;
+    // A frame recorded earlier (in flight, or earlier in the same command buffer) may still use the old one:
+    // it is kept until destroy(). Only a larger target (a window grown) gets here again.
+    if (splat_.buffer) retired_.push_back(splat_);
+    splat_ = gpu::createBuffer(*ctx_, std::max<VkDeviceSize>(need, 64),
+                               kStorage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::MemoryKind::DeviceLocal);
 }
 
 void FlareRenderer::destroy() {
     if (!ctx_) return;
     const gpu::Context& ctx = *ctx_;
-    for (gpu::Pipeline* p : {&trace_, &plan_, &alloc_, &area_, &rasterAdd_, &rasterGrid_})
+    for (gpu::Pipeline* p : {&trace_, &plan_, &alloc_, &area_, &splatPass_, &rasterAdd_, &rasterGrid_, &resolve_})
         gpu::destroyPipeline(ctx, *p);
     for (gpu::Buffer* b : {&header_, &frame_, &surfaces_, &iors_, &reflectance_, &ghosts_, &items_, &counters_,
-                           &coarse_, &vertices_, &plans_, &areas_, &draws_})
+                           &coarse_, &vertices_, &plans_, &areas_, &draws_, &splat_})
         gpu::destroyBuffer(ctx, *b);
+    for (gpu::Buffer& b : retired_) gpu::destroyBuffer(ctx, b);
+    retired_.clear();
     gpu::destroyImage(ctx, aperture_);
     if (sampler_) vkDestroySampler(ctx.device, sampler_, nullptr);
     sampler_ = VK_NULL_HANDLE;
@@ -186,14 +211,18 @@ void FlareRenderer::barrier(VkCommandBuffer cmd, VkPipelineStageFlags2 src, VkAc
 void FlareRenderer::dispatchCompute(VkCommandBuffer cmd, const gpu::Pipeline& p, uint32_t mode, uint32_t groups,
                                     const gpu::Buffer& vertexBuffer, bool indirect) {
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
-    const gpu::Buffer* buffers[kComputeBindings - 1] = {&header_, &frame_,    &surfaces_, &iors_,  &reflectance_,
-                                                        &ghosts_, &items_,    &counters_, &vertexBuffer,
-                                                        &plans_,  &areas_,    &draws_};
+    // Before the first splat the splat binding points at the (unread) area buffer.
+    const gpu::Buffer* splat = splat_.buffer ? &splat_ : &areas_;
+    const gpu::Buffer* buffers[kComputeBindings - 1] = {&header_, &frame_,  &surfaces_, &iors_,        &reflectance_,
+                                                        &ghosts_, &items_,  &counters_, &vertexBuffer, &plans_,
+                                                        &areas_,  &draws_,  splat};
     VkDescriptorBufferInfo infos[kComputeBindings - 1];
     std::vector<VkWriteDescriptorSet> writes;
-    for (uint32_t i = 0; i < kComputeBindings - 1; ++i) {
-        infos[i] = {buffers[i]->buffer, 0, VK_WHOLE_SIZE};
-        writes.push_back(gpu::writeBuffer(i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &infos[i]));
+    for (uint32_t i = 0; i < kComputeBindings; ++i) {
+        if (i == 12) continue;
+        const uint32_t slot = i < 12 ? i : i - 1;
+        infos[slot] = {buffers[slot]->buffer, 0, VK_WHOLE_SIZE};
+        writes.push_back(gpu::writeBuffer(i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &infos[slot]));
     }
     VkDescriptorImageInfo image{sampler_, aperture_.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     writes.push_back(gpu::writeImage(12, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, &image));
@@ -211,6 +240,7 @@ void FlareRenderer::dispatchCompute(VkCommandBuffer cmd, const gpu::Pipeline& p,
 void FlareRenderer::record(VkCommandBuffer cmd, VkImageView target, VkExtent2D extent, const FlareFrameInput& in,
                            gpu::GpuTimer& timer) {
     const uint32_t ghostCount = uint32_t(upload_.ghosts.size()), k = uint32_t(upload_.wavelengthsNm.size());
+    ensureSplatCapacity(extent);
     const glm::dvec3 light = glm::length(in.lightDirection) > 0.0 ? glm::normalize(in.lightDirection) : glm::dvec3(0, 0, -1);
     // Below ~1 degree of grazing incidence on the entrance plane nothing meaningful enters the lens.
     const bool active = light.z > 0.02 && std::isfinite(light.x) && std::isfinite(light.y);
@@ -274,7 +304,27 @@ void FlareRenderer::record(VkCommandBuffer cmd, VkImageView target, VkExtent2D e
     timer.end(cmd);
 
     timer.begin(cmd, "flare.raster");
+    const bool splat = config_.splat && view == FL_FLARE_VIEW_BEAUTY;
+    if (splat) {
+        vkCmdFillBuffer(cmd, splat_.buffer, 0, VK_WHOLE_SIZE, 0);
+        barrier(cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, cs, rw);
+        if (active) dispatchCompute(cmd, splatPass_, 0, 0, vertices_, true);
+        barrier(cmd, cs, rw, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+    }
     gpu::beginColorRendering(cmd, target, extent, in.clearTarget ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_LOAD);
+    if (splat) {
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, resolve_.pipeline);
+        VkDescriptorBufferInfo ri[3] = {{header_.buffer, 0, VK_WHOLE_SIZE},
+                                        {frame_.buffer, 0, VK_WHOLE_SIZE},
+                                        {splat_.buffer, 0, VK_WHOLE_SIZE}};
+        std::vector<VkWriteDescriptorSet> rw2;
+        for (uint32_t i = 0; i < 3; ++i) rw2.push_back(gpu::writeBuffer(i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &ri[i]));
+        gpu::pushDescriptors(*ctx_, cmd, resolve_, rw2);
+        vkCmdDraw(cmd, 3, 1, 0, 0);
+        vkCmdEndRendering(cmd);
+        timer.end(cmd);
+        return;
+    }
     const gpu::Pipeline& p = view == FL_FLARE_VIEW_GRID ? rasterGrid_ : rasterAdd_;
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.pipeline);
     VkDescriptorBufferInfo bi[5] = {{header_.buffer, 0, VK_WHOLE_SIZE},

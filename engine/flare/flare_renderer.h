@@ -7,8 +7,10 @@
 //             vertex allocation, indirect dispatch and draw arguments (flare_alloc.comp, one invocation)
 //   trace   - the compacted (ghost, wavelength) grids (flare_trace.comp, mode 1, vkCmdDispatchIndirect)
 //   area    - irradiance scale per vertex from exact quad areas (flare_area.comp, its own dispatch)
-//   raster  - each ghost's grids as triangle meshes, additively (flare_ghost.vert/.frag, one
-//             vkCmdDrawIndexedIndirect per ghost; a culled ghost's command has no instances)
+//   raster  - the beauty: every triangle splatted exactly into the pixels it overlaps (flare_splat.comp,
+//             fixed-point sums, indirect like the area pass), then added to the target (flare_resolve.frag);
+//             the debug views, and the beauty with FlareConfig::splat off: each ghost's grids as triangles
+//             (flare_ghost.vert/.frag, one vkCmdDrawIndirect per ghost; a culled ghost's has no instances)
 // Units: the target receives the sensor irradiance ratio g (sensor irradiance / sun irradiance, as
 // optics/reference.h) times FlareFrameInput::sunScale per channel (docs/FLARE.md).
 
@@ -43,6 +45,7 @@ struct FlareConfig {
     uint32_t maxVertices = 1u << 22;
     VkFormat targetFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
     int apertureTextureSize = 512;
+    bool splat = true;            // beauty through the splat pass (false: the triangle raster; same image)
 };
 
 struct FlareFrameInput {
@@ -102,6 +105,7 @@ private:
     void dispatchCompute(VkCommandBuffer cmd, const gpu::Pipeline& p, uint32_t mode, uint32_t groups,
                          const gpu::Buffer& vertexBuffer, bool indirect);
     std::vector<uint8_t> readBuffer(const gpu::Buffer& buffer) const;
+    void ensureSplatCapacity(VkExtent2D extent);
 
     const gpu::Context* ctx_ = nullptr;
     optics::Lens lens_;
@@ -110,9 +114,11 @@ private:
     uint32_t capacity_ = 0;
     gpu::Buffer header_, frame_, surfaces_, iors_, reflectance_, ghosts_, items_, counters_, coarse_, vertices_,
         plans_, areas_, draws_;
+    gpu::Buffer splat_;                  // the splat pass's sums for the target size of the last frames
+    std::vector<gpu::Buffer> retired_;   // smaller splat buffers an earlier recorded frame may still use
     gpu::Image aperture_;
     VkSampler sampler_ = VK_NULL_HANDLE;
-    gpu::Pipeline trace_, plan_, alloc_, area_, rasterAdd_, rasterGrid_;
+    gpu::Pipeline trace_, plan_, alloc_, area_, splatPass_, rasterAdd_, rasterGrid_, resolve_;
 };
 
 } // namespace fl::flare
