@@ -2,6 +2,8 @@
 // GPU timestamp queries (median of repeated frames after warm-up) and the CPU wall clock per frame.
 #include "cli_checks.h"
 #include "commands.h"
+#include "frame_session.h"
+#include "viewer.h"
 
 #include "core/error.h"
 #include "render/scene_setup.h"
@@ -18,11 +20,11 @@ namespace fl::app {
 namespace {
 
 struct BenchFrameOptions {
-    std::string scene;
+    FrameOptions frame; // scene, lens, sun, flare and shading options, as `render` takes them
     std::vector<std::string> sizes = {"1280x720", "1920x1080"};
     uint32_t frames = 20;
     uint32_t warmup = 5;
-    std::string device;
+    std::string overlay = "on";
     std::string csv;
 };
 
@@ -39,39 +41,30 @@ struct SizeResult {
     std::vector<std::pair<std::string, double>> passMs; // in pass order, plus "total"
 };
 
+// One size: the frame `render` would draw (scene, the lens's flare, and with a lens the cross-section
+// overlay), drawn warmup + frames times, one at a time.
 SizeResult benchSize(const BenchFrameOptions& o, uint32_t width, uint32_t height, std::string& deviceName) {
-    render::Session session;
-    render::SessionOptions so;
-    so.width = width;
-    so.height = height;
-    so.device = o.device;
-    session.init(so);
-    deviceName = session.context().properties.deviceName;
-    render::FrameSettings settings;
-    render::SceneSetupOptions setup;
-    setup.scenePath = o.scene;
-    std::unique_ptr<render::LoadedScene> scene =
-        render::setUpScene(session.context(), session.renderer(), setup, settings);
-    settings.ev100 = scene->cpu.hasSuggestedEv100 ? scene->cpu.suggestedEv100 : 15.0;
-    settings.exposure = scene::exposureFromEv100(float(settings.ev100));
-    settings.ambient = scene->sun.present;
-    settings.sky = scene->sun.present || scene->demo;
-    auto record = [&](VkCommandBuffer cmd, const gpu::PresentTarget& t, gpu::GpuTimer& timer) {
-        session.renderer().record(cmd, t, timer, settings);
-    };
+    FrameOptions fo = o.frame;
+    fo.width = width;
+    fo.height = height;
+    HeadlessFrame frame(fo);
+    deviceName = frame.session.context().properties.deviceName;
+    ViewerExtras extras;
+    extras.crossSection = o.overlay == "on" && frame.flare.enabled;
+    CaptureExtras overlay;
+    overlay.attach(frame, extras);
     std::map<std::string, std::vector<double>> passes;
     std::vector<std::string> order;
     std::vector<double> cpu;
     for (uint32_t i = 0; i < o.warmup + o.frames; ++i) {
         auto start = std::chrono::steady_clock::now();
-        session.frameLoop().runFrame(record);
-        session.frameLoop().waitIdle(); // one frame at a time: GPU times are not overlapped
+        frame.draw(); // waits for the frame: GPU times are not overlapped
         double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
         if (i < o.warmup)
             continue;
         cpu.push_back(ms);
         double total = 0.0;
-        for (const gpu::GpuTimer::Scope& s : session.frameLoop().lastTimings()) {
+        for (const gpu::GpuTimer::Scope& s : frame.session.frameLoop().lastTimings()) {
             if (!passes.count(s.name))
                 order.push_back(s.name);
             passes[s.name].push_back(s.milliseconds);
@@ -83,8 +76,9 @@ SizeResult benchSize(const BenchFrameOptions& o, uint32_t width, uint32_t height
     SizeResult r{width, height, median(cpu), {}};
     for (const std::string& name : order)
         r.passMs.emplace_back(name, median(passes[name]));
-    render::tearDownScene(session.context(), session.renderer(), *scene);
-    session.shutdown();
+    overlay.detach(frame);
+    if (int rc = frame.finish(); rc != 0)
+        commandExitCode() = rc;
     return r;
 }
 
@@ -98,8 +92,10 @@ void runBenchFrame(const BenchFrameOptions& o) {
             throwUserError("--sizes: '" + size + "' is not WIDTHxHEIGHT (16..16384)");
         results.push_back(benchSize(o, w, h, deviceName));
     }
-    std::printf("bench frame: %s on %s, median of %u frames after %u warm-up\n",
-                o.scene.empty() ? "demo" : o.scene.c_str(), deviceName.c_str(), o.frames, o.warmup);
+    const std::string sceneName = o.frame.scene.empty() ? "demo" : o.frame.scene;
+    const std::string lensName = o.frame.flare.lens.empty() ? "none" : o.frame.flare.lens;
+    std::printf("bench frame: %s, lens %s, on %s, median of %u frames after %u warm-up\n", sceneName.c_str(),
+                lensName.c_str(), deviceName.c_str(), o.frames, o.warmup);
     for (const SizeResult& r : results) {
         std::printf("  %ux%u: cpu frame %.2f ms", r.width, r.height, r.cpuFrameMs);
         for (const auto& [name, ms] : r.passMs)
@@ -110,11 +106,11 @@ void runBenchFrame(const BenchFrameOptions& o) {
         std::ofstream out(o.csv);
         if (!out)
             throwUserError(o.csv, 0, "cannot write");
-        out << "scene,device,width,height,pass,gpu_ms_median,cpu_frame_ms_median\n";
+        out << "scene,lens,device,width,height,pass,gpu_ms_median,cpu_frame_ms_median\n";
         for (const SizeResult& r : results)
             for (const auto& [name, ms] : r.passMs)
-                out << (o.scene.empty() ? "demo" : o.scene) << ",\"" << deviceName << "\"," << r.width << ","
-                    << r.height << "," << name << "," << ms << "," << r.cpuFrameMs << "\n";
+                out << "\"" << sceneName << "\",\"" << lensName << "\",\"" << deviceName << "\"," << r.width << ","
+                    << r.height << ",\"" << name << "\"," << ms << "," << r.cpuFrameMs << "\n";
     }
 }
 
@@ -125,11 +121,12 @@ void registerBenchCommands(CLI::App& app) {
     bench->require_subcommand(1);
     static BenchFrameOptions frame;
     CLI::App* cmd = bench->add_subcommand("frame", "Time a whole frame and each pass at given sizes");
-    cmd->add_option("scene", frame.scene, "glTF scene (default: the demo scene)")->check(CLI::ExistingFile);
+    addFrameOptions(cmd, frame.frame, false);
     cmd->add_option("--sizes", frame.sizes, "Frame sizes, e.g. 1280x720 1920x1080");
+    cmd->add_option("--overlay", frame.overlay, "With a lens: draw the lens cross-section overlay too (on or off)")
+        ->check(CLI::IsMember({"on", "off"}));
     cmd->add_option("--frames", frame.frames, "Measured frames")->check(CLI::Range(1u, 10000u));
     cmd->add_option("--warmup", frame.warmup, "Frames before measuring")->check(CLI::Range(0u, 10000u));
-    cmd->add_option("--device", frame.device, "Vulkan device: index or part of its name");
     cmd->add_option("--csv", frame.csv, "Also write the results as CSV");
     cmd->callback([] { runBenchFrame(frame); });
     registerBenchFlareCommands(*bench);

@@ -30,12 +30,14 @@
 
 namespace fl::app {
 
-void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
+void addFrameOptions(CLI::App* cmd, FrameOptions& o, bool withSize) {
     cmd->add_option("scene", o.scene, "glTF 2.0 scene (.gltf or .glb), or for capture a script (.json); default: the "
                                       "built-in demo scene")
         ->check(CLI::ExistingFile);
-    cmd->add_option("--width", o.width, "Frame width in pixels")->check(CLI::Range(16u, 16384u));
-    cmd->add_option("--height", o.height, "Frame height in pixels")->check(CLI::Range(16u, 16384u));
+    if (withSize) {
+        cmd->add_option("--width", o.width, "Frame width in pixels")->check(CLI::Range(16u, 16384u));
+        cmd->add_option("--height", o.height, "Frame height in pixels")->check(CLI::Range(16u, 16384u));
+    }
     cmd->add_option("--device", o.device, "Vulkan device: index or part of its name (see `flarelab devices`)");
     cmd->add_flag("--validate", o.validate, "Enable the Khronos validation layer (also FLARELAB_VALIDATE=1)");
     o.ev100Option = cmd->add_option("--exposure-ev100", o.ev100, "Camera exposure as EV100 (default: the scene's "

@@ -58,7 +58,8 @@ struct FrameOptions {
     double iso = 0.0;               //   --f-number (else 16); used when either is given
 };
 
-void addFrameOptions(CLI::App* cmd, FrameOptions& options);
+// withSize: --width and --height (the benchmark takes --sizes instead).
+void addFrameOptions(CLI::App* cmd, FrameOptions& options, bool withSize = true);
 render::Tonemapper parseTonemapper(const std::string& name);
 // FrameSettings from the options (after the scene set its camera and sun).
 // The scene's suggested EV100 (scenes[].extras.flarelab_ev100) applies unless --exposure-ev100 was given.

@@ -5,6 +5,7 @@
 #include "optics/lens_io.h"
 #include "scene/exposure.h"
 
+#include <algorithm>
 #include <cmath>
 #include <ctime>
 #include <numbers>
@@ -62,7 +63,12 @@ FlareBenchResult runFlareBench(const gpu::Context& ctx, const FlareBenchSettings
     for (const std::string& path : s.lensPaths) {
         const optics::Lens lens = optics::readLens(path);
         const optics::Lens methodLens = s.methodLensPath.empty() ? lens : optics::readLens(s.methodLensPath);
-        const std::vector<BenchMethod> methods = benchMethods(s.methods, optics::enumerateGhosts(methodLens).size());
+        // Fixed grids the device cannot hold (one storage-buffer binding of vertices) would be drawn with
+        // lowered grids and dropped ghosts: left out rather than charted as the method's error.
+        MethodListOptions mo = s.methods;
+        mo.maxVertices = std::min<uint64_t>(mo.maxVertices, ctx.properties.limits.maxStorageBufferRange /
+                                                                sizeof(gpu::FlareVertex));
+        const std::vector<BenchMethod> methods = benchMethods(mo, optics::enumerateGhosts(methodLens).size());
         const double sunScale = benchSunScale(lens, s.sunLux, s.ev100, s.timing.width, s.timing.height);
         for (double deg : s.sunDeg) {
             BenchReferenceSettings rs = s.reference;

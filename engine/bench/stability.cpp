@@ -63,6 +63,8 @@ StabilityResult runStability(const gpu::Context& ctx, const StabilitySettings& s
     }
     MethodListOptions mo;
     mo.quick = true;
+    mo.maxVertices = std::min<uint64_t>(mo.maxVertices, ctx.properties.limits.maxStorageBufferRange /
+                                                            sizeof(gpu::FlareVertex));
     TimingSettings timing;
     timing.warmup = 0;
     timing.frames = 1;

@@ -126,5 +126,28 @@ TEST(BenchFlare, BadArgumentsFailWithAClearMessage) {
     EXPECT_NE(r.output.find("--size"), std::string::npos) << r.output;
 }
 
+// `flarelab bench frame SCENE --lens FILE`: the whole frame with the flare and the overlay, its CSV filled.
+TEST(BenchFrame, WithALensTimesTheFlareAndTheOverlay) {
+    const std::string out = makeTempDir("bench-frame");
+    const std::string csv = out + "/frame.csv";
+    const CliResult r = runFlarelab({"bench", "frame", "--lens", repoPath("lenses/dgauss-50mm.lens"), "--sun-deg",
+                                     "5,0", "--sizes", "160x90", "96x54", "--frames", "2", "--warmup", "1", "--csv",
+                                     csv, "--grid", "8"});
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    const std::vector<Row> rows = readCsv(csv);
+    std::map<std::string, int> passes;
+    for (const Row& row : rows) {
+        EXPECT_NE(row.at("lens").find("dgauss-50mm.lens"), std::string::npos);
+        EXPECT_GE(std::stod(row.at("gpu_ms_median")), 0.0) << row.at("pass");
+        EXPECT_GT(std::stod(row.at("cpu_frame_ms_median")), 0.0);
+        passes[row.at("pass")]++;
+    }
+    for (const std::string pass : {"scene", "flare.coarse", "flare.raster", "overlay", "tonemap", "total"})
+        EXPECT_EQ(passes[pass], 2) << pass << " at both sizes\n" << r.output;
+    const CliResult bad = runFlarelab({"bench", "frame", "--sizes", "1280x"});
+    EXPECT_EQ(bad.exitCode, 1) << bad.output;
+    EXPECT_NE(bad.output.find("--sizes"), std::string::npos) << bad.output;
+}
+
 } // namespace
 } // namespace fl::test
