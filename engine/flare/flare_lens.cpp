@@ -88,8 +88,9 @@ LensUpload buildLensUpload(const optics::Lens& lens, const std::vector<optics::G
         g.kind = glm::vec4(float(kind), s.coating.kind != optics::CoatingKind::None ? 1.0f : 0.0f, 0.0f, 0.0f);
         up.surfaces.push_back(g);
     }
-    up.wavelengthsNm = optics::wavelengthBinsNm(wavelengths);
-    const std::vector<glm::dvec3> weights = optics::spectralRgbWeights(up.wavelengthsNm);
+    const optics::SpectralSamples spectrum = optics::spectralSamples(wavelengths);
+    up.wavelengthsNm = spectrum.wavelengthsNm;
+    const std::vector<glm::dvec3>& weights = spectrum.rgbWeights;
     constexpr int kSamples = FL_FLARE_REFLECTANCE_SAMPLES;
     for (double lambda : up.wavelengthsNm)
         for (size_t i = 0; i < count; ++i) {

@@ -71,8 +71,9 @@ PathResult trace(const optics::Lens& lens, const std::vector<optics::PathStep>& 
 
 ParaxialGhostSet paraxialGhosts(const optics::Lens& lens, int wavelengths, const std::vector<optics::Ghost>& list) {
     ParaxialGhostSet set;
-    set.wavelengthsNm = optics::wavelengthBinsNm(flare::chooseWavelengthCount(lens, wavelengths));
-    set.weights = optics::spectralRgbWeights(set.wavelengthsNm);
+    const optics::SpectralSamples spectrum = optics::spectralSamples(flare::chooseWavelengthCount(lens, wavelengths));
+    set.wavelengthsNm = spectrum.wavelengthsNm;
+    set.weights = spectrum.rgbWeights;
     const int stop = lens.stopIndex();
     set.stopRadiusMm = stop >= 0 ? lens.surfaces[size_t(stop)].semiApertureMm : lens.surfaces[0].semiApertureMm;
     const std::vector<optics::PathStep> direct = optics::directPath(lens);

@@ -167,9 +167,9 @@ ReferenceImage renderGhostReference(const Lens& lens, const ReferenceSettings& c
     Setup s;
     s.lens = &lens;
     s.settings = &cfg;
-    const std::vector<double> lambdas = wavelengthBinsNm(cfg.wavelengths, cfg.minWavelengthNm, cfg.maxWavelengthNm);
-    for (double l : lambdas) s.contexts.push_back(makeTraceContext(lens, l, cfg.aperture));
-    s.rgbWeights = spectralRgbWeights(lambdas);
+    const SpectralSamples spectrum = spectralSamples(cfg.wavelengths, cfg.minWavelengthNm, cfg.maxWavelengthNm);
+    for (double l : spectrum.wavelengthsNm) s.contexts.push_back(makeTraceContext(lens, l, cfg.aperture));
+    s.rgbWeights = spectrum.rgbWeights;
     s.sunCentre = sunLightDirection(cfg.sunXDeg, cfg.sunYDeg);
     s.basisU = glm::normalize(glm::cross(std::abs(s.sunCentre.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0), s.sunCentre));
     s.basisV = glm::cross(s.sunCentre, s.basisU);

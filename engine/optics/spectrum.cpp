@@ -22,4 +22,48 @@ std::vector<glm::dvec3> spectralRgbWeights(const std::vector<double>& wavelength
     return w;
 }
 
+SpectralSamples spectralSamples(int count, double minNm, double maxNm) {
+    SpectralSamples out;
+    if (count < 1 || !(maxNm > minNm)) return out;
+    // The spectrum in fine steps: its linear Rec.709 values and each channel's integral.
+    const int steps = std::max(count * 8, int(std::lround((maxNm - minNm) * 4.0))); // 0.25 nm or finer
+    const double dl = (maxNm - minNm) / steps;
+    std::vector<glm::dvec3> rgb(static_cast<size_t>(steps));
+    glm::dvec3 total(0.0);
+    for (int i = 0; i < steps; ++i) {
+        rgb[size_t(i)] = linearRec709FromXyz(cieXyzAt(minNm + (i + 0.5) * dl));
+        total += rgb[size_t(i)];
+    }
+    // Colour mass: how much a wavelength counts in the channels, each channel normalised to 1; the intervals
+    // hold equal shares of it (three samples: about one channel each).
+    std::vector<double> mass(static_cast<size_t>(steps));
+    double massTotal = 0.0;
+    for (int i = 0; i < steps; ++i) {
+        const glm::dvec3& c = rgb[size_t(i)];
+        mass[size_t(i)] = std::abs(c.r / total.r) + std::abs(c.g / total.g) + std::abs(c.b / total.b);
+        massTotal += mass[size_t(i)];
+    }
+    int i = 0;
+    double cumulative = 0.0;
+    glm::dvec3 sum(0.0);
+    for (int k = 0; k < count; ++k) {
+        const double target = massTotal * (k + 1) / count;
+        glm::dvec3 weight(0.0);
+        double m = 0.0, moment = 0.0;
+        const int first = i;
+        while (i < steps && (k == count - 1 || cumulative + 0.5 * mass[size_t(i)] < target || i == first)) {
+            weight += rgb[size_t(i)];
+            m += mass[size_t(i)];
+            moment += mass[size_t(i)] * (minNm + (i + 0.5) * dl);
+            cumulative += mass[size_t(i)];
+            ++i;
+        }
+        out.wavelengthsNm.push_back(m > 0.0 ? moment / m : minNm + (first + 0.5) * dl);
+        out.rgbWeights.push_back(weight);
+        sum += weight;
+    }
+    for (glm::dvec3& w : out.rgbWeights) w /= sum;
+    return out;
+}
+
 } // namespace fl::optics

@@ -21,4 +21,17 @@ std::vector<double> wavelengthBinsNm(int count, double minNm = 380.0, double max
 // Weights of deep-blue or deep-red wavelengths can have negative channels (outside the Rec.709 gamut).
 std::vector<glm::dvec3> spectralRgbWeights(const std::vector<double>& wavelengthsNm);
 
+// A K-sample quadrature of the visible spectrum for tracing a few wavelengths: [minNm, maxNm] cut into
+// `count` intervals holding equal shares of the colour mass (|R| + |G| + |B| of linear Rec.709, each channel
+// normalised: with three samples about one channel each); each is traced at the centroid of its mass and
+// weighted by the integral of linear Rec.709 over the whole interval, the weights scaled per channel to sum
+// to (1, 1, 1) (white balanced to illuminant E, as spectralRgbWeights). Unlike point weights at equal bin
+// centres, every part of the spectrum counts in the channel it belongs to, so a coloured reflectance (a
+// coating) keeps more of its colour and energy with few samples. Many samples converge to the integral.
+struct SpectralSamples {
+    std::vector<double> wavelengthsNm;
+    std::vector<glm::dvec3> rgbWeights;
+};
+SpectralSamples spectralSamples(int count, double minNm = 380.0, double maxNm = 780.0);
+
 } // namespace fl::optics

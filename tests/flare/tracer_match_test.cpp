@@ -24,7 +24,7 @@ protected:
         renderer.init(ctx, lens, sensorConfig(32, 3, ghosts));
         const glm::dvec3 light = flare::lightFromSunAngles(sunXDeg, 0.0);
         flare::renderSensorImage(ctx, renderer, light, 64, 0);
-        const std::vector<double> lambdas = optics::wavelengthBinsNm(3);
+        const std::vector<double> lambdas = optics::spectralSamples(3).wavelengthsNm;
         const double entranceZ = flare::entrancePlaneZMm(renderer.lens());
         for (size_t g = 0; g < ghosts.size(); ++g) {
             const std::vector<optics::PathStep> path = optics::ghostPath(renderer.lens(), ghosts[g]);

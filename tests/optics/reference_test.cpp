@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -129,6 +130,52 @@ TEST(Spectrum, ColourMatchingAndRec709) {
     EXPECT_NEAR(sum.b, 1.0, 1e-12);
     EXPECT_GT(w[15].r, w[15].b); // 767.5 nm is red
     EXPECT_GT(w[1].b, w[1].r);   // 407.5 nm is blue
+}
+
+// The few-sample quadrature against the integral itself (0.1 nm steps): a coloured transmission (a smooth
+// bump in the red, as a coating's reflectance rises) keeps its RGB within about 10% with 3 samples and 3%
+// with 7, where point weights at equal bin centres miss it by 130%; white stays white; many samples agree.
+TEST(Spectrum, FewSamplesIntegrateColouredSpectra) {
+    auto transmission = [](double nm) { return 0.2 + 0.8 * std::exp(-0.5 * std::pow((nm - 630.0) / 35.0, 2.0)); };
+    glm::dvec3 exact(0.0), white(0.0);
+    for (double nm = 380.05; nm < 780.0; nm += 0.1) {
+        const glm::dvec3 rgb = linearRec709FromXyz(cieXyzAt(nm));
+        exact += transmission(nm) * rgb;
+        white += rgb;
+    }
+    exact /= white; // per channel, white balanced like the weights
+    auto apply = [&](const std::vector<double>& nm, const std::vector<glm::dvec3>& w) {
+        glm::dvec3 c(0.0);
+        for (size_t k = 0; k < nm.size(); ++k) c += transmission(nm[k]) * w[k];
+        return c;
+    };
+    auto worst = [&](const glm::dvec3& c) {
+        return std::max({std::abs(c.r / exact.r - 1.0), std::abs(c.g / exact.g - 1.0), std::abs(c.b / exact.b - 1.0)});
+    };
+    const SpectralSamples three = spectralSamples(3);
+    ASSERT_EQ(three.wavelengthsNm.size(), 3u);
+    glm::dvec3 sum(0.0);
+    for (size_t k = 0; k < 3; ++k) sum += three.rgbWeights[k];
+    // About one channel each: blue, green, red, in order.
+    EXPECT_GT(three.rgbWeights[0].b, three.rgbWeights[0].g);
+    EXPECT_GT(three.rgbWeights[1].g, three.rgbWeights[1].b);
+    EXPECT_GT(three.rgbWeights[2].r, three.rgbWeights[2].g);
+    EXPECT_LT(three.wavelengthsNm[0], three.wavelengthsNm[1]);
+    EXPECT_LT(three.wavelengthsNm[1], three.wavelengthsNm[2]);
+    EXPECT_NEAR(sum.r, 1.0, 1e-12);
+    EXPECT_NEAR(sum.g, 1.0, 1e-12);
+    EXPECT_NEAR(sum.b, 1.0, 1e-12);
+    const double quadrature = worst(apply(three.wavelengthsNm, three.rgbWeights));
+    const std::vector<double> centres = wavelengthBinsNm(3);
+    const double point = worst(apply(centres, spectralRgbWeights(centres)));
+    std::printf("3 samples: worst channel error %.2f%% (point weights at the bin centres %.2f%%)\n", 100.0 * quadrature,
+                100.0 * point);
+    EXPECT_LT(quadrature, 0.12);
+    EXPECT_LT(quadrature, 0.2 * point);
+    const SpectralSamples seven = spectralSamples(7);
+    EXPECT_LT(worst(apply(seven.wavelengthsNm, seven.rgbWeights)), 0.03);
+    const SpectralSamples many = spectralSamples(32);
+    EXPECT_LT(worst(apply(many.wavelengthsNm, many.rgbWeights)), 0.005);
 }
 
 } // namespace
