@@ -62,7 +62,8 @@ double passMs(const MethodRun& run, const std::string& name) {
 // The numbers of a row, in header order.
 const char* kHeader =
     "lens,sun_deg,method,series,is_default,is_baseline,paraxial,grid,wavelengths,cull_threshold,"
-    "resolution_divisor,target_width,target_height,frames,gpu_coarse_ms,gpu_trace_ms,gpu_area_ms,gpu_raster_ms,"
+    "resolution_divisor,target_width,target_height,frames,gpu_coarse_ms,gpu_pilot_ms,gpu_trace_ms,gpu_area_ms,"
+    "gpu_raster_ms,"
     "gpu_sprites_ms,gpu_total_ms,cpu_record_ms,wall_frame_ms,l1,rmse,relative_rmse,energy_error,ref_noise_l1,"
     "ref_noise_rmse,ref_noise_relative_rmse,pareto,drawn,culled,lowered,folds,vertices,sprites,non_finite";
 
@@ -70,7 +71,8 @@ std::vector<double> rowNumbers(const BenchRow& r, bool pareto) {
     const MethodRun& m = r.run;
     return {r.sunDeg, double(r.isDefault), double(r.isBaseline), double(r.paraxial), double(r.grid),
             double(r.wavelengths), r.cullThreshold, double(r.resolutionDivisor), double(r.targetWidth),
-            double(r.targetHeight), double(m.frames), passMs(m, "flare.coarse"), passMs(m, "flare.trace"),
+            double(r.targetHeight), double(m.frames), passMs(m, "flare.pilot") + passMs(m, "flare.coarse"),
+            passMs(m, "flare.pilot"), passMs(m, "flare.trace"),
             passMs(m, "flare.area"), passMs(m, "flare.raster"), passMs(m, "screen flares"), m.gpuMs, m.cpuRecordMs,
             m.wallMs, r.error.l1, r.error.rmse, r.error.relativeRmse, r.energyError, r.referenceNoise.l1,
             r.referenceNoise.rmse, r.referenceNoise.relativeRmse, double(pareto), double(m.stats.drawn),

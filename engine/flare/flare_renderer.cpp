@@ -242,8 +242,13 @@ void FlareRenderer::record(VkCommandBuffer cmd, VkImageView target, VkExtent2D e
     const uint32_t ghostCount = uint32_t(upload_.ghosts.size()), k = uint32_t(upload_.wavelengthsNm.size());
     ensureSplatCapacity(extent);
     const glm::dvec3 light = glm::length(in.lightDirection) > 0.0 ? glm::normalize(in.lightDirection) : glm::dvec3(0, 0, -1);
-    // Below ~1 degree of grazing incidence on the entrance plane nothing meaningful enters the lens.
-    const bool active = light.z > 0.02 && std::isfinite(light.x) && std::isfinite(light.y);
+    // Below ~1 degree of grazing incidence on the entrance plane nothing meaningful enters the lens; a sun
+    // hidden by the scene (sunScale 0) lights nothing in the beauty either: no pass then but the allocation
+    // (it empties the indirect dispatches and draws). The debug views still show a hidden sun's bundles.
+    const bool debugView = in.view == FlareView::Reldist || in.view == FlareView::Area ||
+                           in.view == FlareView::Aperture || in.view == FlareView::Grid;
+    const bool lit = debugView || in.sunScale.x != 0.0 || in.sunScale.y != 0.0 || in.sunScale.z != 0.0;
+    const bool active = light.z > 0.02 && std::isfinite(light.x) && std::isfinite(light.y) && lit;
     gpu::FlareFrame f{};
     const glm::dvec3 l = active ? light : glm::dvec3(0.0, 0.0, 1.0);
     f.lightDirection = glm::vec4(glm::vec3(l), float(l.z));
@@ -278,17 +283,24 @@ void FlareRenderer::record(VkCommandBuffer cmd, VkImageView target, VkExtent2D e
     const VkPipelineStageFlags2 cs = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
     const VkAccessFlags2 rw = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
 
-    timer.begin(cmd, "flare.coarse");
+    // Pilot round over the full entrance box (timed alone: every ghost and wavelength on the coarse grid, the
+    // blog's whole trace workload at coarse grid 32), then the estimating round over each ghost's pilot box.
+    timer.begin(cmd, "flare.pilot");
     const uint64_t g = uint64_t(config_.coarseGrid);
-    // Pilot round over the full entrance box, then the estimating round over each ghost's pilot box.
-    dispatchCompute(cmd, trace_, 0, groupsFor(uint64_t(ghostCount) * k * g * g), coarse_, false);
-    barrier(cmd, cs, rw, cs, rw);
-    dispatchCompute(cmd, plan_, 0, groupsFor(ghostCount), coarse_, false);
-    barrier(cmd, cs, rw, cs, rw);
-    dispatchCompute(cmd, trace_, 2, groupsFor(uint64_t(ghostCount) * k * g * g), coarse_, false);
-    barrier(cmd, cs, rw, cs, rw);
-    dispatchCompute(cmd, plan_, 1, groupsFor(ghostCount), coarse_, false);
-    barrier(cmd, cs, rw, cs, rw);
+    if (active) {
+        dispatchCompute(cmd, trace_, 0, groupsFor(uint64_t(ghostCount) * k * g * g), coarse_, false);
+        barrier(cmd, cs, rw, cs, rw);
+    }
+    timer.end(cmd);
+    timer.begin(cmd, "flare.coarse");
+    if (active) {
+        dispatchCompute(cmd, plan_, 0, groupsFor(ghostCount), coarse_, false);
+        barrier(cmd, cs, rw, cs, rw);
+        dispatchCompute(cmd, trace_, 2, groupsFor(uint64_t(ghostCount) * k * g * g), coarse_, false);
+        barrier(cmd, cs, rw, cs, rw);
+        dispatchCompute(cmd, plan_, 1, groupsFor(ghostCount), coarse_, false);
+        barrier(cmd, cs, rw, cs, rw);
+    }
     dispatchCompute(cmd, alloc_, 0, 1, coarse_, false);
     barrier(cmd, cs, rw, cs | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT, rw | VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT);
     timer.end(cmd);
