@@ -26,7 +26,7 @@ struct BenchStabilityArgs {
     bench::StabilitySettings settings;
     std::string out, device;
     long refRays = 2000000;
-    int pilotGrid = 16;
+    int pilotGrid = 64; // 16 missed narrow bundles at steep angles and closed stops (docs/PERFORMANCE.md)
     bool noPlot = false, validate = false;
 };
 
@@ -181,7 +181,7 @@ void registerBenchFlareCommands(CLI::App& bench) {
     s->add_option("--methods", st.settings.methods, "Method names of bench flare (comma list)")->delimiter(',');
     s->add_option("--ref-rays", st.refRays, "Reference rays per half over all ghosts")
         ->check(CLI::Range(1L, 100000000000L));
-    s->add_option("--ref-pilot-grid", st.pilotGrid, "Reference entrance-box search grid per side (default 16: cheap)")
+    s->add_option("--ref-pilot-grid", st.pilotGrid, "Reference entrance-box search grid per side (default 64; 16 misses narrow bundles)")
         ->check(CLI::Range(4, 1024));
     s->add_option("--compare-width", st.settings.compareWidth, "Width of the error images (px)")
         ->check(CLI::Range(8, 4096));
