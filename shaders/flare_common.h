@@ -7,6 +7,7 @@
 #define FLARELAB_FLARE_COMMON_H
 
 #include "flare_shared.h"
+#include "flare_coverage.h"
 
 layout(std430, set = 0, binding = 0) buffer HeaderBuf { FlareLensHeader header; };
 layout(std430, set = 0, binding = 1) buffer FrameBuf { FlareFrame frame; };
@@ -20,18 +21,16 @@ layout(std430, set = 0, binding = 8) buffer VertexBuf { FlareVertex vertices[]; 
 layout(std430, set = 0, binding = 9) buffer PlanBuf { FlareGhostPlan plans[]; };
 layout(std430, set = 0, binding = 10) buffer AreaBuf { FlareAreaOut areas[]; };
 layout(std430, set = 0, binding = 11) buffer DrawBuf { uint draws[]; };       // 5 uints per ghost
-layout(set = 0, binding = 12) uniform sampler2D apertureSdf;
+layout(std430, set = 0, binding = 12) buffer SplatBuf { uint splat[]; };   // flare_splat.comp
+layout(set = 0, binding = 13) uniform sampler2D apertureSdf;
 
 const uint kNone = 0xffffffffu;
-const float kApertureDomain = 1.25; // the SDF texture covers [-1.25, 1.25]^2 stop radii
 
 uint globalInvocation() {
     return (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * FL_FLARE_GROUP + gl_LocalInvocationIndex;
 }
 
-float apertureValue(vec2 stopCoord) {
-    return textureLod(apertureSdf, stopCoord / (2.0 * kApertureDomain) + 0.5, 0.0).r;
-}
+float apertureValue(vec2 stopCoord) { return flareApertureAt(apertureSdf, stopCoord); }
 
 float sagOf(FlareSurface s, float r2) {
     float c = s.geometry.y;

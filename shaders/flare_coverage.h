@@ -4,11 +4,25 @@
 #ifndef FLARELAB_FLARE_COVERAGE_H
 #define FLARELAB_FLARE_COVERAGE_H
 
+#include "flare_shared.h"
+
 const float kFlarePointEdgePx = 0.25; // a triangle whose edges are all shorter is a point (its flux to one pixel)
 const float kFlareTinyAreaPx = 1e-3;  // below this a triangle is a point (its clipped area would be all rounding)
 const float kFlareMaxEdgeRamp = 0.02; // widest pixel-coverage ramp of an edge, in relative radii / SDF units
 
 float flareCross2(vec2 a, vec2 b) { return a.x * b.y - a.y * b.x; }
+
+// The aperture SDF (engine/flare/aperture.h) at stop coordinates (position / stop radius).
+float flareApertureAt(sampler2D sdf, vec2 stopCoord) {
+    return textureLod(sdf, stopCoord / (2.0 * FL_FLARE_APERTURE_DOMAIN) + 0.5, 0.0).r;
+}
+// The worst SDF over a ray's stop crossings: stopA.xy the first, stopA.zw and stopC the second and third
+// (for a ghost crossing once all three are the first: `thrice` false reads it once).
+float flareStopSdf(sampler2D sdf, vec4 stopA, vec2 stopC, bool thrice) {
+    float v = flareApertureAt(sdf, stopA.xy);
+    if (thrice) v = max(v, max(flareApertureAt(sdf, stopA.zw), flareApertureAt(sdf, stopC)));
+    return v;
+}
 
 // One directed edge's part of the area and first moments of a polygon clipped to the unit square: the
 // integrals over x in [0, 1] of h, x h and h^2 / 2 along the edge, h = clamp(y, 0, 1) (the polygon's

@@ -25,10 +25,6 @@ layout(location = 9) flat in uint inPoint;
 layout(location = 10) flat in vec3 inSdf; // per corner: the worst aperture SDF (its gradient sets the edge ramp)
 layout(location = 0) out vec4 outColour;
 
-const float kApertureDomain = 1.25;
-
-float aperture(vec2 c) { return textureLod(apertureSdf, c / (2.0 * kApertureDomain) + 0.5, 0.0).r; }
-
 void main() {
     uint view = frame.config.w;
     if (view == FL_FLARE_VIEW_GRID) { // wireframe of the true triangles
@@ -63,7 +59,7 @@ void main() {
     vec2 gradS = tiny ? vec2(0.0) : flareGradient(a, b, c, a2, inSdf);
     float reldist = rest.z, throughput = rest.w;
     float insideLens = flareLensCut(reldist, flareRampWidth(frame.ndcFromSensorMm.z, gradR));
-    float sdf = max(aperture(stopA.xy), max(aperture(stopA.zw), aperture(rest.xy)));
+    float sdf = flareStopSdf(apertureSdf, stopA, rest.xy, true);
     float insideStop = flareStopCut(sdf, flareRampWidth(frame.ndcFromSensorMm.w, gradS));
     if (covered <= 0.0 && inPoint == 0u) discard;
     float share = tiny ? 1.0 : covered / areaPx; // of the triangle's flux, in this pixel

@@ -23,6 +23,7 @@ using uvec4 = glm::uvec4;
 #define FL_FLARE_GRID_SIZES 6      // entries of FlareLensHeader.gridN
 #define FL_FLARE_REFLECTANCE_SAMPLES 128 // per (wavelength, surface, side): R at cos = j / (samples - 1)
 #define FL_FLARE_GROUP 64
+#define FL_FLARE_APERTURE_DOMAIN 1.25 // the aperture SDF texture covers [-1.25, 1.25]^2 stop radii
 // The splat pass's sums: for each wavelength a plane of pixels, each a 64-bit fixed-point pair of uints
 // (lo: fraction * 2^32, hi: whole part) of g * FL_FLARE_SPLAT_SCALE, g the pixel's irradiance ratio (the
 // resolve weights the planes by rgbWeight and sunScale): range 2^32 / 256 = 1.7e7, resolution 2^-40 = 9e-13.

@@ -14,7 +14,6 @@
 #include "flare_coverage.h"
 
 layout(local_size_x = FL_FLARE_GROUP) in;
-layout(std430, set = 0, binding = 13) buffer SplatBuf { uint splat[]; };
 
 vec2 toPixels(vec2 sensorMm) { return (sensorMm * frame.ndcFromSensorMm.xy * 0.5 + 0.5) * frame.target.xy; }
 
@@ -34,24 +33,18 @@ void deposit(ivec2 px, float g) {
     if (hiAdd != 0u) atomicAdd(splat[word + 1u], hiAdd);
 }
 
-float stopSdf(vec4 stopA, vec2 stopC) {
-    float sdf = apertureValue(stopA.xy);
-    if (gThrice) sdf = max(sdf, max(apertureValue(stopA.zw), apertureValue(stopC)));
-    return sdf;
-}
-
 void splatTriangle(uint ids[3], float flux) {
-    vec2 p[3];
-    vec4 stop[3], rest[3];
-    vec3 sdfCorner, relCorner, thrCorner;
+    vec2 p[3], stopC[3];   // target pixels; third stop crossing
+    vec4 stop[3];          // first and second stop crossings
+    vec3 relCorner, thrCorner, sdfCorner; // max relative radius, throughput, worst aperture SDF
     for (int k = 0; k < 3; ++k) {
         FlareVertex fv = vertices[ids[k]];
         p[k] = toPixels(fv.sensor.xy);
         stop[k] = fv.stopA;
-        rest[k] = vec4(fv.stopB.xy, fv.sensor.z, fv.stopB.z);
-        sdfCorner[k] = fv.stopB.w;
+        stopC[k] = fv.stopB.xy;
         relCorner[k] = fv.sensor.z;
         thrCorner[k] = fv.stopB.z;
+        sdfCorner[k] = fv.stopB.w;
     }
     ivec2 size = ivec2(frame.target.xy);
     vec2 lo = min(p[0], min(p[1], p[2])), hi = max(p[0], max(p[1], p[2]));
@@ -66,8 +59,11 @@ void splatTriangle(uint ids[3], float flux) {
         vec2 c = (p[0] + p[1] + p[2]) / 3.0;
         ivec2 px = ivec2(floor(c));
         if (any(lessThan(px, ivec2(0))) || any(greaterThanEqual(px, size))) return;
-        vec4 s = (stop[0] + stop[1] + stop[2]) / 3.0, r = (rest[0] + rest[1] + rest[2]) / 3.0;
-        float w = r.w * flareLensCut(r.z, softR) * flareStopCut(stopSdf(s, r.xy), softS);
+        vec4 s = (stop[0] + stop[1] + stop[2]) / 3.0;
+        vec2 sc = (stopC[0] + stopC[1] + stopC[2]) / 3.0;
+        float w = (thrCorner.x + thrCorner.y + thrCorner.z) / 3.0 *
+                  flareLensCut((relCorner.x + relCorner.y + relCorner.z) / 3.0, softR) *
+                  flareStopCut(flareStopSdf(apertureSdf, s, sc, gThrice), softS);
         if (w > 0.0) deposit(px, flux * w);
         return;
     }
@@ -82,15 +78,15 @@ void splatTriangle(uint ids[3], float flux) {
     bool lensWhole = flareLensCut(relHi, wr) >= 1.0;
     float sdfLo = 1e30, sdfHi = -1e30, reach = 0.0;
     for (int k = 0; k < 3; ++k) {
-        float v = stopSdf(stop[k], rest[k].xy);
+        float v = flareStopSdf(apertureSdf, stop[k], stopC[k], gThrice);
         sdfLo = min(sdfLo, v);
         sdfHi = max(sdfHi, v);
         vec4 ds = stop[(k + 1) % 3] - stop[k];
-        vec2 dc = rest[(k + 1) % 3].xy - rest[k].xy;
+        vec2 dc = stopC[(k + 1) % 3] - stopC[k];
         reach = max(reach, max(length(ds.xy), gThrice ? max(length(ds.zw), length(dc)) : 0.0));
     }
     // One texel of bilinear filtering on top of the Lipschitz bound (the texture is not exactly the SDF).
-    reach += 2.0 * 1.25 / float(textureSize(apertureSdf, 0).x);
+    reach += 2.0 * FL_FLARE_APERTURE_DOMAIN / float(textureSize(apertureSdf, 0).x);
     if (flareStopCut(sdfLo - reach, ws) <= 0.0) return;
     bool stopWhole = flareStopCut(sdfHi + reach, ws) >= 1.0;
     bool cutFree = lensWhole && stopWhole;
@@ -133,9 +129,9 @@ void splatTriangle(uint ids[3], float flux) {
             float w = dot(l, thrCorner);
             if (!cutFree) {
                 vec4 s = l.x * stop[0] + l.y * stop[1] + l.z * stop[2];
-                vec2 sc = l.x * rest[0].xy + l.y * rest[1].xy + l.z * rest[2].xy;
+                vec2 sc = l.x * stopC[0] + l.y * stopC[1] + l.z * stopC[2];
                 if (!lensWhole) w *= flareLensCut(dot(l, relCorner), wr);
-                if (!stopWhole) w *= flareStopCut(stopSdf(s, sc), ws);
+                if (!stopWhole) w *= flareStopCut(flareStopSdf(apertureSdf, s, sc, gThrice), ws);
             }
             if (w > 0.0) deposit(ivec2(x, y), perPx * covered * w);
         }

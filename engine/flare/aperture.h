@@ -6,12 +6,14 @@
 // maximum; curved blades by a bulge and a sine ripple along each edge. An image file (white = open) may
 // replace it; it covers the stop's square [-1, 1]^2.
 
+#include "flare_shared.h"
+
 #include <string>
 #include <vector>
 
 namespace fl::flare {
 
-inline constexpr double kApertureDomain = 1.25;
+inline constexpr double kApertureDomain = FL_FLARE_APERTURE_DOMAIN; // shared with the shaders
 
 struct ApertureSettings {
     int blades = 0;              // 0: circular, else >= 3

@@ -40,7 +40,7 @@ const char* flareViewName(FlareView v) {
 
 namespace {
 
-constexpr uint32_t kComputeBindings = 14; // 0..11 storage buffers, 12 aperture SDF, 13 splat sums
+constexpr uint32_t kComputeBindings = 14; // 0..12 storage buffers (12: the splat sums), 13 the aperture SDF
 constexpr VkBufferUsageFlags kStorage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT;
 
 template <class T> gpu::Buffer uploadBuffer(const gpu::Context& ctx, const std::vector<T>& data, VkBufferUsageFlags usage) {
@@ -122,10 +122,9 @@ void FlareRenderer::createBuffers() {
 void FlareRenderer::createPipelines() {
     const gpu::Context& ctx = *ctx_;
     std::vector<VkDescriptorSetLayoutBinding> cb;
-    for (uint32_t i = 0; i < 12; ++i)
+    for (uint32_t i = 0; i < kComputeBindings - 1; ++i)
         cb.push_back(gpu::binding(i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT));
-    cb.push_back(gpu::binding(12, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_COMPUTE_BIT));
-    cb.push_back(gpu::binding(13, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT));
+    cb.push_back(gpu::binding(kComputeBindings - 1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_COMPUTE_BIT));
     std::string error;
     auto compute = [&](const char* name, gpu::Pipeline& out) {
         if (!gpu::createComputePipeline(ctx, name, cb, sizeof(gpu::FlarePush), out, error))
@@ -168,15 +167,17 @@ void FlareRenderer::createPipelines() {
     if (!gpu::createGraphicsPipeline(ctx, r, resolve_, error)) throw std::runtime_error(std::string("flare: ") + error);
 }
 
-void FlareRenderer::ensureSplatCapacity(VkExtent2D extent) {
-    const VkDeviceSize need = VkDeviceSize(extent.width) * extent.height * FL_FLARE_SPLAT_WORDS *
-                              upload_.wavelengthsNm.size() * sizeof(uint32_t);
-    if (splat_.buffer && splat_.size >= need) return;
+VkDeviceSize FlareRenderer::ensureSplatCapacity(VkExtent2D extent) {
+    const VkDeviceSize need = std::max<VkDeviceSize>(VkDeviceSize(extent.width) * extent.height *
+                                                         FL_FLARE_SPLAT_WORDS * upload_.wavelengthsNm.size() *
+                                                         sizeof(uint32_t),
+                                                     64);
+    if (splat_.buffer && splat_.size >= need) return need;
     // A frame recorded earlier (in flight, or earlier in the same command buffer) may still use the old one:
     // it is kept until destroy(). Only a larger target (a window grown) gets here again.
     if (splat_.buffer) retired_.push_back(splat_);
-    splat_ = gpu::createBuffer(*ctx_, std::max<VkDeviceSize>(need, 64),
-                               kStorage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::MemoryKind::DeviceLocal);
+    splat_ = gpu::createBuffer(*ctx_, need, kStorage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::MemoryKind::DeviceLocal);
+    return need;
 }
 
 void FlareRenderer::destroy() {
@@ -211,21 +212,17 @@ void FlareRenderer::barrier(VkCommandBuffer cmd, VkPipelineStageFlags2 src, VkAc
 void FlareRenderer::dispatchCompute(VkCommandBuffer cmd, const gpu::Pipeline& p, uint32_t mode, uint32_t groups,
                                     const gpu::Buffer& vertexBuffer, bool indirect) {
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
-    // Before the first splat the splat binding points at the (unread) area buffer.
-    const gpu::Buffer* splat = splat_.buffer ? &splat_ : &areas_;
-    const gpu::Buffer* buffers[kComputeBindings - 1] = {&header_, &frame_,  &surfaces_, &iors_,        &reflectance_,
-                                                        &ghosts_, &items_,  &counters_, &vertexBuffer, &plans_,
-                                                        &areas_,  &draws_,  splat};
+    const gpu::Buffer* buffers[kComputeBindings - 1] = {&header_, &frame_, &surfaces_, &iors_,        &reflectance_,
+                                                        &ghosts_, &items_, &counters_, &vertexBuffer, &plans_,
+                                                        &areas_,  &draws_, &splat_};
     VkDescriptorBufferInfo infos[kComputeBindings - 1];
     std::vector<VkWriteDescriptorSet> writes;
-    for (uint32_t i = 0; i < kComputeBindings; ++i) {
-        if (i == 12) continue;
-        const uint32_t slot = i < 12 ? i : i - 1;
-        infos[slot] = {buffers[slot]->buffer, 0, VK_WHOLE_SIZE};
-        writes.push_back(gpu::writeBuffer(i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &infos[slot]));
+    for (uint32_t i = 0; i < kComputeBindings - 1; ++i) {
+        infos[i] = {buffers[i]->buffer, 0, VK_WHOLE_SIZE};
+        writes.push_back(gpu::writeBuffer(i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &infos[i]));
     }
     VkDescriptorImageInfo image{sampler_, aperture_.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    writes.push_back(gpu::writeImage(12, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, &image));
+    writes.push_back(gpu::writeImage(kComputeBindings - 1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, &image));
     gpu::pushDescriptors(*ctx_, cmd, p, writes);
     gpu::FlarePush push{glm::uvec4(mode, 0u, 0u, 0u)};
     vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
@@ -240,14 +237,17 @@ void FlareRenderer::dispatchCompute(VkCommandBuffer cmd, const gpu::Pipeline& p,
 void FlareRenderer::record(VkCommandBuffer cmd, VkImageView target, VkExtent2D extent, const FlareFrameInput& in,
                            gpu::GpuTimer& timer) {
     const uint32_t ghostCount = uint32_t(upload_.ghosts.size()), k = uint32_t(upload_.wavelengthsNm.size());
-    ensureSplatCapacity(extent);
+    const VkDeviceSize splatBytes = ensureSplatCapacity(extent);
     const glm::dvec3 light = glm::length(in.lightDirection) > 0.0 ? glm::normalize(in.lightDirection) : glm::dvec3(0, 0, -1);
     // Below ~1 degree of grazing incidence on the entrance plane nothing meaningful enters the lens; a sun
     // hidden by the scene (sunScale 0) lights nothing in the beauty either: no pass then but the allocation
     // (it empties the indirect dispatches and draws). The debug views still show a hidden sun's bundles.
-    const bool debugView = in.view == FlareView::Reldist || in.view == FlareView::Area ||
-                           in.view == FlareView::Aperture || in.view == FlareView::Grid;
-    const bool lit = debugView || in.sunScale.x != 0.0 || in.sunScale.y != 0.0 || in.sunScale.z != 0.0;
+    uint32_t view = FL_FLARE_VIEW_BEAUTY;
+    if (in.view == FlareView::Reldist) view = FL_FLARE_VIEW_RELDIST;
+    if (in.view == FlareView::Area) view = FL_FLARE_VIEW_AREA;
+    if (in.view == FlareView::Aperture) view = FL_FLARE_VIEW_APERTURE;
+    if (in.view == FlareView::Grid) view = FL_FLARE_VIEW_GRID;
+    const bool lit = view != FL_FLARE_VIEW_BEAUTY || in.sunScale != glm::dvec3(0.0);
     const bool active = light.z > 0.02 && std::isfinite(light.x) && std::isfinite(light.y) && lit;
     gpu::FlareFrame f{};
     const glm::dvec3 l = active ? light : glm::dvec3(0.0, 0.0, 1.0);
@@ -256,11 +256,6 @@ void FlareRenderer::record(VkCommandBuffer cmd, VkImageView target, VkExtent2D e
     f.sunScale = glm::vec4(glm::vec3(in.sunScale), 0.0f);
     f.ndcFromSensorMm = glm::vec4(float(-2.0 / in.frameWidthMm), float(2.0 / in.frameHeightMm),
                                   float(config_.reldistSoftness), float(config_.aperture.softness));
-    uint32_t view = FL_FLARE_VIEW_BEAUTY;
-    if (in.view == FlareView::Reldist) view = FL_FLARE_VIEW_RELDIST;
-    if (in.view == FlareView::Area) view = FL_FLARE_VIEW_AREA;
-    if (in.view == FlareView::Aperture) view = FL_FLARE_VIEW_APERTURE;
-    if (in.view == FlareView::Grid) view = FL_FLARE_VIEW_GRID;
     f.config = glm::uvec4(uint32_t(config_.coarseGrid), uint32_t(std::max(0, config_.fixedGrid)),
                           config_.cullThreshold > 0.0 ? 1u : 0u, view);
     // The coarse grid underestimates peaks (caustics between its vertices): cull against half the
@@ -318,7 +313,7 @@ void FlareRenderer::record(VkCommandBuffer cmd, VkImageView target, VkExtent2D e
     timer.begin(cmd, "flare.raster");
     const bool splat = config_.splat && view == FL_FLARE_VIEW_BEAUTY;
     if (splat) {
-        vkCmdFillBuffer(cmd, splat_.buffer, 0, VK_WHOLE_SIZE, 0);
+        vkCmdFillBuffer(cmd, splat_.buffer, 0, splatBytes, 0); // this target's planes only
         barrier(cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, cs, rw);
         if (active) dispatchCompute(cmd, splatPass_, 0, 0, vertices_, true);
         barrier(cmd, cs, rw, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);

@@ -105,7 +105,7 @@ private:
     void dispatchCompute(VkCommandBuffer cmd, const gpu::Pipeline& p, uint32_t mode, uint32_t groups,
                          const gpu::Buffer& vertexBuffer, bool indirect);
     std::vector<uint8_t> readBuffer(const gpu::Buffer& buffer) const;
-    void ensureSplatCapacity(VkExtent2D extent);
+    VkDeviceSize ensureSplatCapacity(VkExtent2D extent); // bytes of the sums for this extent
 
     const gpu::Context* ctx_ = nullptr;
     optics::Lens lens_;

@@ -37,6 +37,9 @@ TEST(Cli, BadValuesFailWithAClearMessage) {
         {{"capture"}, "--out"},
         {{"capture", "--out", "/proc/version/x"}, "/proc/version/x"},
         {{"view", "--width", "1.5"}, "--width"},
+        {{"render", "--out", out + "/x.png", "--ghost-raster", "dots"}, "--ghost-raster"},
+        {{"bench", "frame", "--overlay", "maybe"}, "--overlay"},
+        {{"bench", "frame", "--sizes", "640x"}, "--sizes"},
         {{"frobnicate"}, "frobnicate"},
         {{}, "subcommand"},
     };
