@@ -6,6 +6,7 @@ add_executable(flarelab
     cmd_frame.cpp
     cmd_flare.cpp
     frame_session.cpp
+    flare_hook.cpp
     cmd_capture_script.cpp
     cmd_lens.cpp
     cmd_reference.cpp

@@ -26,6 +26,7 @@ struct BenchFrameOptions {
     uint32_t warmup = 5;
     std::string overlay = "on";
     std::string csv;
+    double sunStepDeg = 0.25; // with --sun-deg: the sun moves this much between frames (no frame repeats one)
 };
 
 double median(std::vector<double> v) {
@@ -56,7 +57,13 @@ SizeResult benchSize(const BenchFrameOptions& o, uint32_t width, uint32_t height
     std::map<std::string, std::vector<double>> passes;
     std::vector<std::string> order;
     std::vector<double> cpu;
+    double sunX = 0.0, sunY = 0.0;
+    if (!fo.flare.sunDeg.empty())
+        parseSunPair(fo.flare.sunDeg, sunX, sunY);
     for (uint32_t i = 0; i < o.warmup + o.frames; ++i) {
+        if (!fo.flare.sunDeg.empty() && o.sunStepDeg > 0.0)
+            frame.settings.sun.directionToSunWorld =
+                flare::sunWorldFromAngles(frame.settings.camera, sunX + o.sunStepDeg * i, sunY);
         auto start = std::chrono::steady_clock::now();
         frame.draw(); // waits for the frame: GPU times are not overlapped
         double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -128,6 +135,9 @@ void registerBenchCommands(CLI::App& app) {
     cmd->add_option("--frames", frame.frames, "Measured frames")->check(CLI::Range(1u, 10000u));
     cmd->add_option("--warmup", frame.warmup, "Frames before measuring")->check(CLI::Range(0u, 10000u));
     cmd->add_option("--csv", frame.csv, "Also write the results as CSV");
+    cmd->add_option("--sun-step-deg", frame.sunStepDeg,
+                    "With --sun-deg: the sun moves this much (x angle) between frames (default 0.25; 0: still)")
+        ->check(CLI::Range(0.0, 10.0));
     cmd->callback([] { runBenchFrame(frame); });
     registerBenchFlareCommands(*bench);
 }

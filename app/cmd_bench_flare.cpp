@@ -85,11 +85,11 @@ void runBenchFlare(BenchFlareArgs& a) {
         for (const bench::ReferenceInfo& ref : r.references)
             std::printf("reference %s sun %g deg: %ld rays in %.1f s, noise L1 %.3f%% RMSE %.3g\n", ref.lens.c_str(),
                         ref.sunDeg, ref.rays, ref.seconds, 100.0 * ref.noise.l1, ref.noise.rmse);
-        std::printf("%-24s %6s %9s %9s %9s %9s %9s %9s\n", "method", "sun", "wall_ms", "gpu_ms", "cpu_ms", "l1_%",
-                    "rmse", "noise_%");
+        std::printf("%-24s %6s %9s %9s %9s %9s %9s %9s %9s\n", "method", "sun", "wall_ms", "mean_ms", "gpu_ms",
+                    "cpu_ms", "l1_%", "rmse", "noise_%");
         for (const bench::BenchRow& row : r.rows)
-            std::printf("%-24s %6g %9.2f %9.2f %9.3f %9.3f %9.3g %9.3f%s\n", row.method.c_str(), row.sunDeg,
-                        row.run.wallMs, row.run.gpuMs, row.run.cpuRecordMs, 100.0 * row.error.l1, row.error.rmse,
+            std::printf("%-24s %6g %9.2f %9.2f %9.2f %9.3f %9.3f %9.3g %9.3f%s\n", row.method.c_str(), row.sunDeg,
+                        row.run.wallMs, row.run.wallMeanMs, row.run.gpuMs, row.run.cpuRecordMs, 100.0 * row.error.l1, row.error.rmse,
                         100.0 * row.referenceNoise.l1, row.run.nonFinite ? "  NaN/Inf!" : "");
     });
     plot(a.out, a.noPlot);
@@ -155,10 +155,17 @@ void registerBenchFlareCommands(CLI::App& bench) {
         ->check(CLI::Range(4, 256));
     cmd->add_option("--wavelengths", f.settings.methods.wavelengths, "Wavelength counts (comma list)")->delimiter(',')
         ->check(CLI::Range(1, 16));
+    cmd->add_option("--methods", f.settings.methods.only, "Only these methods (comma list of row names, e.g. "
+                                                          "preset-default,baseline-g32-w3)")->delimiter(',');
     cmd->add_option("--culls", f.settings.methods.culls, "Culling thresholds (comma list)")->delimiter(',');
     cmd->add_option("--frames", f.settings.timing.frames, "Measured frames per method")->check(CLI::Range(1, 10000));
     cmd->add_option("--warmup", f.settings.timing.warmup, "Frames before measuring")->check(CLI::Range(0, 10000));
     cmd->add_option("--seed", f.settings.reference.seed, "Reference seed");
+    cmd->add_flag("--profile", f.settings.timing.profile,
+                  "Submit every pass on its own and wait for it: wall-clock ms per pass");
+    cmd->add_option("--sun-step-deg", f.settings.timing.sunStepDeg,
+                    "The sun turns this much further off the axis between timed frames (default 0.25)")
+        ->check(CLI::Range(0.0, 10.0));
     cmd->add_option("--method-lens", f.settings.methodLensPath,
                     "Render the methods with this lens instead (same ghosts; tests: a deliberately wrong lens)")
         ->check(CLI::ExistingFile);

@@ -74,6 +74,8 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o, bool withSize) {
     cmd->add_option("--multiscatter", o.multiscatter, "GGX multiple-scattering energy compensation: on or off")
         ->check(CLI::IsMember({"on", "off"}));
     cmd->add_flag("--timings", o.timings, "Print GPU timings per pass (median of 5 frames after a warm-up)");
+    cmd->add_flag("--profile", o.profile, "Submit every pass on its own and wait for it: wall-clock ms per pass "
+                                          "(the honest split on lavapipe, whose timestamps do not wait for compute)");
     FlareOptions& f = o.flare;
     cmd->add_option("--lens", f.lens, "Lens file (.lens, .zmx, .dat, .csv): draw its ray-traced ghosts over the "
                                       "scene; the camera's field of view follows the lens")
@@ -109,6 +111,9 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o, bool withSize) {
     cmd->add_option("--ghost-raster", f.ghostRaster, "How the ghosts' beauty is drawn: splat (compute, exact "
                                                      "coverage) or triangles (the rasteriser, the same image)")
         ->check(CLI::IsMember({"splat", "triangles"}));
+    cmd->add_option("--flare-quality", f.quality, "Ghost quality preset: draft, default or quality (docs/FLARE.md; "
+                                                  "--wavelengths and --grid override its own)")
+        ->check(CLI::IsMember({"draft", "default", "quality"}));
     cmd->add_flag("--flare-layers", f.layers, "EXR: also write the flare, reldist, area, aperture and grid views");
     cmd->add_flag("--flare-stats", f.stats, "Print the plan of every ghost (grid, energy, peak, culled)");
     cmd->add_option("--flare", f.parts, "Flare parts, comma separated: ghosts (ray-traced, the sun), starburst, "
@@ -166,24 +171,35 @@ void printTimings(const gpu::FrameLoop& loop) {
         std::printf("  gpu %-10s %8.3f ms\n", s.name.c_str(), s.milliseconds);
 }
 
-// Medians per pass over a few frames after the first (warm-up) frame, for stable numbers.
-void printMedianTimings(HeadlessFrame& frame, int frames) {
+// Medians per pass over a few frames after the first (warm-up) frame, for stable numbers; with --profile the
+// passes are wall-clock times and their sum is set against the frame's own wall time.
+void printMedianTimings(HeadlessFrame& frame, int frames, bool profile) {
     std::vector<std::string> order;
     std::map<std::string, std::vector<double>> samples;
+    std::vector<double> wall, sums;
     for (int i = 0; i < frames; ++i) {
+        const auto start = std::chrono::steady_clock::now();
         frame.draw();
+        wall.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+        double sum = 0.0;
         for (const gpu::GpuTimer::Scope& s : frame.session.frameLoop().lastTimings()) {
             if (!samples.count(s.name))
                 order.push_back(s.name);
             samples[s.name].push_back(s.milliseconds);
+            sum += s.milliseconds;
         }
+        sums.push_back(sum);
     }
-    std::printf("gpu timings, median of %d frames:\n", frames);
-    for (const std::string& name : order) {
-        std::vector<double>& v = samples[name];
+    auto median = [](std::vector<double> v) {
         std::sort(v.begin(), v.end());
-        std::printf("  gpu %-14s %9.3f ms\n", name.c_str(), v[v.size() / 2]);
-    }
+        return v.empty() ? 0.0 : v[v.size() / 2];
+    };
+    std::printf("%s, median of %d frames:\n", profile ? "profile (wall clock per pass)" : "gpu timings", frames);
+    for (const std::string& name : order)
+        std::printf("  %s %-18s %9.3f ms\n", profile ? "wall" : "gpu", name.c_str(), median(samples[name]));
+    if (profile)
+        std::printf("  passes sum %.3f ms, frame wall %.3f ms (%.1f%%)\n", median(sums), median(wall),
+                    100.0 * median(sums) / std::max(median(wall), 1e-9));
 }
 
 void runCapture(const FrameOptions& o, const ViewerExtras& extras) {
@@ -221,8 +237,8 @@ void runRender(const FrameOptions& o, bool termLayers) {
         throwUserError(o.out, 0, "--out must end in .exr or .png");
     HeadlessFrame frame(o);
     frame.draw();
-    if (o.timings)
-        printMedianTimings(frame, 5);
+    if (o.timings || o.profile)
+        printMedianTimings(frame, 5, o.profile);
     std::vector<float> beauty = frame.session.renderer().readbackHdr();
     checkFinite(beauty, o.out);
     frame.flare.printSummary(frame.settings, o.flare.stats);

@@ -27,6 +27,7 @@ struct FlareOptions {
     std::string ghostRaster = "splat"; // --ghost-raster splat|triangles: how the ghosts' beauty is drawn
     bool layers = false;            // --flare-layers: EXR layers flare, reldist, area, aperture, grid
     bool stats = false;             // --flare-stats: per-ghost plan table
+    std::string quality = "default"; // --flare-quality draft|default|quality (flare/flare_quality.h)
     int resolutionDivisor = 4;      // --flare-resolution: ghosts drawn at 1/N of the frame size
     double coatingOffsetNm = 0.0;   // --coating-offset-nm: added to every coating layer's thickness
     std::string coatings = "on";    // --coatings off: bare surfaces (Fresnel reflection only)
@@ -52,6 +53,7 @@ struct FrameOptions {
     bool noShadows = false;
     std::string multiscatter = "on";
     bool timings = false;
+    bool profile = false;           // --profile: each pass submitted alone and waited for (wall ms per pass)
     FlareOptions flare;
     CLI::Option* ev100Option = nullptr; // to tell a given --exposure-ev100 from the default
     double shutterSeconds = 0.0;    // --shutter-s and --iso: EV100 = log2(N^2 / t * 100 / S), with N the

@@ -237,6 +237,7 @@ void runView(const ViewArgs& args) {
     FlareHook flareHook;
     flareHook.occluders = &scene->cpu;
     flareHook.lights = scene->gpu ? &scene->gpu->lights : nullptr;
+    flareHook.progressive = true; // the draft while the sun moves, the chosen quality once it is still
     flareHook.init(o, session, settings);
     FrameOptions lensOptions = o; // the viewer's current lens and flare options (keys change them)
     lensOptions.flare.sunDeg.clear(); // the sun of the command line applies once, not at every new set-up
@@ -271,12 +272,17 @@ void runView(const ViewArgs& args) {
         // Simulated key presses (--keys): one a frame from the second frame on, as a user would type them.
         if (frames >= 1 && frames - 1 < scriptedKeys.size())
             state.pending.push_back(scriptedKeys[frames - 1]);
-        // The ghosts ranked by energy: from the last frame's plan (which needs the queue idle), refreshed
-        // every 8 frames and before keys are handled; not while one ghost is drawn alone (the plan marks
-        // the others culled then).
-        if (flareHook.enabled && flareHook.solo < 0 && frames >= 1 && (frames % 8 == 1 || !state.pending.empty())) {
-            session.frameLoop().waitIdle();
-            state.browser.update(flareHook.renderer.readStats());
+        // The ghosts ranked by energy: every 8 frames from the plan of a frame two frames back (read without
+        // waiting for the device); before keys are handled from the last frame's (the keys act on what is
+        // shown, so then the device is waited for). Not while one ghost is drawn alone (the plan marks the
+        // others culled then).
+        if (flareHook.enabled && flareHook.solo < 0 && frames >= 1) {
+            if (!state.pending.empty()) {
+                session.frameLoop().waitIdle();
+                state.browser.update(flareHook.renderer.readStats());
+            } else if (frames % 8 == 1 && !flareHook.renderer.lateStats().ghosts.empty()) {
+                state.browser.update(flareHook.renderer.lateStats());
+            }
         }
         if (script)
             applyScriptFrame(evaluateFrame(*script, int(frames % uint32_t(script->frameCount))), sceneCamera, lensOptions,
@@ -308,6 +314,7 @@ void runView(const ViewArgs& args) {
                 state.shaderError = message;
             } else {
                 std::fprintf(stderr, "flarelab: shaders reloaded\n");
+                state.reinitFlare = flareHook.enabled; // the flare's and the flare family's pipelines too
                 glfwSetWindowTitle(session.window(), so.title.c_str());
                 state.shaderError.clear();
             }
@@ -353,6 +360,8 @@ void runView(const ViewArgs& args) {
             break;
     }
     session.frameLoop().waitIdle();
+    if (o.flare.stats)
+        flareHook.printReuse();
     if (o.timings && !timingOrder.empty()) {
         std::printf("gpu timings at %ux%u, median of %zu frames:\n", session.presenter().extent().width,
                     session.presenter().extent().height, timingSamples[timingOrder.front()].size());

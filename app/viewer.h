@@ -4,7 +4,7 @@
 //   viewer_keys.cpp     - the keys (and --keys names), the help panel's text
 //   viewer_camera.cpp   - orbit and fly camera, dragging the sun
 //   viewer_overlay.cpp  - what the overlay shows (text, ghost browser, time graph, cross-section, legend)
-// The reference comparison (issue 9) and the cross-section are also options of `capture`.
+// The reference comparison and the cross-section are also options of `capture`.
 
 #include "frame_options.h"
 #include "frame_session.h"

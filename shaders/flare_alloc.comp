@@ -36,7 +36,7 @@ void main() {
         cut = lo;
     }
     uint capacity = uint(frame.cull.y);
-    uint vertexCount = 0u, itemCount = 0u, drawn = 0u, culled = 0u, lowered = 0u;
+    uint vertexCount = 0u, itemCount = 0u, drawn = 0u, culled = 0u, lowered = 0u, levels = 0u;
     for (uint g = 0u; g < ghostCount; ++g) {
         bool keep = frame.select.z != 0u && (frame.select.x == kNone || frame.select.x == g);
         bool energyless = plans[g].stats.x <= 0.0;
@@ -69,12 +69,13 @@ void main() {
             vertexCount += n * n;
         }
         drawn++;
+        levels |= 1u << plans[g].misc.w;
     }
     uint groups = (vertexCount + FL_FLARE_GROUP - 1u) / FL_FLARE_GROUP;
     uint gx = min(groups, 65535u);
     uint gy = gx == 0u ? 0u : (groups + gx - 1u) / gx;
     counters.counts = uvec4(itemCount, vertexCount, drawn, culled);
     counters.dispatch = uvec4(gx, gy, 1u, 0u);
-    counters.misc = uvec4(lowered, 0u, 0u, 0u);
+    counters.misc = uvec4(lowered, 0u, levels, 0u);
     counters.cull = vec4(cut, culledSum, 0.0, 0.0);
 }

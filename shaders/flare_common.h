@@ -26,6 +26,11 @@ layout(set = 0, binding = 13) uniform sampler2D apertureSdf;
 
 const uint kNone = 0xffffffffu;
 
+// Specialization constants (engine/flare/flare_renderer.cpp sets them from the lens). llvmpipe runs both
+// sides of a branch over its SIMD lanes whether or not any lane takes it, so code a lens cannot use is
+// compiled out: a lens without aspheres does not pay for the Newton iteration at every surface.
+layout(constant_id = 0) const bool kLensHasAspheres = true;
+
 uint globalInvocation() {
     return (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * FL_FLARE_GROUP + gl_LocalInvocationIndex;
 }
@@ -34,11 +39,11 @@ float apertureValue(vec2 stopCoord) { return flareApertureAt(apertureSdf, stopCo
 
 float sagOf(FlareSurface s, float r2) {
     float c = s.geometry.y;
-    float k = s.kind.x == FL_SURFACE_ASPHERE ? s.geometry.z : 0.0;
+    float k = kLensHasAspheres && s.kind.x == FL_SURFACE_ASPHERE ? s.geometry.z : 0.0;
     float root = 1.0 - (1.0 + k) * c * c * r2;
     if (root < 0.0) return 1e30;
     float z = c * r2 / (1.0 + sqrt(root));
-    if (s.kind.x == FL_SURFACE_ASPHERE) {
+    if (kLensHasAspheres && s.kind.x == FL_SURFACE_ASPHERE) {
         float p = r2;
         for (int i = 0; i < 4; ++i, p *= r2) z += s.asphere0[i] * p;
         for (int i = 0; i < 4; ++i, p *= r2) z += s.asphere1[i] * p;
@@ -49,10 +54,10 @@ float sagOf(FlareSurface s, float r2) {
 // d sag / d r, divided by r (finite at r = 0).
 float sagSlopeOverR(FlareSurface s, float r2) {
     float c = s.geometry.y;
-    float k = s.kind.x == FL_SURFACE_ASPHERE ? s.geometry.z : 0.0;
+    float k = kLensHasAspheres && s.kind.x == FL_SURFACE_ASPHERE ? s.geometry.z : 0.0;
     float root = 1.0 - (1.0 + k) * c * c * r2;
     float slope = root > 0.0 ? c / sqrt(root) : 1e30;
-    if (s.kind.x == FL_SURFACE_ASPHERE) {
+    if (kLensHasAspheres && s.kind.x == FL_SURFACE_ASPHERE) {
         float p = 1.0; // d/dr a_i r^(2i) / r = 2i a_i r^(2i-2)
         for (int i = 0; i < 4; ++i, p *= r2) slope += 2.0 * float(i + 1) * s.asphere0[i] * p;
         for (int i = 0; i < 4; ++i, p *= r2) slope += 2.0 * float(i + 5) * s.asphere1[i] * p;
@@ -92,7 +97,7 @@ bool intersectSurface(FlareSurface s, vec3 pWorld, vec3 d, out float t, out vec3
         return true;
     }
     float c = s.geometry.y;
-    if (kind == FL_SURFACE_SPHERICAL) {
+    if (kind == FL_SURFACE_SPHERICAL || !kLensHasAspheres) {
         if (!intersectSphere(c, p, d, t)) return false;
         vec3 h = p + t * d;
         normal = normalize(vec3(-c * h.x, -c * h.y, 1.0 - c * h.z));
@@ -161,9 +166,8 @@ void traceStep(inout TraceState st, uint w, uint si, bool reflectHere) {
     if (uint(s.kind.x) == FL_SURFACE_STOP) {
         vec2 c = st.p.xy / s.geometry.w;
         if (st.crossings < 3u) st.stop[st.crossings] = c;
-        st.crossings++;
-        st.apertureWorst = max(st.apertureWorst, apertureValue(c));
-        return;
+        st.crossings++; // the aperture is looked up once the path is done (traceGhost): a texture fetch
+        return;         // inside the surface loop costs every step on llvmpipe
     }
     st.reldist = max(st.reldist, length(st.p.xy) / s.geometry.w);
     bool forward = st.d.z > 0.0;
@@ -171,15 +175,16 @@ void traceStep(inout TraceState st, uint w, uint si, bool reflectHere) {
     float n1 = forward ? ior.x : ior.y;
     float n2 = forward ? ior.y : ior.x;
     float cosI = abs(dot(n, st.d));
+    if (!reflectHere && n1 == n2 && s.kind.y == 0.0) return;
+    float r = surfaceReflectance(w, si, !forward, cosI); // one table lookup for either branch
     if (reflectHere) {
-        st.throughput *= surfaceReflectance(w, si, !forward, cosI);
+        st.throughput *= r;
         st.d = normalize(reflect(st.d, n));
         return;
     }
-    if (n1 == n2 && s.kind.y == 0.0) return;
     vec3 o;
     if (!refractRay(st.d, n, n1, n2, o)) { st.alive = false; return; }
-    st.throughput *= 1.0 - surfaceReflectance(w, si, !forward, cosI);
+    st.throughput *= 1.0 - r;
     st.d = o;
 }
 
@@ -202,6 +207,7 @@ FlareVertex traceGhost(uint ghost, uint w, vec2 entrance) {
     else st.alive = false;
     if (st.crossings == 1u) st.stop[1] = st.stop[2] = st.stop[0];
     if (st.crossings == 0u) st.apertureWorst = -1.0;
+    else st.apertureWorst = flareStopSdf(apertureSdf, vec4(st.stop[0], st.stop[1]), st.stop[2], st.crossings > 1u);
     FlareVertex v;
     bool ok = st.alive && !isnan(st.p.x) && !isnan(st.p.y) && !isinf(st.p.x) && !isinf(st.p.y) &&
               !isnan(st.throughput) && abs(st.p.x) < 1e6 && abs(st.p.y) < 1e6;

@@ -12,6 +12,20 @@ const float kFlareMaxEdgeRamp = 0.02; // widest pixel-coverage ramp of an edge, 
 
 float flareCross2(vec2 a, vec2 b) { return a.x * b.y - a.y * b.x; }
 
+// The splat levels (FL_FLARE_SPLAT_LEVELS in flare_shared.h) of a target: each level's size, and the first
+// word of its wavelength 0 plane (k planes a level).
+uvec2 flareLevelSize(uvec2 target, uint level) {
+    return uvec2(FL_FLARE_LEVEL_SIZE(target.x, level), FL_FLARE_LEVEL_SIZE(target.y, level));
+}
+uint flareLevelBase(uvec2 target, uint k, uint level) {
+    uint words = 0u;
+    for (uint l = 0u; l < level; ++l) {
+        uvec2 s = flareLevelSize(target, l);
+        words += s.x * s.y * k * FL_FLARE_SPLAT_WORDS;
+    }
+    return words;
+}
+
 // The aperture SDF (engine/flare/aperture.h) at stop coordinates (position / stop radius).
 float flareApertureAt(sampler2D sdf, vec2 stopCoord) {
     return textureLod(sdf, stopCoord / (2.0 * FL_FLARE_APERTURE_DOMAIN) + 0.5, 0.0).r;

@@ -104,15 +104,24 @@ void estimate(uint g) {
         box.xy = max(box.xy, lo - 1.5 * cell);
         box.zw = min(box.zw, hi + 1.5 * cell);
     }
+    // The splat level: the coarsest at which the ghost still spans frame.cull.w pixels (0: level 0 for all).
+    uint level = 0u;
+    float spanPx = 0.0; // the ghost's size in target pixels
+    if (sensorLo.x <= sensorHi.x) {
+        vec2 extent = (sensorHi - sensorLo) / sqrt(frame.target.z);
+        spanPx = max(extent.x, extent.y);
+    }
+    if (frame.cull.w > 0.0)
+        while (level + 1u < FL_FLARE_SPLAT_LEVELS && spanPx / float(2u << level) >= frame.cull.w) level++;
     uint n = frame.config.y;
     if (n == 0u) {
         n = variation < 0.03 ? 8u : variation < 0.1 ? 16u : variation < 0.3 ? 32u : variation < 0.8 ? 64u : 128u;
-        n = min(n, frame.select.y);
-        // No finer than the ghost's size in target pixels needs: about two grid cells per pixel across it
-        // (the raster integrates each triangle over its pixels, so finer cells only cost vertices).
-        if (sensorLo.x <= sensorHi.x) {
-            vec2 extent = (sensorHi - sensorLo) / sqrt(frame.target.z);
-            float need = 2.0 * max(extent.x, extent.y);
+        n = min(max(n, frame.select.w), frame.select.y);
+        // No finer than the ghost's size in the pixels of its splat level needs: about two grid cells per
+        // pixel across it at level 0, one on the coarser levels (the splat integrates each triangle over its
+        // pixels exactly, so finer cells only cost vertices).
+        if (spanPx > 0.0) {
+            float need = (level > 0u ? 1.0 : 2.0) * spanPx / float(1u << level);
             uint cap = need <= 8.0 ? 8u : need <= 16.0 ? 16u : need <= 32.0 ? 32u : need <= 64.0 ? 64u : 128u;
             n = min(n, cap);
         }
@@ -120,7 +129,7 @@ void estimate(uint g) {
     plans[g].grid = uvec4(n, 0u, 0u, 0u);
     plans[g].box = box;
     plans[g].stats = vec4(energy, peakRatio, variation, peakDisplay);
-    plans[g].misc = uvec4(0u);
+    plans[g].misc = uvec4(0u, 0u, 0u, level);
 }
 
 void main() {

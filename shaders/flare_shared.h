@@ -29,6 +29,12 @@ using uvec4 = glm::uvec4;
 // resolve weights the planes by rgbWeight and sunScale): range 2^32 / 256 = 1.7e7, resolution 2^-40 = 9e-13.
 #define FL_FLARE_SPLAT_WORDS 2u
 #define FL_FLARE_SPLAT_SCALE 256.0
+// Resolution by need: a ghost is splatted at level l, pixels 2^l target pixels wide, the coarsest level at
+// which it still spans FlareFrame.cull.w pixels (0: every ghost at level 0); the resolve interpolates each
+// level bilinearly into the target. Level l is ceil(W / 2^l) x ceil(H / 2^l) pixels; the levels follow each
+// other in the buffer, each holding its K wavelength planes.
+#define FL_FLARE_SPLAT_LEVELS 4u
+#define FL_FLARE_LEVEL_SIZE(n, l) (((n) + (1u << (l)) - 1u) >> (l))
 
 #define FL_SURFACE_SPHERICAL 0
 #define FL_SURFACE_FLAT 1
@@ -73,8 +79,10 @@ struct FlareFrame {
     vec4 ndcFromSensorMm;    // x, y: NDC per sensor mm (x flips: photograph orientation); z: reldist edge
                              // softness; w: aperture edge softness (SDF units)
     uvec4 config;            // x: coarse grid, y: fixed grid (0: adaptive), z: culling on, w: view
-    vec4 cull;               // x: threshold (display units), y: fine vertex capacity, z: box from coarse (1)
-    uvec4 select;            // x: solo ghost index (0xffffffff: all), y: max adaptive grid, z: active (0: skip)
+    vec4 cull;               // x: threshold (display units), y: fine vertex capacity, z: box from coarse (1),
+                             // w: the smallest span in pixels of a ghost at a coarser splat level (0: off)
+    uvec4 select;            // x: solo ghost index (0xffffffff: all), y: max adaptive grid, z: active (0: skip),
+                             // w: min adaptive grid (a ghost few pixels wide may still get less)
     vec4 target;             // x, y: target size (pixels), z: sensor area of one target pixel (mm^2)
 };
 FL_CHECK_SIZE(FlareFrame, 8 * 16);
@@ -109,14 +117,16 @@ struct FlareGhostPlan {
     vec4 box;                // entrance box of the fine grid
     vec4 stats;              // x: energy estimate (mm^2, all wavelengths), y: peak irradiance ratio,
                              // z: area-scale variation (coefficient of variation), w: peak in display units
-    uvec4 misc;              // x: vertices drawn per wavelength (6 (n - 1)^2), z: 1 when the grid was lowered to fit
+    uvec4 misc;              // x: vertices drawn per wavelength (6 (n - 1)^2), z: 1 when the grid was lowered to fit,
+                             // w: splat level (FL_FLARE_SPLAT_LEVELS)
 };
 FL_CHECK_SIZE(FlareGhostPlan, 64);
 
 struct FlareCounters {
     uvec4 counts;            // x: items, y: vertices, z: ghosts drawn, w: ghosts culled
     uvec4 dispatch;          // xyz: workgroups of the fine trace and area passes (vkCmdDispatchIndirect)
-    uvec4 misc;              // x: grids lowered to fit the vertex capacity, y: folds
+    uvec4 misc;              // x: grids lowered to fit the vertex capacity, y: folds, z: bit l set when a drawn
+                             // ghost is splatted at level l
     vec4 cull;               // x: cut level (display units), y: sum of the culled ghosts' peaks
 };
 FL_CHECK_SIZE(FlareCounters, 64);

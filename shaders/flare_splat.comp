@@ -15,16 +15,20 @@
 
 layout(local_size_x = FL_FLARE_GROUP) in;
 
-vec2 toPixels(vec2 sensorMm) { return (sensorMm * frame.ndcFromSensorMm.xy * 0.5 + 0.5) * frame.target.xy; }
-
-uint gPlane;   // first word of this invocation's wavelength plane
+uint gLevel;   // the ghost's splat level (FL_FLARE_SPLAT_LEVELS): pixels 2^level target pixels wide
+ivec2 gSize;   // that level's size in its pixels
+uint gPlane;   // first word of this invocation's wavelength plane at that level
 bool gThrice;  // the ghost crosses the stop three times (else the three stop coordinates are one)
+
+vec2 toPixels(vec2 sensorMm) {
+    return (sensorMm * frame.ndcFromSensorMm.xy * 0.5 + 0.5) * frame.target.xy / float(1u << gLevel);
+}
 
 // Adds g (>= 0) to a pixel: lo word its fraction * 2^32, hi word its whole part plus the lo word's carry.
 void deposit(ivec2 px, float g) {
     float s = g * FL_FLARE_SPLAT_SCALE;
     if (!(s > 0.0) || isinf(s)) return;
-    uint word = gPlane + (uint(px.y) * uint(frame.target.x) + uint(px.x)) * FL_FLARE_SPLAT_WORDS;
+    uint word = gPlane + (uint(px.y) * uint(gSize.x) + uint(px.x)) * FL_FLARE_SPLAT_WORDS;
     float whole = floor(s);
     uint lo = uint(min((s - whole) * 4294967296.0, 4294967040.0));
     uint hiAdd = uint(min(whole, 4294967040.0));
@@ -46,7 +50,7 @@ void splatTriangle(uint ids[3], float flux) {
         thrCorner[k] = fv.stopB.z;
         sdfCorner[k] = fv.stopB.w;
     }
-    ivec2 size = ivec2(frame.target.xy);
+    ivec2 size = gSize;
     vec2 lo = min(p[0], min(p[1], p[2])), hi = max(p[0], max(p[1], p[2]));
     if (hi.x < 0.0 || hi.y < 0.0 || lo.x >= float(size.x) || lo.y >= float(size.y)) return; // off the target
     float a2 = flareCross2(p[1] - p[0], p[2] - p[0]);
@@ -78,7 +82,7 @@ void splatTriangle(uint ids[3], float flux) {
     bool lensWhole = flareLensCut(relHi, wr) >= 1.0;
     float sdfLo = 1e30, sdfHi = -1e30, reach = 0.0;
     for (int k = 0; k < 3; ++k) {
-        float v = flareStopSdf(apertureSdf, stop[k], stopC[k], gThrice);
+        float v = sdfCorner[k]; // the tracer's flareStopSdf at the corner (FlareVertex.stopB.w)
         sdfLo = min(sdfLo, v);
         sdfHi = max(sdfHi, v);
         vec4 ds = stop[(k + 1) % 3] - stop[k];
@@ -150,11 +154,14 @@ void main() {
     uint n = it.ids.z, first = it.ids.w;
     uint i = (v - first) % n, j = (v - first) / n;
     if (i + 1u >= n || j + 1u >= n) return;
-    gPlane = it.ids.y * uint(frame.target.x) * uint(frame.target.y) * FL_FLARE_SPLAT_WORDS;
+    gLevel = plans[it.ids.x].misc.w;
+    gSize = ivec2(flareLevelSize(uvec2(frame.target.xy), gLevel));
+    gPlane = flareLevelBase(uvec2(frame.target.xy), header.counts.z, gLevel) +
+             it.ids.y * uint(gSize.x) * uint(gSize.y) * FL_FLARE_SPLAT_WORDS;
     gThrice = ghosts[it.ids.x].ids.z != 0u;
     vec2 cell = (it.box.zw - it.box.xy) / float(n - 1u);
-    // Entrance area * cos of one triangle over the sensor area of one target pixel.
-    float flux = 0.5 * abs(cell.x * cell.y) * frame.lightDirection.w / frame.target.z;
+    // Entrance area * cos of one triangle over the sensor area of one pixel of the level.
+    float flux = 0.5 * abs(cell.x * cell.y) * frame.lightDirection.w / (frame.target.z * float(1u << (2u * gLevel)));
     vec2 scale = areas[v].value.xy; // 0: the triangle touches a missed ray
     if (scale.x > 0.0) splatTriangle(uint[3](v, v + 1u, v + n), flux);
     if (scale.y > 0.0) splatTriangle(uint[3](v + 1u, v + n + 1u, v + n), flux);

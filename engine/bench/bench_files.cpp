@@ -73,8 +73,8 @@ std::vector<double> rowNumbers(const BenchRow& r, bool pareto) {
             double(r.wavelengths), r.cullThreshold, double(r.resolutionDivisor), double(r.targetWidth),
             double(r.targetHeight), double(m.frames), passMs(m, "flare.pilot") + passMs(m, "flare.coarse"),
             passMs(m, "flare.pilot"), passMs(m, "flare.trace"),
-            passMs(m, "flare.area"), passMs(m, "flare.raster"), passMs(m, "screen flares"), m.gpuMs, m.cpuRecordMs,
-            m.wallMs, r.error.l1, r.error.rmse, r.error.relativeRmse, r.energyError, r.referenceNoise.l1,
+            passMs(m, "flare.area"), passMs(m, "flare.raster") + passMs(m, "flare.splat") + passMs(m, "flare.resolve"), passMs(m, "screen flares"), m.gpuMs, m.cpuRecordMs,
+            m.wallMeanMs, r.error.l1, r.error.rmse, r.error.relativeRmse, r.energyError, r.referenceNoise.l1,
             r.referenceNoise.rmse, r.referenceNoise.relativeRmse, double(pareto), double(m.stats.drawn),
             double(m.stats.culled), double(m.stats.lowered), double(m.stats.folds), double(m.stats.vertices),
             double(m.sprites), double(m.nonFinite)};
@@ -105,7 +105,7 @@ void writeFlareBenchFiles(const std::filesystem::path& dir, const FlareBenchResu
     std::vector<bool> pareto(result.rows.size(), false);
     for (const auto& [key, rows] : cases) {
         std::vector<double> t, e;
-        for (size_t i : rows) t.push_back(result.rows[i].run.wallMs), e.push_back(result.rows[i].error.l1);
+        for (size_t i : rows) t.push_back(result.rows[i].run.wallMeanMs), e.push_back(result.rows[i].error.l1);
         const std::vector<bool> f = paretoFront(t, e);
         for (size_t k = 0; k < rows.size(); ++k) pareto[rows[k]] = f[k];
     }
@@ -170,7 +170,7 @@ void writeFlareBenchFiles(const std::filesystem::path& dir, const FlareBenchResu
                           "# wall_frame_ms total_l1 method; blocks: one per series, then the Pareto front and the "
                           "reference's noise\n";
         auto point = [&](const BenchRow& r) {
-            return num(r.run.wallMs) + " " + num(std::max(r.error.l1, 1e-6)) + " " + quoted(r.method) + "\n";
+            return num(r.run.wallMeanMs) + " " + num(std::max(r.error.l1, 1e-6)) + " " + quoted(r.method) + "\n";
         };
         for (const std::string& s : series) {
             dat += quoted(s) + " \"wall_ms\" \"l1\"\n";
@@ -178,7 +178,7 @@ void writeFlareBenchFiles(const std::filesystem::path& dir, const FlareBenchResu
             for (size_t i : rows)
                 if (result.rows[i].series == s) members.push_back(i);
             std::sort(members.begin(), members.end(),
-                      [&](size_t a, size_t b) { return result.rows[a].run.wallMs < result.rows[b].run.wallMs; });
+                      [&](size_t a, size_t b) { return result.rows[a].run.wallMeanMs < result.rows[b].run.wallMeanMs; });
             for (size_t i : members) dat += point(result.rows[i]);
             dat += "\n\n";
         }
@@ -186,13 +186,13 @@ void writeFlareBenchFiles(const std::filesystem::path& dir, const FlareBenchResu
         for (size_t i : rows)
             if (pareto[i]) front.push_back(i);
         std::sort(front.begin(), front.end(),
-                  [&](size_t a, size_t b) { return result.rows[a].run.wallMs < result.rows[b].run.wallMs; });
+                  [&](size_t a, size_t b) { return result.rows[a].run.wallMeanMs < result.rows[b].run.wallMeanMs; });
         dat += "\"Pareto front\" \"wall_ms\" \"l1\"\n";
         for (size_t i : front) dat += point(result.rows[i]);
         const double noise = result.rows[rows.front()].referenceNoise.l1;
         dat += "\n\n\"reference noise\" \"wall_ms\" \"l1\"\n";
         double tMin = 1e30, tMax = 0.0;
-        for (size_t i : rows) tMin = std::min(tMin, result.rows[i].run.wallMs), tMax = std::max(tMax, result.rows[i].run.wallMs);
+        for (size_t i : rows) tMin = std::min(tMin, result.rows[i].run.wallMeanMs), tMax = std::max(tMax, result.rows[i].run.wallMeanMs);
         dat += num(tMin) + " " + num(std::max(noise, 1e-6)) + " \"\"\n" + num(tMax) + " " + num(std::max(noise, 1e-6)) + " \"\"\n";
         writeTextFile(dir / ("chart-" + fileStem(key.first) + "-" + fileStem(num(key.second)) + "deg.dat"), dat);
     }

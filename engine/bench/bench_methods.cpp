@@ -1,7 +1,9 @@
 #include "bench/bench_methods.h"
 
 #include "bench/image_error.h"
+#include "core/error.h"
 #include "flare/flare_camera.h"
+#include "flare/flare_quality.h"
 #include "flare/sensor_image.h"
 #include "flare_family/screen_ghosts.h"
 #include "flare_family/visibility.h"
@@ -42,6 +44,7 @@ template <class Record>
 void timeFrames(const gpu::Context& ctx, const TimingSettings& t, Record&& record, MethodRun& out) {
     gpu::GpuTimer timer;
     timer.init(ctx);
+    if (t.profile) timer.enableProfiling(ctx);
     std::map<std::string, std::vector<double>> passes;
     std::vector<std::string> order;
     std::vector<double> wall, cpu;
@@ -53,7 +56,7 @@ void timeFrames(const gpu::Context& ctx, const TimingSettings& t, Record&& recor
         gpu::submitNow(ctx, [&](VkCommandBuffer cmd) {
             const Clock::time_point r0 = Clock::now();
             timer.reset(cmd);
-            record(cmd, timer);
+            record(cmd, timer, i);
             recordMs = msSince(r0);
         });
         const double frameMs = msSince(start);
@@ -70,6 +73,7 @@ void timeFrames(const gpu::Context& ctx, const TimingSettings& t, Record&& recor
     timer.destroy(ctx);
     out.frames = int(wall.size());
     out.wallMs = median(wall);
+    for (double w : wall) out.wallMeanMs += w / double(wall.size());
     out.cpuRecordMs = median(cpu);
     out.gpuMs = 0.0;
     for (const std::string& n : order) {
@@ -132,7 +136,8 @@ void runTraced(const gpu::Context& ctx, const optics::Lens& lens, const BenchMet
         in.sunScale = glm::dvec3(scene.sunScale);
         in.frameWidthMm = camera.frameWidthMm, in.frameHeightMm = camera.frameHeightMm;
         in.clearTarget = true;
-        timeFrames(ctx, t, [&](VkCommandBuffer cmd, gpu::GpuTimer& timer) {
+        timeFrames(ctx, t, [&](VkCommandBuffer cmd, gpu::GpuTimer& timer, int frame) {
+            in.lightDirection = flare::tiltLightDirection(scene.lightDirection, t.sunStepDeg * frame);
             renderer.record(cmd, target.view, extent, in, timer);
         }, out);
         gpu::destroyImage(ctx, target);
@@ -160,6 +165,11 @@ void runTraced(const gpu::Context& ctx, const optics::Lens& lens, const BenchMet
     } guard{renderer};
     renderer.init(ctx, lens, config);
     const glm::dvec3 scale(scene.sunScale);
+    // A method that keeps its plan over replanDeg of sun motion is measured at its worst: the plan made for a
+    // sun that far back (toward the axis), the image drawn for the scene's sun with that plan.
+    if (config.replanDeg > 0.0)
+        flare::renderSensorImage(ctx, renderer, flare::tiltLightDirection(scene.lightDirection, -0.99 * config.replanDeg),
+                                 scene.compareWidth, scene.compareHeight, -1, scale);
     out.image = flare::renderSensorImage(ctx, renderer, scene.lightDirection, scene.compareWidth, scene.compareHeight,
                                          -1, scale).rgba;
     const std::vector<optics::Ghost>& list = renderer.upload().ghostList;
@@ -270,7 +280,7 @@ void runParaxial(const gpu::Context& ctx, const optics::Lens& lens, const BenchM
     const VkExtent2D extent{std::max(1u, t.width / uint32_t(m.resolutionDivisor)),
                             std::max(1u, t.height / uint32_t(m.resolutionDivisor))};
     SpriteTarget timed = spriteTarget(ctx, extent, camera.frameWidthMm, camera.frameHeightMm, scene, pass.ghosts());
-    timeFrames(ctx, t, [&](VkCommandBuffer cmd, gpu::GpuTimer& timer) { recordSprites(cmd, timed, vis, pass, timer); },
+    timeFrames(ctx, t, [&](VkCommandBuffer cmd, gpu::GpuTimer& timer, int) { recordSprites(cmd, timed, vis, pass, timer); },
                out);
     out.sprites = pass.spritesDrawn();
     destroySpriteTarget(ctx, timed);
@@ -353,7 +363,15 @@ std::vector<BenchMethod> benchMethods(const MethodListOptions& o, size_t ghostCo
         m.series = "adaptive grids + culling";
         m.name = "adaptive-" + cullName(c);
         m.config.cullThreshold = c;
-        m.isDefault = std::abs(c - flare::FlareConfig{}.cullThreshold) < 1e-12;
+        out.push_back(m);
+    }
+    // The presets of the app (--flare-quality), culling at the app's default threshold.
+    for (flare::FlareQuality q : {flare::FlareQuality::Draft, flare::FlareQuality::Default, flare::FlareQuality::Quality}) {
+        BenchMethod m;
+        m.series = "presets (--flare-quality)";
+        m.name = std::string("preset-") + flare::flareQualityName(q);
+        m.config = flare::withFlareQuality(flare::FlareConfig{}, q);
+        m.isDefault = q == flare::FlareQuality::Default;
         out.push_back(m);
     }
     const std::vector<double> paraxialCulls = o.quick ? std::vector<double>{1e-3} : std::vector<double>{1e-2, 1e-3, 1e-4, 0.0};
@@ -365,6 +383,19 @@ std::vector<BenchMethod> benchMethods(const MethodListOptions& o, size_t ghostCo
         m.wavelengths = 3;
         m.cullThreshold = c;
         out.push_back(m);
+    }
+    if (!o.only.empty()) {
+        std::vector<BenchMethod> kept;
+        for (const std::string& name : o.only) {
+            auto it = std::find_if(out.begin(), out.end(), [&](const BenchMethod& m) { return m.name == name; });
+            if (it == out.end()) {
+                std::string names;
+                for (const BenchMethod& m : out) names += (names.empty() ? "" : ", ") + m.name;
+                throwUserError("--methods: no method '" + name + "' (there are: " + names + ")");
+            }
+            kept.push_back(*it);
+        }
+        out = kept;
     }
     for (BenchMethod& m : out) m.resolutionDivisor = o.resolutionDivisor;
     if (o.resolutionDivisor != 1)

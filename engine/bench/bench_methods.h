@@ -34,6 +34,7 @@ struct MethodListOptions {
     std::vector<int> wavelengths;    // empty: 1 3 7 11 (quick: 1 3)
     std::vector<double> culls;       // empty: 1e-2 1e-3 1e-4 1e-5 (quick: 1e-2 1e-3)
     uint64_t maxVertices = 1u << 24; // fixed grids needing more vertices are left out (memory)
+    std::vector<std::string> only;   // method names to run (empty: all); an unknown name is a UserError
     int resolutionDivisor = 4;       // every method's flare target: the frame / this (the app's default 4);
                                      // when not 1, the baseline and the default also at full resolution
 };
@@ -54,6 +55,9 @@ struct TimingSettings {
     int frames = 10;
     double budgetSeconds = 6.0;          // fewer frames (at least 3) when a method is slow
     bool checkOutputs = true;            // read every output buffer back for NaN/Inf
+    bool profile = false;                // each pass submitted alone and waited for: wall ms per pass
+    double sunStepDeg = 0.25;            // the sun turns this much further off the axis each frame (a capture,
+                                         // a dragged sun: no frame sees the previous frame's sun)
 };
 
 struct PassTime {
@@ -66,6 +70,7 @@ struct MethodRun {
     double gpuMs = 0.0;                   // sum of the passes' medians
     double cpuRecordMs = 0.0;             // median CPU time recording a frame
     double wallMs = 0.0;                  // median wall time of a submitted-and-waited frame
+    double wallMeanMs = 0.0;              // mean of the same (a plan kept over some frames is paid on others)
     int frames = 0;
     std::vector<float> image;             // the whole flare, sensor frame, display units (RGBA)
     std::vector<std::vector<float>> topImages; // traced only: each top ghost alone

@@ -33,6 +33,17 @@ glm::vec3 sunWorldFromAngles(const render::Camera& camera, double x, double y) {
     return glm::vec3(glm::normalize(worldFromView * toSunView));
 }
 
+glm::dvec3 tiltLightDirection(const glm::dvec3& light, double deg) {
+    const glm::dvec3 l = glm::normalize(light);
+    glm::dvec3 away(l.x, l.y, 0.0); // the off-axis direction of the light in the entrance plane
+    away = glm::length(away) > 1e-12 ? glm::normalize(away) : glm::dvec3(1.0, 0.0, 0.0);
+    const double a = glm::radians(deg);
+    // Rotation in the plane of the axis and `away`: the component along the axis and the one off it.
+    const double along = l.z, off = glm::dot(l, away);
+    return glm::normalize(away * (off * std::cos(a) + along * std::sin(a)) +
+                          glm::dvec3(0.0, 0.0, along * std::cos(a) - off * std::sin(a)));
+}
+
 FlareFrameInput flareFrameInput(const LensCamera& camera, const render::FrameSettings& s) {
     FlareFrameInput in;
     in.lightDirection = lightDirectionLens(s);

@@ -30,6 +30,10 @@ glm::dvec3 lightDirectionLens(const render::FrameSettings& settings);
 // The world direction toward a sun at angles (x, y) from the camera's axis (the reference's convention).
 glm::vec3 sunWorldFromAngles(const render::Camera& camera, double sunXDeg, double sunYDeg);
 
+// The light direction turned by `deg` further off the axis in its own plane (a dragged sun, a capture's
+// next frame); on the axis it turns toward +x.
+glm::dvec3 tiltLightDirection(const glm::dvec3& light, double deg);
+
 // The flare pass input of a frame: light direction, sun scale in pre-exposed radiance, frame coverage.
 FlareFrameInput flareFrameInput(const LensCamera& camera, const render::FrameSettings& settings);
 

@@ -58,11 +58,17 @@ void FlareRenderer::init(const gpu::Context& ctx, const optics::Lens& lens, cons
     if (config.fixedGrid != 0 && (config.fixedGrid < 4 || config.fixedGrid > 256))
         throwUserError("--grid must be 4..256 (or 0: adaptive)");
     if (config.coarseGrid < 4 || config.coarseGrid > 64) throwUserError("the coarse grid must be 4..64");
+    if (config.minAdaptiveGrid < 2 || config.minAdaptiveGrid > config.maxAdaptiveGrid)
+        throwUserError("the smallest adaptive grid must be 2..the largest");
     if (!(config.cullThreshold < 1e6)) throwUserError("--cull-threshold must be a finite number");
+    if (!(config.splatLevelSpanPx >= 0.0 && config.splatLevelSpanPx < 1e6)) throwUserError("the splat level span must be >= 0");
+    if (!(config.replanDeg >= 0.0 && config.replanDeg <= 45.0)) throwUserError("the re-plan angle must be 0..45 degrees");
     if (config.fNumber != 0.0 && !(config.fNumber >= 0.5 && config.fNumber <= 256.0))
         throwUserError("--f-number must be 0.5..256");
     ctx_ = &ctx;
     config_ = config;
+    planKey_ = traceKey_ = imageKey_ = FrameKey{};
+    frames_ = plansMade_ = traces_ = resolvesOnly_ = 0;
     lens_ = lensAtFNumber(lens, config.fNumber);
     std::vector<optics::Ghost> ghosts = config.ghosts.empty() ? optics::enumerateGhosts(lens_) : config.ghosts;
     if (ghosts.empty()) throwUserError(lens.name + ": the lens has no two-reflection ghosts");
@@ -101,6 +107,12 @@ void FlareRenderer::createBuffers() {
     areas_ = storage(uint64_t(capacity_) * sizeof(gpu::FlareAreaOut));
     plans_ = storage(ghosts * sizeof(gpu::FlareGhostPlan));
     draws_ = storage(ghosts * 5 * sizeof(uint32_t), VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT);
+    for (int i = 0; i < 2; ++i) {
+        statsCopies_[i] = gpu::createBuffer(ctx, sizeof(gpu::FlareCounters) + plans_.size,
+                                            VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::MemoryKind::HostVisible);
+        statsCopied_[i] = 0;
+    }
+    late_ = FlareStats{};
     // Cleared once so that a read before the first full frame sees zeros, never garbage.
     gpu::submitNow(ctx, [&](VkCommandBuffer cmd) {
         for (gpu::Buffer* b : {&frame_, &items_, &counters_, &coarse_, &vertices_, &areas_, &plans_, &draws_})
@@ -126,8 +138,12 @@ void FlareRenderer::createPipelines() {
         cb.push_back(gpu::binding(i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT));
     cb.push_back(gpu::binding(kComputeBindings - 1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_COMPUTE_BIT));
     std::string error;
+    // flare_common.h's specialization constants: 0 the lens has aspheres.
+    bool aspheres = false;
+    for (const gpu::FlareSurface& s : upload_.surfaces) aspheres = aspheres || uint32_t(s.kind.x) == FL_SURFACE_ASPHERE;
+    const std::vector<uint32_t> specialization = {aspheres ? 1u : 0u};
     auto compute = [&](const char* name, gpu::Pipeline& out) {
-        if (!gpu::createComputePipeline(ctx, name, cb, sizeof(gpu::FlarePush), out, error))
+        if (!gpu::createComputePipeline(ctx, name, cb, sizeof(gpu::FlarePush), out, error, specialization))
             throw std::runtime_error(std::string("flare: ") + error);
     };
     compute("flare_trace.comp", trace_);
@@ -163,15 +179,17 @@ void FlareRenderer::createPipelines() {
     r.blend = gpu::BlendMode::Additive;
     r.bindings = {gpu::binding(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT),
                   gpu::binding(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT),
-                  gpu::binding(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT)};
+                  gpu::binding(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT),
+                  gpu::binding(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT)};
     if (!gpu::createGraphicsPipeline(ctx, r, resolve_, error)) throw std::runtime_error(std::string("flare: ") + error);
 }
 
 VkDeviceSize FlareRenderer::ensureSplatCapacity(VkExtent2D extent) {
-    const VkDeviceSize need = std::max<VkDeviceSize>(VkDeviceSize(extent.width) * extent.height *
-                                                         FL_FLARE_SPLAT_WORDS * upload_.wavelengthsNm.size() *
-                                                         sizeof(uint32_t),
-                                                     64);
+    VkDeviceSize pixels = 0; // over every splat level (flare_shared.h)
+    for (uint32_t l = 0; l < FL_FLARE_SPLAT_LEVELS; ++l)
+        pixels += VkDeviceSize(FL_FLARE_LEVEL_SIZE(extent.width, l)) * FL_FLARE_LEVEL_SIZE(extent.height, l);
+    const VkDeviceSize need =
+        std::max<VkDeviceSize>(pixels * FL_FLARE_SPLAT_WORDS * upload_.wavelengthsNm.size() * sizeof(uint32_t), 64);
     if (splat_.buffer && splat_.size >= need) return need;
     // A frame recorded earlier (in flight, or earlier in the same command buffer) may still use the old one:
     // it is kept until destroy(). Only a larger target (a window grown) gets here again.
@@ -186,7 +204,8 @@ void FlareRenderer::destroy() {
     for (gpu::Pipeline* p : {&trace_, &plan_, &alloc_, &area_, &splatPass_, &rasterAdd_, &rasterGrid_, &resolve_})
         gpu::destroyPipeline(ctx, *p);
     for (gpu::Buffer* b : {&header_, &frame_, &surfaces_, &iors_, &reflectance_, &ghosts_, &items_, &counters_,
-                           &coarse_, &vertices_, &plans_, &areas_, &draws_, &splat_})
+                           &coarse_, &vertices_, &plans_, &areas_, &draws_, &splat_, &statsCopies_[0],
+                           &statsCopies_[1]})
         gpu::destroyBuffer(ctx, *b);
     for (gpu::Buffer& b : retired_) gpu::destroyBuffer(ctx, b);
     retired_.clear();
@@ -234,8 +253,26 @@ void FlareRenderer::dispatchCompute(VkCommandBuffer cmd, const gpu::Pipeline& p,
     if (gx) vkCmdDispatch(cmd, gx, gy, 1);
 }
 
+void FlareRenderer::recordResolve(VkCommandBuffer cmd) {
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, resolve_.pipeline);
+    VkDescriptorBufferInfo ri[4] = {{header_.buffer, 0, VK_WHOLE_SIZE},
+                                    {frame_.buffer, 0, VK_WHOLE_SIZE},
+                                    {splat_.buffer, 0, VK_WHOLE_SIZE},
+                                    {counters_.buffer, 0, VK_WHOLE_SIZE}};
+    std::vector<VkWriteDescriptorSet> writes;
+    for (uint32_t i = 0; i < 4; ++i) writes.push_back(gpu::writeBuffer(i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &ri[i]));
+    gpu::pushDescriptors(*ctx_, cmd, resolve_, writes);
+    vkCmdDraw(cmd, 3, 1, 0, 0);
+}
+
 void FlareRenderer::record(VkCommandBuffer cmd, VkImageView target, VkExtent2D extent, const FlareFrameInput& in,
                            gpu::GpuTimer& timer) {
+    recordPasses(cmd, target, extent, in, timer);
+    recordStatsCopy(cmd);
+}
+
+void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExtent2D extent, const FlareFrameInput& in,
+                                 gpu::GpuTimer& timer) {
     const uint32_t ghostCount = uint32_t(upload_.ghosts.size()), k = uint32_t(upload_.wavelengthsNm.size());
     const VkDeviceSize splatBytes = ensureSplatCapacity(extent);
     const glm::dvec3 light = glm::length(in.lightDirection) > 0.0 ? glm::normalize(in.lightDirection) : glm::dvec3(0, 0, -1);
@@ -249,6 +286,30 @@ void FlareRenderer::record(VkCommandBuffer cmd, VkImageView target, VkExtent2D e
     if (in.view == FlareView::Grid) view = FL_FLARE_VIEW_GRID;
     const bool lit = view != FL_FLARE_VIEW_BEAUTY || in.sunScale != glm::dvec3(0.0);
     const bool active = light.z > 0.02 && std::isfinite(light.x) && std::isfinite(light.y) && lit;
+    const bool splat = config_.splat && view == FL_FLARE_VIEW_BEAUTY;
+    ++frames_;
+    lastActive_ = active;
+
+    // What may be kept from earlier frames (FlareConfig::replanDeg, reuseImage).
+    const FrameKey key{true, active, light, in.sunScale, extent, in.soloGhost, view, in.frameWidthMm, in.frameHeightMm};
+    auto sameSetting = [](const FrameKey& a, const FrameKey& b) {
+        return a.valid && b.valid && a.active == b.active && a.extent.width == b.extent.width &&
+               a.extent.height == b.extent.height && a.solo == b.solo && a.frameWidthMm == b.frameWidthMm &&
+               a.frameHeightMm == b.frameHeightMm;
+    };
+    auto brighter = [](const glm::dvec3& now, const glm::dvec3& then) {
+        return now.x > 2.0 * then.x || now.y > 2.0 * then.y || now.z > 2.0 * then.z;
+    };
+    const bool sameImage = splat && config_.reuseImage && sameSetting(key, imageKey_) && imageKey_.view == view &&
+                           key.light == imageKey_.light && !brighter(in.sunScale, imageKey_.sunScale);
+    const double turnedDeg = glm::degrees(std::acos(std::clamp(glm::dot(light, planKey_.light), -1.0, 1.0)));
+    // The vertices of the last trace serve a frame with the same sun that only draws them otherwise (another
+    // view of an already traced flare): nothing is planned or traced again.
+    const bool sameTrace = sameSetting(key, traceKey_) && key.light == traceKey_.light &&
+                           !brighter(in.sunScale, traceKey_.sunScale);
+    const bool keepPlan = sameTrace || (config_.replanDeg > 0.0 && sameSetting(key, planKey_) &&
+                                        turnedDeg <= config_.replanDeg && !brighter(in.sunScale, planKey_.sunScale));
+
     gpu::FlareFrame f{};
     const glm::dvec3 l = active ? light : glm::dvec3(0.0, 0.0, 1.0);
     f.lightDirection = glm::vec4(glm::vec3(l), float(l.z));
@@ -262,11 +323,11 @@ void FlareRenderer::record(VkCommandBuffer cmd, VkImageView target, VkExtent2D e
     // threshold so that the promise holds on the fine image (measured by the culling test).
     constexpr double kPeakSafety = 2.0;
     f.cull = glm::vec4(float(std::max(0.0, config_.cullThreshold) / kPeakSafety), float(capacity_),
-                       config_.boxFromCoarse ? 1.0f : 0.0f, 0.0f);
+                       config_.boxFromCoarse ? 1.0f : 0.0f, float(config_.splatLevelSpanPx));
     const double pixelAreaMm2 = (in.frameWidthMm / std::max(1u, extent.width)) * (in.frameHeightMm / std::max(1u, extent.height));
     f.target = glm::vec4(float(extent.width), float(extent.height), float(pixelAreaMm2), 0.0f);
     f.select = glm::uvec4(in.soloGhost >= 0 ? uint32_t(in.soloGhost) : 0xffffffffu,
-                          uint32_t(config_.maxAdaptiveGrid), active ? 1u : 0u, 0u);
+                          uint32_t(config_.maxAdaptiveGrid), active ? 1u : 0u, uint32_t(config_.minAdaptiveGrid));
 
     // The previous frame's draws and reads are done before this frame's writes (one queue, in order).
     barrier(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT,
@@ -274,64 +335,81 @@ void FlareRenderer::record(VkCommandBuffer cmd, VkImageView target, VkExtent2D e
             VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT);
     vkCmdUpdateBuffer(cmd, frame_.buffer, 0, sizeof(f), &f);
     barrier(cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-            VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+            VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+            VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
     const VkPipelineStageFlags2 cs = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
     const VkAccessFlags2 rw = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
 
+    if (sameImage) { // nothing traced: the kept sums under this frame's sun scale
+        ++resolvesOnly_;
+        timer.begin(cmd, "flare.resolve");
+        gpu::beginColorRendering(cmd, target, extent, in.clearTarget ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_LOAD);
+        recordResolve(cmd);
+        vkCmdEndRendering(cmd);
+        timer.end(cmd);
+        return;
+    }
+
     // Pilot round over the full entrance box (timed alone: every ghost and wavelength on the coarse grid, the
     // blog's whole trace workload at coarse grid 32), then the estimating round over each ghost's pilot box.
-    timer.begin(cmd, "flare.pilot");
+    // Both, and the allocation, only when the plan is made anew.
     const uint64_t g = uint64_t(config_.coarseGrid);
-    if (active) {
+    timer.begin(cmd, "flare.pilot");
+    if (!keepPlan && active) {
         dispatchCompute(cmd, trace_, 0, groupsFor(uint64_t(ghostCount) * k * g * g), coarse_, false);
         barrier(cmd, cs, rw, cs, rw);
     }
     timer.end(cmd);
     timer.begin(cmd, "flare.coarse");
-    if (active) {
-        dispatchCompute(cmd, plan_, 0, groupsFor(ghostCount), coarse_, false);
-        barrier(cmd, cs, rw, cs, rw);
-        dispatchCompute(cmd, trace_, 2, groupsFor(uint64_t(ghostCount) * k * g * g), coarse_, false);
-        barrier(cmd, cs, rw, cs, rw);
-        dispatchCompute(cmd, plan_, 1, groupsFor(ghostCount), coarse_, false);
-        barrier(cmd, cs, rw, cs, rw);
+    if (!keepPlan) {
+        if (active) {
+            dispatchCompute(cmd, plan_, 0, groupsFor(ghostCount), coarse_, false);
+            barrier(cmd, cs, rw, cs, rw);
+            dispatchCompute(cmd, trace_, 2, groupsFor(uint64_t(ghostCount) * k * g * g), coarse_, false);
+            barrier(cmd, cs, rw, cs, rw);
+            dispatchCompute(cmd, plan_, 1, groupsFor(ghostCount), coarse_, false);
+            barrier(cmd, cs, rw, cs, rw);
+        }
+        dispatchCompute(cmd, alloc_, 0, 1, coarse_, false);
+        barrier(cmd, cs, rw, cs | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT, rw | VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT);
+        ++plansMade_;
+        planKey_ = key;
     }
-    dispatchCompute(cmd, alloc_, 0, 1, coarse_, false);
-    barrier(cmd, cs, rw, cs | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT, rw | VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT);
     timer.end(cmd);
 
+    imageKey_ = splat ? key : FrameKey{};
     timer.begin(cmd, "flare.trace");
-    dispatchCompute(cmd, trace_, 1, 0, vertices_, true);
-    barrier(cmd, cs, rw, cs, rw);
+    if (!sameTrace) {
+        dispatchCompute(cmd, trace_, 1, 0, vertices_, true);
+        barrier(cmd, cs, rw, cs, rw);
+    }
     timer.end(cmd);
     timer.begin(cmd, "flare.area");
-    dispatchCompute(cmd, area_, 0, 0, vertices_, true);
+    if (!sameTrace) {
+        dispatchCompute(cmd, area_, 0, 0, vertices_, true);
+        ++traces_;
+        traceKey_ = key;
+    }
     barrier(cmd, cs, rw, VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
             VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
     timer.end(cmd);
 
-    timer.begin(cmd, "flare.raster");
-    const bool splat = config_.splat && view == FL_FLARE_VIEW_BEAUTY;
     if (splat) {
+        timer.begin(cmd, "flare.splat");
         vkCmdFillBuffer(cmd, splat_.buffer, 0, splatBytes, 0); // this target's planes only
         barrier(cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, cs, rw);
         if (active) dispatchCompute(cmd, splatPass_, 0, 0, vertices_, true);
         barrier(cmd, cs, rw, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
-    }
-    gpu::beginColorRendering(cmd, target, extent, in.clearTarget ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_LOAD);
-    if (splat) {
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, resolve_.pipeline);
-        VkDescriptorBufferInfo ri[3] = {{header_.buffer, 0, VK_WHOLE_SIZE},
-                                        {frame_.buffer, 0, VK_WHOLE_SIZE},
-                                        {splat_.buffer, 0, VK_WHOLE_SIZE}};
-        std::vector<VkWriteDescriptorSet> rw2;
-        for (uint32_t i = 0; i < 3; ++i) rw2.push_back(gpu::writeBuffer(i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &ri[i]));
-        gpu::pushDescriptors(*ctx_, cmd, resolve_, rw2);
-        vkCmdDraw(cmd, 3, 1, 0, 0);
+        timer.end(cmd);
+        timer.begin(cmd, "flare.resolve");
+        gpu::beginColorRendering(cmd, target, extent, in.clearTarget ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_LOAD);
+        recordResolve(cmd);
         vkCmdEndRendering(cmd);
         timer.end(cmd);
         return;
     }
+    timer.begin(cmd, "flare.raster");
+    gpu::beginColorRendering(cmd, target, extent, in.clearTarget ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_LOAD);
     const gpu::Pipeline& p = view == FL_FLARE_VIEW_GRID ? rasterGrid_ : rasterAdd_;
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.pipeline);
     VkDescriptorBufferInfo bi[5] = {{header_.buffer, 0, VK_WHOLE_SIZE},
@@ -368,18 +446,18 @@ std::vector<uint8_t> FlareRenderer::readBuffer(const gpu::Buffer& buffer) const 
     return out;
 }
 
-FlareStats FlareRenderer::readStats() const {
+FlareStats FlareRenderer::statsFrom(const uint8_t* c, const uint8_t* p) const {
     FlareStats s;
-    const std::vector<uint8_t> c = readBuffer(counters_);
     gpu::FlareCounters counters;
-    std::memcpy(&counters, c.data(), sizeof(counters));
+    std::memcpy(&counters, c, sizeof(counters));
     s.items = counters.counts.x, s.vertices = counters.counts.y, s.drawn = counters.counts.z;
     s.culled = counters.counts.w, s.lowered = counters.misc.x, s.folds = counters.misc.y;
     s.cutLevel = counters.cull.x, s.culledPeakSum = counters.cull.y;
-    const std::vector<uint8_t> p = readBuffer(plans_);
+    s.frames = frames_, s.plansMade = plansMade_, s.traces = traces_, s.resolvesOnly = resolvesOnly_;
+    s.sunActive = lastActive_;
     for (size_t i = 0; i < upload_.ghostList.size(); ++i) {
         gpu::FlareGhostPlan plan;
-        std::memcpy(&plan, p.data() + i * sizeof(plan), sizeof(plan));
+        std::memcpy(&plan, p + i * sizeof(plan), sizeof(plan));
         GhostPlanInfo g;
         g.ghost = upload_.ghostList[i];
         g.grid = int(plan.grid.x);
@@ -390,6 +468,37 @@ FlareStats FlareRenderer::readStats() const {
         s.ghosts.push_back(g);
     }
     return s;
+}
+
+FlareStats FlareRenderer::reuseStats() const {
+    FlareStats s;
+    s.frames = frames_, s.plansMade = plansMade_, s.traces = traces_, s.resolvesOnly = resolvesOnly_;
+    s.sunActive = lastActive_;
+    return s;
+}
+
+FlareStats FlareRenderer::readStats() const {
+    const std::vector<uint8_t> c = readBuffer(counters_);
+    const std::vector<uint8_t> p = readBuffer(plans_);
+    return statsFrom(c.data(), p.data());
+}
+
+void FlareRenderer::recordStatsCopy(VkCommandBuffer cmd) {
+    const uint32_t slot = uint32_t(frames_ % 2);
+    gpu::Buffer& copy = statsCopies_[slot];
+    if (statsCopied_[slot] != 0) { // recorded two frames ago: complete (see lateStats)
+        const uint8_t* bytes = static_cast<const uint8_t*>(copy.mapped);
+        late_ = statsFrom(bytes, bytes + sizeof(gpu::FlareCounters));
+    }
+    barrier(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
+            VK_ACCESS_2_TRANSFER_READ_BIT);
+    VkBufferCopy a{0, 0, sizeof(gpu::FlareCounters)};
+    vkCmdCopyBuffer(cmd, counters_.buffer, copy.buffer, 1, &a);
+    VkBufferCopy b{0, sizeof(gpu::FlareCounters), plans_.size};
+    vkCmdCopyBuffer(cmd, plans_.buffer, copy.buffer, 1, &b);
+    barrier(cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
+            VK_ACCESS_2_HOST_READ_BIT);
+    statsCopied_[slot] = frames_;
 }
 
 FlareRenderer::FineGrid FlareRenderer::readFineGrid(int ghost, int wavelength) const {

@@ -34,6 +34,7 @@ struct FlareConfig {
     int wavelengths = 0;          // 0: chooseWavelengthCount
     int fixedGrid = 0;            // > 0: every ghost on this grid (adaptive off)
     int maxAdaptiveGrid = 128;    // adaptive grids from {8, 16, 32, 64, 128} up to this
+    int minAdaptiveGrid = 8;      // and down to this (a ghost smaller in pixels may still get less)
     int coarseGrid = 32;
     double cullThreshold = 1e-3;  // display units (1 = display white); <= 0: no culling
     bool boxFromCoarse = true;    // fine grid over the coarse pass's surviving box (else the full box)
@@ -46,6 +47,17 @@ struct FlareConfig {
     VkFormat targetFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
     int apertureTextureSize = 512;
     bool splat = true;            // beauty through the splat pass (false: the triangle raster; same image)
+    // Reuse across frames. The plan (boxes, grids, culling) is kept while the sun stays within replanDeg of
+    // the direction it was made for and nothing else it depends on changed (target size, solo ghost, a sun
+    // brighter than 2x the planned one: culling is in display units); 0 re-plans every frame. A frame whose
+    // sun, size and ghosts are those of the last traced frame re-traces nothing: the splat sums are kept and
+    // only resolved again with the new sun scale (exposure), while that scale stays within 2x of the traced
+    // one upward (a much brighter sun could show ghosts culled for the dimmer one).
+    double replanDeg = 0.0;
+    // Resolution by need: each ghost splatted at the coarsest of FL_FLARE_SPLAT_LEVELS levels (pixels of 1,
+    // 2, 4, 8 target pixels) at which it still spans this many pixels; 0: every ghost at the target's own.
+    double splatLevelSpanPx = 0.0;
+    bool reuseImage = true;
 };
 
 struct FlareFrameInput {
@@ -66,6 +78,10 @@ struct GhostPlanInfo {
 };
 struct FlareStats {
     uint32_t items = 0, vertices = 0, drawn = 0, culled = 0, lowered = 0, folds = 0;
+    // Since init: frames recorded, plans made (coarse passes), fine traces, frames that only resolved the
+    // kept splat sums again (nothing traced).
+    uint64_t frames = 0, plansMade = 0, traces = 0, resolvesOnly = 0;
+    bool sunActive = false;  // the last frame had a sun in front of the lens (else nothing was traced)
     double cutLevel = 0.0, culledPeakSum = 0.0;
     std::vector<GhostPlanInfo> ghosts;
 };
@@ -81,6 +97,13 @@ public:
                 gpu::GpuTimer& timer);
     // After the recorded frame completed (the queue idle).
     FlareStats readStats() const;
+    // Without waiting: the statistics of the frame recorded two frames before the last one (each frame copies
+    // its counters and plans into one of two host-visible buffers, read when that buffer's frame has surely
+    // completed: the frame loop waited for its fence before recording the next frame of its slot).
+    // Empty (no ghosts) before the third frame.
+    const FlareStats& lateStats() const { return late_; }
+    // The frame counters alone (frames, plansMade, traces, resolvesOnly, sunActive), without the device.
+    FlareStats reuseStats() const;
     // The fine grid of one (ghost, wavelength) of the last frame: its traced vertices (n * n, row j = y) over
     // the entrance box (x0, y0, x1, y1); empty when the ghost was culled. For checks against the CPU tracer.
     struct FineGrid {
@@ -106,6 +129,27 @@ private:
                          const gpu::Buffer& vertexBuffer, bool indirect);
     std::vector<uint8_t> readBuffer(const gpu::Buffer& buffer) const;
     VkDeviceSize ensureSplatCapacity(VkExtent2D extent); // bytes of the sums for this extent
+    void recordResolve(VkCommandBuffer cmd);
+    void recordPasses(VkCommandBuffer cmd, VkImageView target, VkExtent2D extent, const FlareFrameInput& input,
+                      gpu::GpuTimer& timer);
+    FlareStats statsFrom(const uint8_t* counters, const uint8_t* plans) const;
+    void recordStatsCopy(VkCommandBuffer cmd);
+
+    // What the last plan and the last traced image were made for (reuse across frames).
+    struct FrameKey {
+        bool valid = false, active = false;
+        glm::dvec3 light{0.0}, sunScale{0.0};
+        VkExtent2D extent{0, 0};
+        int solo = -1;
+        uint32_t view = 0;
+        double frameWidthMm = 0.0, frameHeightMm = 0.0;
+    };
+    FrameKey planKey_, traceKey_, imageKey_;
+    uint64_t frames_ = 0, plansMade_ = 0, traces_ = 0, resolvesOnly_ = 0;
+    bool lastActive_ = false;
+    gpu::Buffer statsCopies_[2];         // host-visible copies of counters_ and plans_ (lateStats)
+    uint64_t statsCopied_[2] = {0, 0};   // frames_ when each was recorded (0: never)
+    FlareStats late_;
 
     const gpu::Context* ctx_ = nullptr;
     optics::Lens lens_;

@@ -10,6 +10,8 @@ void FrameLoop::init(Context& ctx, Presenter& presenter) {
     for (Frame& f : frames_) {
         VkCommandPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
         poolInfo.queueFamilyIndex = ctx.queueFamily;
+        // A profiling GpuTimer ends, submits and begins the frame's command buffer again in place.
+        poolInfo.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
         VK_CHECK(vkCreateCommandPool(ctx.device, &poolInfo, nullptr, &f.pool));
         VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
         alloc.commandPool = f.pool;
@@ -23,6 +25,11 @@ void FrameLoop::init(Context& ctx, Presenter& presenter) {
         VK_CHECK(vkCreateSemaphore(ctx.device, &sem, nullptr, &f.acquired));
         f.timer.init(ctx);
     }
+}
+
+void FrameLoop::enableProfiling() {
+    for (Frame& f : frames_)
+        f.timer.enableProfiling(*ctx_);
 }
 
 bool FrameLoop::runFrame(const RecordFn& record, PresentTarget* presented) {

@@ -20,6 +20,8 @@ public:
     // `presented` receives the target (for a readback after waitIdle()).
     bool runFrame(const RecordFn& record, PresentTarget* presented = nullptr);
     void waitIdle();
+    // Every timed scope submitted on its own and waited for (GpuTimer::enableProfiling): wall times per pass.
+    void enableProfiling();
     void destroy();
     // Timings of the most recently completed frame (ms per named scope).
     const std::vector<GpuTimer::Scope>& lastTimings() const { return lastTimings_; }

@@ -168,16 +168,21 @@ bool createGraphicsPipeline(const Context& ctx, const GraphicsPipelineDesc& desc
 
 bool createComputePipeline(const Context& ctx, const std::string& shader,
                            const std::vector<VkDescriptorSetLayoutBinding>& bindings, uint32_t pushConstantBytes,
-                           Pipeline& out, std::string& error) {
+                           Pipeline& out, std::string& error, const std::vector<uint32_t>& specialization) {
     VkShaderModule cs = loadShaderModule(ctx, shader, error);
     if (!cs)
         return false;
     Pipeline p;
     p.bindPoint = VK_PIPELINE_BIND_POINT_COMPUTE;
     createLayout(ctx, bindings, pushConstantBytes, VK_SHADER_STAGE_COMPUTE_BIT, p);
+    std::vector<VkSpecializationMapEntry> entries;
+    for (uint32_t i = 0; i < specialization.size(); ++i)
+        entries.push_back({i, i * uint32_t(sizeof(uint32_t)), sizeof(uint32_t)});
+    VkSpecializationInfo spec{uint32_t(entries.size()), entries.data(), specialization.size() * sizeof(uint32_t),
+                              specialization.data()};
     VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
     info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_COMPUTE_BIT, cs,
-                  "main", nullptr};
+                  "main", specialization.empty() ? nullptr : &spec};
     info.layout = p.layout;
     VkResult result = vkCreateComputePipelines(ctx.device, VK_NULL_HANDLE, 1, &info, nullptr, &p.pipeline);
     vkDestroyShaderModule(ctx.device, cs, nullptr);

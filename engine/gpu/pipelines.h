@@ -46,9 +46,10 @@ VkShaderModule loadShaderModule(const Context& ctx, const std::string& name, std
 
 bool createGraphicsPipeline(const Context& ctx, const GraphicsPipelineDesc& desc, Pipeline& out,
                             std::string& error);
+// `specialization`: the values of the shader's 32-bit specialization constants, constant_id 0, 1, ...
 bool createComputePipeline(const Context& ctx, const std::string& shader,
                            const std::vector<VkDescriptorSetLayoutBinding>& bindings, uint32_t pushConstantBytes,
-                           Pipeline& out, std::string& error);
+                           Pipeline& out, std::string& error, const std::vector<uint32_t>& specialization = {});
 void destroyPipeline(const Context& ctx, Pipeline& pipeline);
 
 // vkCmdPushDescriptorSetKHR on set 0 of `pipeline`.

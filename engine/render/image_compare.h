@@ -1,5 +1,5 @@
 #pragma once
-// The frame against a reference image (issue 9: side by side, wipe, difference), drawn over the tone-mapped
+// The frame against a reference image (side by side, wipe, difference), drawn over the tone-mapped
 // frame by the renderer's display pass (shaders/image_compare.frag). The reference is a pre-exposed linear
 // HDR image, as `capture` writes it; a different size is sampled nearest. The difference mode shows the
 // relative error max_c |frame - reference| / max(reference, floor) in false colour, black where equal.

@@ -445,18 +445,39 @@ void Renderer::record(VkCommandBuffer cmd, const gpu::PresentTarget& target, gpu
                          {gpu::writeBuffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, &uboInfo),
                           gpu::writeImage(1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, &hdrInfo)});
     vkCmdDraw(cmd, 3, 1, 0, 0);
+    // A profiling timer submits at every scope boundary, which a render pass instance may not span: then
+    // the tone map, the comparison and the overlay each get their own (loading what is there).
+    const bool split = timer.profiling();
+    auto reopen = [&] {
+        if (!split)
+            return;
+        out.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
+        vkCmdBeginRendering(cmd, &outRendering);
+        vkCmdSetViewport(cmd, 0, 1, &viewport);
+        vkCmdSetScissor(cmd, 0, 1, &scissor);
+    };
+    auto close = [&] {
+        if (split)
+            vkCmdEndRendering(cmd);
+    };
+    close();
     timer.end(cmd);
     if (displayPass_) {
         timer.begin(cmd, "compare");
+        reopen();
         displayPass_(cmd, DisplayPassInfo{hdr_.view, target.extent, ubo.buffer});
+        close();
         timer.end(cmd);
     }
     if (overlay_ && !overlay_->empty()) {
         timer.begin(cmd, "overlay");
+        reopen();
         recordOverlay(cmd, target.extent, slot);
+        close();
         timer.end(cmd);
     }
-    vkCmdEndRendering(cmd);
+    if (!split)
+        vkCmdEndRendering(cmd);
     gpu::transitionImage(cmd, target.image, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, target.finalLayout);
 }
 

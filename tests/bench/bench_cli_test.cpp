@@ -142,7 +142,7 @@ TEST(BenchFrame, WithALensTimesTheFlareAndTheOverlay) {
         EXPECT_GT(std::stod(row.at("cpu_frame_ms_median")), 0.0);
         passes[row.at("pass")]++;
     }
-    for (const std::string pass : {"scene", "flare.coarse", "flare.raster", "overlay", "tonemap", "total"})
+    for (const std::string pass : {"scene", "flare.coarse", "flare.splat", "flare.resolve", "overlay", "tonemap", "total"})
         EXPECT_EQ(passes[pass], 2) << pass << " at both sizes\n" << r.output;
     const CliResult bad = runFlarelab({"bench", "frame", "--sizes", "1280x"});
     EXPECT_EQ(bad.exitCode, 1) << bad.output;

@@ -24,7 +24,7 @@ TEST_F(BenchMethods, AConfigurationAgainstItselfHasNoError) {
     bench::TimingSettings timing;
     timing.width = 128, timing.height = 72;
     timing.warmup = 0, timing.frames = 1;
-    for (const std::string name : {"adaptive-c1e-03", "paraxial-w3-c1e-03"}) {
+    for (const std::string name : {"adaptive-c1e-03", "preset-default", "paraxial-w3-c1e-03"}) {
         const auto m = std::find_if(methods.begin(), methods.end(), [&](const auto& x) { return x.name == name; });
         ASSERT_NE(m, methods.end()) << name;
         const bench::MethodRun a = bench::runMethod(ctx, lens, *m, scene, timing);

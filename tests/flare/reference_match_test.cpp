@@ -1,4 +1,4 @@
-// Point 5 of issue 5 at CI size: GPU ghosts (sensor images) against the brute-force reference of the optics
+// At CI size: GPU ghosts (sensor images) against the brute-force reference of the optics
 // core for the Nikon 28-75mm at 5 degrees: total energy within 5% at grid 64, relative L1 within 10% above
 // the reference's own noise, and both errors larger at grid 16. The full matrix: `flarelab flare compare`.
 #include "flare_test_util.h"

@@ -1,4 +1,4 @@
-// The reference comparison of `capture` and `view` (issue 9 point 3): a reference EXR written from the same
+// The reference comparison of `capture` and `view`: a reference EXR written from the same
 // scene gives an all-black difference image, a reference changed in one block lights exactly that block,
 // and the wipe shows the frame left of the split and the reference (here black) right of it.
 #include "capture/image_io.h"

@@ -66,6 +66,40 @@ TEST(WindowXvfb, KeyPressesSwitchViewGhostAndOverlay) {
     EXPECT_GT(differing(plain, lens), 1000u);
 }
 
+// Changing the exposure (+, -), the tone mapper (T), the view of the traced flare (V: the flare alone, then
+// the relative-distance view) or the overlay (O) re-traces nothing: the renderer's counters, printed by
+// --flare-stats when the viewer quits, show one trace for the first frame and the other frames drawn from
+// what it kept. A turned sun (Right) is traced again.
+TEST(WindowXvfb, ExposureToneMapViewAndOverlayRetraceNothing) {
+    auto run = [&](const std::string& keys) {
+        CliResult r = runProcess({"xvfb-run", "-a", "-s", "-screen 0 640x480x24", FLARELAB_EXE, "view",
+                                  repoPath("scenes/outdoor.gltf"), "--lens", repoPath("lenses/dgauss-50mm.lens"),
+                                  "--sun-deg", "4,3", "--frames", "8", "--width", "160", "--height", "90", "--no-vsync",
+                                  "--flare-stats", "--keys", keys},
+                                 {"FLARELAB_VALIDATE=1"});
+        EXPECT_EQ(r.exitCode, 0) << r.output;
+        return r.output;
+    };
+    auto counter = [](const std::string& out, const std::string& what) {
+        const std::string line = "flare: reuse: ";
+        const size_t at = out.find(line);
+        if (at == std::string::npos) return -1L;
+        const size_t end = out.find('\n', at);
+        const std::string text = out.substr(at, end - at);
+        const size_t w = text.find(" " + what);
+        if (w == std::string::npos) return -1L;
+        size_t start = text.rfind(' ', w - 1);
+        return std::stol(text.substr(start + 1, w - start - 1));
+    };
+    const std::string still = run("Plus,T,O,V,V,Minus");
+    EXPECT_EQ(counter(still, "frames"), 8) << still;
+    EXPECT_EQ(counter(still, "traces"), 1) << still;
+    EXPECT_EQ(counter(still, "plans made"), 1) << still;
+    EXPECT_GE(counter(still, "frames re-traced nothing"), 4) << still; // the relative-distance frames redraw, untraced
+    const std::string turned = run("Right");
+    EXPECT_GE(counter(turned, "traces") + (turned.find("reuse (draft") != std::string::npos ? 1 : 0), 2) << turned;
+}
+
 // The cross-section panel (C) is drawn in the bottom-right corner and nowhere else; the ghost browser steps
 // to the next ghost by energy (N twice shows another ghost than N once); f-number (F) and fly (W) keys
 // change the frame. The overlay's text is off (its GPU times change from run to run).

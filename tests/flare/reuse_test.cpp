@@ -1,0 +1,98 @@
+// What a frame keeps from the frames before it (FlareConfig::replanDeg, reuseImage), checked on the
+// renderer's counters and on the images against a renderer that keeps nothing: a frame with the same sun
+// re-traces nothing and shows the kept sums under its own sun scale (an exposure change), and a sun much
+// brighter than the traced one is traced again (culling is in display units); a sun turned within the
+// re-plan angle keeps the plan (boxes, grids, culling) and traces again, within the error budget of a fresh
+// plan; past the angle a new plan is made.
+#include "flare_test_util.h"
+#include "support/gpu_test.h"
+
+#include "flare/flare_camera.h"
+#include "flare/flare_quality.h"
+
+#include <cmath>
+
+namespace fl::test {
+namespace {
+
+class FlareReuse : public GpuTest {};
+
+double channelSum(const flare::SensorImage& im) {
+    double s = 0.0;
+    for (size_t i = 0; i < im.rgba.size(); ++i)
+        if (i % 4 != 3) s += im.rgba[i];
+    return s;
+}
+
+double relativeL1(const flare::SensorImage& a, const flare::SensorImage& b) {
+    double d = 0.0, n = 0.0;
+    for (size_t i = 0; i < a.rgba.size(); ++i)
+        if (i % 4 != 3) d += std::abs(a.rgba[i] - b.rgba[i]), n += std::abs(b.rgba[i]);
+    return n > 0.0 ? d / n : 0.0;
+}
+
+TEST_F(FlareReuse, SameSunRetracesNothing) {
+    const optics::Lens lens = repoLens("lenses/dgauss-50mm.lens");
+    flare::FlareConfig config = sensorConfig(16, 3);
+    config.cullThreshold = 1e-3;
+    flare::FlareRenderer r;
+    r.init(ctx, lens, config);
+    const glm::dvec3 light = flare::lightFromSunAngles(8.0, 2.0);
+    const flare::SensorImage a = flare::renderSensorImage(ctx, r, light, 64, 0, -1, glm::dvec3(20.0));
+    const flare::FlareStats s0 = r.reuseStats();
+    EXPECT_EQ(s0.traces, 1u);
+    EXPECT_EQ(s0.plansMade, 1u);
+    ASSERT_GT(channelSum(a), 0.0);
+    // Half the exposure: nothing traced, the same sums at half the scale.
+    const flare::SensorImage b = flare::renderSensorImage(ctx, r, light, 64, 0, -1, glm::dvec3(10.0));
+    const flare::FlareStats s1 = r.reuseStats();
+    EXPECT_EQ(s1.traces, 1u);
+    EXPECT_EQ(s1.plansMade, 1u);
+    EXPECT_EQ(s1.resolvesOnly, 1u);
+    double worst = 0.0;
+    for (size_t i = 0; i < a.rgba.size(); ++i)
+        if (i % 4 != 3) worst = std::max(worst, std::abs(double(b.rgba[i]) - 0.5 * double(a.rgba[i])));
+    EXPECT_LE(worst, 1e-6 * 20.0) << "the kept sums resolved at half the scale";
+    // Three times the traced scale: ghosts culled for the dimmer sun could show: traced and planned again.
+    flare::renderSensorImage(ctx, r, light, 64, 0, -1, glm::dvec3(60.0));
+    const flare::FlareStats s2 = r.reuseStats();
+    EXPECT_EQ(s2.traces, 2u);
+    EXPECT_EQ(s2.plansMade, 2u);
+    // Another size: traced again.
+    flare::renderSensorImage(ctx, r, light, 48, 0, -1, glm::dvec3(60.0));
+    EXPECT_EQ(r.reuseStats().traces, 3u);
+    r.destroy();
+}
+
+TEST_F(FlareReuse, PlanKeptWithinTheAngle) {
+    const optics::Lens lens = repoLens("lenses/nikon-28-75mm.lens");
+    flare::FlareConfig config = flare::withFlareQuality(sensorConfig(0, 3), flare::FlareQuality::Default);
+    ASSERT_GT(config.replanDeg, 0.0);
+    flare::FlareConfig fresh = config;
+    fresh.replanDeg = 0.0;
+    flare::FlareRenderer kept, every;
+    kept.init(ctx, lens, config);
+    every.init(ctx, lens, fresh);
+    const glm::dvec3 light = flare::lightFromSunAngles(10.0, 0.0);
+    const glm::dvec3 scale(40.0);
+    flare::renderSensorImage(ctx, kept, light, 96, 0, -1, scale);
+    // The sun turned by just under the re-plan angle: the plan kept, the rays traced again.
+    const glm::dvec3 turned = flare::tiltLightDirection(light, 0.99 * config.replanDeg);
+    const flare::SensorImage reused = flare::renderSensorImage(ctx, kept, turned, 96, 0, -1, scale);
+    EXPECT_EQ(kept.reuseStats().plansMade, 1u);
+    EXPECT_EQ(kept.reuseStats().traces, 2u);
+    const flare::SensorImage planned = flare::renderSensorImage(ctx, every, turned, 96, 0, -1, scale);
+    const double l1 = relativeL1(reused, planned), energy = channelSum(reused) / channelSum(planned) - 1.0;
+    std::printf("plan kept over %.2f deg: L1 %.3f%%, energy %+.3f%% against a fresh plan\n", 0.99 * config.replanDeg,
+                100.0 * l1, 100.0 * energy);
+    EXPECT_LT(l1, 0.02);
+    EXPECT_LT(std::abs(energy), 0.01);
+    // Past the angle (from where the plan was made): a new plan.
+    flare::renderSensorImage(ctx, kept, flare::tiltLightDirection(light, 1.5 * config.replanDeg), 96, 0, -1, scale);
+    EXPECT_EQ(kept.reuseStats().plansMade, 2u);
+    kept.destroy();
+    every.destroy();
+}
+
+} // namespace
+} // namespace fl::test
