@@ -8,8 +8,15 @@
 
 namespace fl::app {
 
-// Renders the frames [A, B] of a capture script (all when `frames` is empty) into base.out.
-void runScriptCapture(const std::string& scriptPath, const FrameOptions& base, const std::string& frames, bool resume);
+struct ScriptRunOptions {
+    std::string frames; // "A-B", "" for every frame
+    std::string part;   // "I/N": only part I of N of those frames (a render farm's task), "" for all
+    bool resume = false; // skip frames whose files are all there
+    bool plan = false;   // print the frame count, rate, file names and this run's range; render nothing
+};
+
+// Renders the frames of a capture script that `run` selects into base.out.
+void runScriptCapture(const std::string& scriptPath, const FrameOptions& base, const ScriptRunOptions& run);
 
 // The frame options a script implies (scene, lens, size), on top of the command line's.
 FrameOptions optionsFor(const CaptureScript& script, const FrameOptions& base);

@@ -1,9 +1,11 @@
-// `flarelab capture SCRIPT.json --out DIR [--frames A-B] [--resume]`: a capture script rendered headless,
+// `flarelab capture SCRIPT.json --out DIR [--frames A-B] [--part I/N] [--resume] [--plan]`: a capture script
+// rendered headless,
 // frame by frame with a fixed time step (scripts/README.md).
 #include "capture_script.h"
 #include "commands.h"
 
 #include "capture/contact_sheet.h"
+#include "capture/frame_range.h"
 #include "capture/image_io.h"
 #include "capture/script.h"
 #include "core/error.h"
@@ -19,25 +21,12 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <set>
 
 namespace fl::app {
 namespace {
 
 namespace fs = std::filesystem;
-
-void parseRange(const std::string& text, int frameCount, int& first, int& last) {
-    first = 0;
-    last = frameCount - 1;
-    if (text.empty())
-        return;
-    long a = 0, b = 0;
-    size_t dash = text.find('-');
-    bool ok = dash != std::string::npos && parseInt(text.substr(0, dash), a) && parseInt(text.substr(dash + 1), b);
-    if (!ok || a < 0 || b < a || b >= frameCount)
-        throwUserError("--frames '" + text + "': expected A-B with 0 <= A <= B < " + std::to_string(frameCount));
-    first = int(a);
-    last = int(b);
-}
 
 } // namespace
 
@@ -113,24 +102,58 @@ void applyScriptFrame(const ScriptFrame& f, const render::Camera& sceneCamera, F
     }
 }
 
-void runScriptCapture(const std::string& scriptPath, const FrameOptions& base, const std::string& frames, bool resume) {
+namespace {
+
+// What a run would do, as NAME=value lines for scripts (scripts/slurm_assemble.sh reads fps and name).
+void printPlan(const CaptureScript& script, const FrameRange& range) {
+    std::printf("script=%s\nframes=%d\nfps=%.17g\nname=%s\npng=%d\nexr=%d\nwidth=%d\nheight=%d\n",
+                script.path.c_str(), script.frameCount, script.fps, script.outputPattern.c_str(),
+                int(script.writePng), int(script.writeExr), script.width, script.height);
+    std::printf("first=%d\nlast=%d\ncount=%d\n", range.first, range.last, range.count());
+}
+
+} // namespace
+
+void runScriptCapture(const std::string& scriptPath, const FrameOptions& base, const ScriptRunOptions& run) {
     const CaptureScript script = loadCaptureScript(scriptPath); // every mistake reported before any frame
-    int first = 0, last = 0;
-    parseRange(frames, script.frameCount, first, last);
+    FrameRange range = parseFrameRange(run.frames, script.frameCount);
+    if (!run.part.empty()) {
+        int part = 0, parts = 1;
+        parsePart(run.part, part, parts);
+        range = splitFrames(range, part, parts);
+    }
+    if (run.plan) {
+        printPlan(script, range);
+        return;
+    }
+    if (range.empty()) {
+        std::printf("part %s of frames %s: no frames to render\n", run.part.c_str(),
+                    run.frames.empty() ? "(all)" : run.frames.c_str());
+        return;
+    }
+    const int first = range.first, last = range.last;
     std::error_code ec;
     fs::create_directories(base.out, ec);
     if (!fs::is_directory(base.out))
         throwUserError(base.out, 0, "--out: cannot create this folder");
 
     // A run killed while writing leaves its temporary file (".NAME.tmpPID.ext", engine/capture/atomic_file.cpp)
-    // and never a truncated one under the final name: remove such leftovers.
+    // and never a truncated one under the final name: remove such leftovers of this run's frames only, since
+    // other parts of a split capture may be writing theirs into the same folder right now.
+    std::set<std::string> leftoverPrefixes;
+    for (int i = first; i <= last; ++i)
+        leftoverPrefixes.insert("." + fs::path(evaluateFrame(script, i).outputStem).filename().string() + ".tmp");
     for (const fs::directory_entry& e : fs::directory_iterator(base.out)) {
         const std::string name = e.path().filename().string();
-        if (name.size() > 1 && name[0] == '.' && name.find(".tmp") != std::string::npos)
+        const size_t tmp = name.find(".tmp");
+        if (name.size() > 1 && name[0] == '.' && tmp != std::string::npos &&
+            leftoverPrefixes.count(name.substr(0, tmp + 4)))
             fs::remove(e.path(), ec);
     }
     FrameOptions o = optionsFor(script, base);
     HeadlessFrame frame(o);
+    std::printf("device: %s\n", frame.session.context().properties.deviceName); // farm logs say where it ran
+    std::fflush(stdout);
     if (script.ev100) {
         frame.settings.ev100 = *script.ev100;
         frame.settings.exposure = scene::exposureFromEv100(float(*script.ev100));
@@ -157,7 +180,7 @@ void runScriptCapture(const std::string& scriptPath, const FrameOptions& base, c
         const std::string stem = (fs::path(base.out) / f.outputStem).string();
         const bool havePng = !script.writePng || fs::exists(stem + ".png");
         const bool haveExr = !script.writeExr || fs::exists(stem + ".exr");
-        if (resume && havePng && haveExr) {
+        if (run.resume && havePng && haveExr) {
             ++skipped;
             continue;
         }
@@ -237,8 +260,8 @@ void runScriptCapture(const std::string& scriptPath, const FrameOptions& base, c
     }
     double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::fprintf(stderr, "\n");
-    std::printf("captured %d frame(s) of %s into %s in %.1f s (%.3f frames/s)%s\n", rendered, scriptPath.c_str(),
-                base.out.c_str(), seconds, rendered / std::max(seconds, 1e-9),
+    std::printf("captured %d frame(s) of frames %d-%d of %s into %s in %.1f s (%.3f frames/s)%s\n", rendered, first,
+                last, scriptPath.c_str(), base.out.c_str(), seconds, rendered / std::max(seconds, 1e-9),
                 skipped ? (", " + std::to_string(skipped) + " already there").c_str() : "");
     // A contact sheet once every frame of the script is there (a range split across machines makes it when
     // the last part completes, or on a final --resume).

@@ -272,18 +272,23 @@ void registerFrameCommands(CLI::App& app) {
     CLI::App* capture = app.add_subcommand("capture", "Render headless and write the frame as EXR and PNG");
     addFrameOptions(capture, captureOptions);
     capture->add_option("--out", captureOptions.out, "Output folder")->required();
-    static std::string captureFrames;
-    static bool captureResume = false;
+    static ScriptRunOptions scriptRun;
     static ViewerExtras captureExtras;
     addViewerExtras(capture, captureExtras);
-    capture->add_option("--frames", captureFrames, "Capture scripts: render only frames A-B (e.g. 0-11)");
-    capture->add_flag("--resume", captureResume, "Capture scripts: skip frames whose files are already there");
+    capture->add_option("--frames", scriptRun.frames, "Capture scripts: render only frames A-B (e.g. 0-11)");
+    capture->add_option("--part", scriptRun.part, "Capture scripts: render only part I of N (from 0) of those "
+                                                  "frames, e.g. a render farm's array task (scripts/slurm_capture.sh)");
+    capture->add_flag("--resume", scriptRun.resume, "Capture scripts: skip frames whose files are already there");
+    capture->add_flag("--plan", scriptRun.plan, "Capture scripts: print the frame count, rate, file names and the "
+                                                "frames this run would render (NAME=value lines), render nothing");
     capture->callback([] {
         if (std::filesystem::path(captureOptions.scene).extension() == ".json") {
             if (captureExtras.crossSection || !captureExtras.reference.empty())
                 throwUserError("--cross-section and --reference: for one frame, not for capture scripts");
-            runScriptCapture(captureOptions.scene, captureOptions, captureFrames, captureResume);
+            runScriptCapture(captureOptions.scene, captureOptions, scriptRun);
         } else {
+            if (!scriptRun.frames.empty() || !scriptRun.part.empty() || scriptRun.resume || scriptRun.plan)
+                throwUserError("--frames, --part, --resume and --plan: for capture scripts (.json), not for one scene");
             runCapture(captureOptions, captureExtras);
         }
     });

@@ -12,6 +12,7 @@ packages=(
     libgtest-dev
     xvfb xauth
     imagemagick ffmpeg gnuplot-nox
+    slurm-wlm munge
     blender
 )
 
