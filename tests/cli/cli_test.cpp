@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 namespace fl::test {
 namespace {
 
@@ -40,6 +42,10 @@ TEST(Cli, BadValuesFailWithAClearMessage) {
         {{"render", "--out", out + "/x.png", "--ghost-raster", "dots"}, "--ghost-raster"},
         {{"bench", "frame", "--overlay", "maybe"}, "--overlay"},
         {{"bench", "frame", "--sizes", "640x"}, "--sizes"},
+        {{"capture", repoPath("scripts/captures/demo.json"), "--out", out, "--part", "4/4"}, "--part"},
+        {{"capture", repoPath("scripts/captures/demo.json"), "--out", out, "--part", "1"}, "--part"},
+        {{"capture", repoPath("scripts/captures/demo.json"), "--out", out, "--frames", "3-12"}, "--frames"},
+        {{"capture", "--out", out, "--part", "0/2"}, "--part"},
         {{"frobnicate"}, "frobnicate"},
         {{}, "subcommand"},
     };
@@ -52,6 +58,22 @@ TEST(Cli, BadValuesFailWithAClearMessage) {
         EXPECT_LT(r.exitCode, 128) << "crashed: " << joined << "\n" << r.output;
         EXPECT_NE(r.output.find(c.expectedInMessage), std::string::npos) << joined << "\n" << r.output;
     }
+}
+
+// What a render farm's task would render, without a GPU: the demo's 12 frames in 4 parts of 3 (written out).
+TEST(Cli, CapturePlanNamesTheFramesOfAPart) {
+    std::string out = makeTempDir("plan") + "/never";
+    CliResult r = runFlarelab({"capture", repoPath("scripts/captures/demo.json"), "--out", out, "--part", "1/4",
+                               "--plan"});
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    for (const char* line : {"frames=12\n", "fps=6\n", "name=demo_%04d\n", "png=1\n", "first=3\n", "last=5\n",
+                             "count=3\n"})
+        EXPECT_NE(r.output.find(line), std::string::npos) << line << " in\n" << r.output;
+    CliResult some = runFlarelab({"capture", repoPath("scripts/captures/demo.json"), "--out", out, "--frames",
+                                  "4-9", "--part", "1/2", "--plan"});
+    ASSERT_EQ(some.exitCode, 0) << some.output;
+    EXPECT_NE(some.output.find("first=7\nlast=9\n"), std::string::npos) << some.output;
+    EXPECT_FALSE(std::filesystem::exists(out)) << "--plan renders and writes nothing";
 }
 
 TEST(Cli, ViewWithoutDisplayFailsCleanly) {

@@ -2,7 +2,8 @@
 // scripts/slurm_capture.sh, submitted from the repository root as a user would: an array job writes every frame
 // once and the same bytes as one `flarelab capture` process (the fixture's reference); a job that follows it
 // makes the contact sheet and an MP4; a task cancelled half-way and submitted again finishes its range with
-// nothing half-written or left over; a bad script fails every task with its file:line and writes nothing.
+// nothing half-written or left over; a bad script fails every task with its file:line and writes nothing; a
+// task given a GPU where Vulkan sees none fails with that message instead of rendering on the CPU.
 #include "capture/image_io.h"
 #include "support/run_cli.h"
 
@@ -72,8 +73,10 @@ struct Task {
 };
 
 // Every record of a job (one per array task, pending tasks folded into one) from `scontrol -o show job`.
-std::vector<Task> tasksOf(const std::string& jobId) {
+std::vector<Task> tasksOf(const std::string& jobId, bool* answered = nullptr) {
     CliResult r = slurm({"scontrol", "-o", "show", "job", jobId});
+    if (answered)
+        *answered = r.exitCode == 0;
     std::vector<Task> tasks;
     std::istringstream lines(r.output);
     for (std::string line; std::getline(lines, line);) {
@@ -102,10 +105,17 @@ bool finished(const std::string& state) {
 std::vector<Task> waitFor(const std::string& jobId, int timeoutS = 300) {
     const auto deadline = Clock::now() + std::chrono::seconds(timeoutS);
     std::vector<Task> tasks;
+    int unanswered = 0;
     while (Clock::now() < deadline) {
-        tasks = tasksOf(jobId);
+        bool answered = false;
+        tasks = tasksOf(jobId, &answered);
         if (!tasks.empty() && std::all_of(tasks.begin(), tasks.end(), [](const Task& t) { return finished(t.state); }))
             return tasks;
+        // The cluster stopped under the test (the suite was killed): do not poll it for minutes.
+        if (!answered && ++unanswered == 25) {
+            ADD_FAILURE() << "scontrol does not answer about job " << jobId;
+            return tasks;
+        }
         std::this_thread::sleep_for(std::chrono::milliseconds(200));
     }
     ADD_FAILURE() << "job " << jobId << " not finished after " << timeoutS << " s";
@@ -331,6 +341,22 @@ TEST(Farm, BadScriptFailsEveryTaskWithItsLine) {
     EXPECT_EQ(waiting[0].reason, "DependencyNeverSatisfied");
     slurm({"scancel", assemble});
     EXPECT_FALSE(fs::exists(logs + "/assemble.out"));
+}
+
+// The cluster's one "GPU" is /dev/null (slurm-up.sh): Slurm hands it out as it would a real one.
+TEST(Farm, TaskGivenAGpuThatVulkanDoesNotSeeFailsClearly) {
+    REQUIRE_CLUSTER();
+    const std::string dir = makeTempDir("farm-gpu"), out = dir + "/out", logs = dir + "/logs";
+    fs::create_directories(logs);
+    const std::string job = submit({"--gres=gpu:1", "--array=0", "--output=" + logs + "/%A_%a.out"}, {kScript, out});
+    std::vector<Task> tasks = waitFor(job);
+    ASSERT_EQ(tasks.size(), 1u);
+    const std::string log = readText(logs + "/" + job + "_0.out");
+    EXPECT_EQ(tasks[0].state, "FAILED") << log;
+    EXPECT_EQ(tasks[0].exitCode, "1:0") << log;
+    EXPECT_NE(log.find("Slurm gave this job a GPU (0) but Vulkan sees no GPU here"), std::string::npos) << log;
+    EXPECT_EQ(log.find("device: llvmpipe"), std::string::npos) << "rendered on the CPU:\n" << log;
+    EXPECT_TRUE(listing(out).empty()) << "frames were written";
 }
 
 } // namespace

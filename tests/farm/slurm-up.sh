@@ -26,13 +26,17 @@ case ${2:-} in
 *) echo "slurm-up: unknown option $2" >&2; exit 1 ;;
 esac
 
+tools=(munged munge unmunge slurmctld slurmd sbatch sinfo squeue scancel scontrol)
 missing=()
-for tool in munged slurmctld slurmd sbatch sinfo squeue scancel scontrol; do
+for tool in "${tools[@]}"; do
     command -v "$tool" >/dev/null 2>&1 || missing+=("$tool")
 done
-if ((${#missing[@]})); then
-    echo "slurm-up: SKIPPED: ${missing[*]} not found; scripts/setup.sh installs them (Debian: slurm-wlm, munge)"
+if ((${#missing[@]} == ${#tools[@]})); then
+    echo "slurm-up: SKIPPED: Slurm and munge are not installed; scripts/setup.sh installs them (slurm-wlm, munge)"
     exit 77
+elif ((${#missing[@]})); then
+    echo "slurm-up: ${missing[*]} not found: a partial Slurm install; run scripts/setup.sh (slurm-wlm, munge)" >&2
+    exit 1
 fi
 
 mkdir -p "$state"
@@ -60,8 +64,15 @@ fi
 
 ctld_port=${FLARELAB_FARM_PORT:-26817}
 slurmd_port=$((ctld_port + 1))
+port_taken() {
+    if command -v ss >/dev/null 2>&1; then
+        [[ -n $(ss -Hltn "sport = :$1") ]]
+    else
+        (exec 3<>"/dev/tcp/127.0.0.1/$1") 2>/dev/null
+    fi
+}
 for port in "$ctld_port" "$slurmd_port"; do
-    if (exec 3<>"/dev/tcp/127.0.0.1/$port") 2>/dev/null; then
+    if port_taken "$port"; then
         echo "slurm-up: port $port on 127.0.0.1 is taken by another program; set FLARELAB_FARM_PORT to a free" \
             "pair of ports (e.g. FLARELAB_FARM_PORT=27817)" >&2
         exit 1
@@ -104,10 +115,14 @@ ReturnToService=2
 KillWait=2
 MinJobAge=600
 MailProg=/bin/true
-NodeName=$host NodeAddr=127.0.0.1 CPUs=2 State=UNKNOWN
+# One "GPU" that is only a name for /dev/null (gres.conf): a job that asks for --gres=gpu:1 gets what Slurm
+# sets for a real one (SLURM_JOB_GPUS, CUDA_VISIBLE_DEVICES), while Vulkan on this node still sees lavapipe only.
+GresTypes=gpu
+NodeName=$host NodeAddr=127.0.0.1 CPUs=2 Gres=gpu:1 State=UNKNOWN
 PartitionName=farm Nodes=$host Default=YES MaxTime=INFINITE State=UP
 EOF
 : >"$state/plugstack.conf"
+echo "Name=gpu Count=1 File=/dev/null" >"$state/gres.conf"
 export SLURM_CONF=$state/slurm.conf
 
 fail() {
@@ -134,25 +149,26 @@ chmod 400 "$state/munge/munge.key"
 start munged munged --foreground --force --socket="$socket" --key-file="$state/munge/munge.key" \
     --log-file="$state/log/munged.log" --pid-file="$state/run/munged.pid" --seed-file="$state/munge/seed"
 
-wait_for() { # wait_for SECONDS WHAT COMMAND...
-    local seconds=$1 what=$2
+alive() { kill -0 "$(cat "$state/pids/$1.pid")" 2>/dev/null; }
+wait_for() { # wait_for SECONDS WHAT COMMAND...: fails at once when a daemon started so far has exited
+    local seconds=$1 what=$2 name
     shift 2
     for ((i = 0; i < seconds * 10; i++)); do
         "$@" >/dev/null 2>&1 && return 0
+        for name in munged slurmctld slurmd; do
+            [[ -f $state/pids/$name.pid ]] && ! alive "$name" && fail "$name exited (its log below)"
+        done
         sleep 0.1
     done
     fail "$what after $seconds s"
 }
-alive() { kill -0 "$(cat "$state/pids/$1.pid")" 2>/dev/null; }
 
 wait_for 10 "munged did not answer on $socket" bash -c "munge -n -S '$socket' | unmunge -S '$socket'"
 start slurmctld slurmctld -D -f "$SLURM_CONF"
 wait_for 20 "slurmctld did not answer on port $ctld_port" scontrol -o ping
-alive slurmctld || fail "slurmctld exited"
 start slurmd slurmd -D -N "$host" -f "$SLURM_CONF"
 node_idle() { [[ $(sinfo -h -N -n "$host" -o %T) == idle ]]; }
 wait_for 30 "node $host not idle in sinfo" node_idle
-alive slurmd || fail "slurmd exited"
 
 if [[ -n $watch_pid ]]; then
     # Detached from this script's output and signals; ends by itself once the cluster is stopped.
