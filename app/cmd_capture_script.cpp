@@ -1,6 +1,5 @@
 // `flarelab capture SCRIPT.json --out DIR [--frames A-B] [--part I/N] [--resume] [--plan]`: a capture script
-// rendered headless,
-// frame by frame with a fixed time step (scripts/README.md).
+// rendered headless, frame by frame with a fixed time step (scripts/README.md).
 #include "capture_script.h"
 #include "commands.h"
 
@@ -104,7 +103,7 @@ void applyScriptFrame(const ScriptFrame& f, const render::Camera& sceneCamera, F
 
 namespace {
 
-// What a run would do, as NAME=value lines for scripts (scripts/slurm_assemble.sh reads fps and name).
+// What a run would do, as NAME=value lines for scripts (`scripts/slurm_capture.sh --assemble` reads fps and name).
 void printPlan(const CaptureScript& script, const FrameRange& range) {
     std::printf("script=%s\nframes=%d\nfps=%.17g\nname=%s\npng=%d\nexr=%d\nwidth=%d\nheight=%d\n",
                 script.path.c_str(), script.frameCount, script.fps, script.outputPattern.c_str(),

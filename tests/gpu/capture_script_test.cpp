@@ -103,9 +103,15 @@ TEST(CaptureScriptCli, KilledRunResumesToTheSameFiles) {
 TEST(CaptureScriptCli, FrameRangeAndBadScript) {
     std::string dir = makeTempDir("caprange");
     std::string script = writeScript(dir, 4);
+    // Leftovers of a killed run: this range's are removed, another part's (which may be writing it right now
+    // on another machine of a farm) are left alone.
+    fs::create_directories(dir + "/r");
+    std::ofstream(dir + "/r/.f_0002.tmp4242.png") << "cut short";
+    std::ofstream(dir + "/r/.f_0000.tmp4242.exr") << "another part's";
     CliResult r = runFlarelab({"capture", script, "--out", dir + "/r", "--frames", "2-3"}, {"FLARELAB_VALIDATE=1"});
     ASSERT_EQ(r.exitCode, 0) << r.output;
-    EXPECT_EQ(listing(dir + "/r"), (std::vector<std::string>{"f_0002.exr", "f_0002.png", "f_0003.exr", "f_0003.png"}));
+    EXPECT_EQ(listing(dir + "/r"), (std::vector<std::string>{".f_0000.tmp4242.exr", "f_0002.exr", "f_0002.png",
+                                                             "f_0003.exr", "f_0003.png"}));
     CliResult bad = runFlarelab({"capture", script, "--out", dir + "/r2", "--frames", "3-9"});
     EXPECT_EQ(bad.exitCode, 1);
     EXPECT_NE(bad.output.find("--frames"), std::string::npos) << bad.output;
