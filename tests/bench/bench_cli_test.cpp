@@ -76,8 +76,10 @@ TEST(BenchFlare, TinySweepFillsEveryColumnAndAWrongGhostShows) {
     const CliResult r = runFlarelab(tinyArgs(out, "5,15"));
     ASSERT_EQ(r.exitCode, 0) << r.output;
     const std::vector<Row> rows = readCsv(out + "/results.csv");
-    // baseline, fixed 8 and 16 at 1 wavelength, adaptive 1e-3, paraxial 1e-3; two angles
-    EXPECT_EQ(rows.size(), 10u);
+    // baseline, fixed 8 and 16 at 1 wavelength, adaptive 1e-3, the three presets, paraxial 1e-3; two angles
+    EXPECT_EQ(rows.size(), 16u);
+    for (const std::string preset : {"preset-draft", "preset-default", "preset-quality"})
+        EXPECT_NE(findRow(rows, preset, 15.0), nullptr) << preset;
     EXPECT_FALSE(readCsv(out + "/ghosts.csv").empty());
     EXPECT_EQ(readCsv(out + "/references.csv").size(), 2u);
     EXPECT_TRUE(std::filesystem::exists(out + "/results.json"));
