@@ -45,12 +45,21 @@ std::map<std::string, std::string> frameAttributes(const FrameOptions& o, const 
             {"flarelab.tonemap", o.tonemap}};
 }
 
-void parseSunPair(const std::string& text, double& x, double& y) {
+void parseSunPair(const std::string& text, double& x, double& y, bool allowBehind) {
     const size_t comma = text.find(',');
     if (comma == std::string::npos || !parseDouble(trim(text.substr(0, comma)), x) ||
         !parseDouble(trim(text.substr(comma + 1)), y))
         throwUserError("--sun-deg '" + text + "': expected two angles X,Y in degrees (e.g. 10,0)");
-    if (std::abs(x) >= 89.0 || std::abs(y) >= 89.0) throwUserError("--sun-deg: angles must be below 89 degrees");
+    if (!allowBehind) {
+        if (std::abs(x) >= 89.0 || std::abs(y) >= 89.0) throwUserError("--sun-deg: angles must be below 89 degrees");
+        return;
+    }
+    // Past 90 degrees the sun is behind the camera (flare::sunWorldFromAngles); at X and Y both +-90 the
+    // direction is undefined (the two angles name no one direction).
+    if (std::abs(x) > 180.0 || std::abs(y) > 180.0)
+        throwUserError("--sun-deg '" + text + "': angles must lie in -180..180 degrees");
+    if (std::abs(x) == 90.0 && std::abs(y) == 90.0)
+        throwUserError("--sun-deg '" + text + "': X and Y both at 90 degrees name no direction");
 }
 
 

@@ -30,7 +30,8 @@ render::SessionOptions sessionOptions(const FrameOptions& o, bool window);
 int finish(render::Session& session);
 std::map<std::string, std::string> frameAttributes(const FrameOptions& o, const render::FrameSettings& s,
                                                    const std::string& scene);
-void parseSunPair(const std::string& text, double& x, double& y);
+// --sun-deg X,Y. allowBehind: up to 180 degrees (a sun behind the camera); else below 89 (the reference).
+void parseSunPair(const std::string& text, double& x, double& y, bool allowBehind = false);
 // Throws when a frame holds NaN or Inf (nothing is written then).
 void checkFinite(const std::vector<float>& pixels, const std::string& what);
 
@@ -134,7 +135,7 @@ struct FlareHook {
         settings.camera.verticalFovDeg = float(camera.verticalFovDeg);
         if (!f.sunDeg.empty()) {
             double x = 0.0, y = 0.0;
-            parseSunPair(f.sunDeg, x, y);
+            parseSunPair(f.sunDeg, x, y, true);
             settings.sun.directionToSunWorld = flare::sunWorldFromAngles(settings.camera, x, y);
         }
         enabled = true;
@@ -170,7 +171,8 @@ struct FlareHook {
         if (!enabled)
             return;
         const flare::FlareStats st = renderer.readStats();
-        const glm::dvec2 sun = flare::sunAnglesDeg(flare::lightDirectionLens(settings));
+        const glm::dvec3 light = flare::lightDirectionLens(settings);
+        const glm::dvec2 sun = flare::sunAnglesDeg(light);
         std::printf("flare: %s, EFL %.2f mm, N %.2f, vfov %.2f deg, sun %.2f,%.2f deg, %d wavelength(s)\n",
                     renderer.lens().name.c_str(), camera.eflMm, camera.workingFNumber, camera.verticalFovDeg, sun.x,
                     sun.y, renderer.wavelengthCount());
@@ -178,6 +180,10 @@ struct FlareHook {
                     "vertices, %u grids lowered, %u fold vertices\n",
                     st.ghosts.size(), st.drawn, st.culled, st.cutLevel, st.culledPeakSum, st.vertices, st.lowered,
                     st.folds);
+        if (!(light.z > flare::kFlareMinLightCosine))
+            std::printf("flare: the sun is %.2f deg off the optical axis, %s: no ghosts drawn\n",
+                        std::acos(std::clamp(light.z, -1.0, 1.0)) * 180.0 / 3.14159265358979323846,
+                        light.z <= 0.0 ? "behind the camera" : "grazing the lens (past 88.85 deg)");
         if (familyOn && family.settings.starburst)
             std::printf("flare: starburst spectrum once per aperture: FFT %.1f ms, spectrum + filter %.1f ms (wall)\n",
                         family.starburst.fftMs(), family.starburst.spectrumFilterMs());

@@ -88,9 +88,11 @@ void setUpFlare(FrameOptions& o, const FrameOptions& previous, bool sameLens, Vi
     session.frameLoop().waitIdle();
     flare.destroy();
     const float fov = settings.camera.verticalFovDeg;
+    // Any failure (a user's mistake, or a shader or pipeline the flare cannot build: std::runtime_error) is
+    // shown and the viewer goes on: the user's scene and view are not lost to an edit in progress.
     try {
         flare.init(o, session, settings);
-    } catch (const UserError& e) {
+    } catch (const std::exception& e) {
         std::fprintf(stderr, "flarelab: %s\n", e.what());
         st.message = e.what();
         flare.destroy();
@@ -98,7 +100,8 @@ void setUpFlare(FrameOptions& o, const FrameOptions& previous, bool sameLens, Vi
         try {
             if (sameLens)
                 flare.init(o, session, settings);
-        } catch (const UserError&) {
+        } catch (const std::exception&) {
+            flare.destroy();
         }
         if (!flare.enabled) {
             FlareHook::detach(session);

@@ -2,6 +2,7 @@
 
 #include "capture/atomic_file.h"
 #include "core/error.h"
+#include "core/input_limits.h"
 
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
@@ -76,6 +77,8 @@ ExrImage readExr(const std::string& path) {
         Imf::InputFile file(path.c_str());
         const Imf::Header& header = file.header();
         Imath::Box2i dw = header.dataWindow();
+        // In 64 bits: a data window of +-2^31 would overflow int.
+        limits::checkImageSize(path, int64_t(dw.max.x) - dw.min.x + 1, int64_t(dw.max.y) - dw.min.y + 1);
         image.width = dw.max.x - dw.min.x + 1;
         image.height = dw.max.y - dw.min.y + 1;
         for (auto it = header.begin(); it != header.end(); ++it)
@@ -90,6 +93,7 @@ ExrImage readExr(const std::string& path) {
         if (hasDefault)
             image.layers.push_back("");
         image.layers.insert(image.layers.end(), layerNames.begin(), layerNames.end());
+        limits::checkAtMost(path, 0, "the number of EXR layers", image.layers.size(), limits::kMaxExrLayers);
         const size_t count = size_t(image.width) * image.height;
         Imf::FrameBuffer frame;
         for (const std::string& layer : image.layers) {
@@ -125,6 +129,9 @@ void writePng(const std::string& path, int width, int height, const std::vector<
 PngImage readPng(const std::string& path) {
     PngImage image;
     int channels = 0;
+    if (!stbi_info(path.c_str(), &image.width, &image.height, &channels))
+        throwUserError(path, 0, std::string("cannot read image: ") + stbi_failure_reason());
+    limits::checkImageSize(path, image.width, image.height);
     unsigned char* data = stbi_load(path.c_str(), &image.width, &image.height, &channels, 4);
     if (!data)
         throwUserError(path, 0, std::string("cannot read image: ") + stbi_failure_reason());

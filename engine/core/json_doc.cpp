@@ -107,24 +107,55 @@ private:
             case 'r': out += '\r'; break;
             case 't': out += '\t'; break;
             case 'u': {
-                if (pos_ + 4 > s_.size())
-                    fail("short \\u escape");
-                unsigned cp = unsigned(std::strtoul(s_.substr(pos_, 4).c_str(), nullptr, 16));
-                pos_ += 4;
-                if (cp < 0x80) {
-                    out += char(cp);
-                } else if (cp < 0x800) {
-                    out += char(0xC0 | (cp >> 6));
-                    out += char(0x80 | (cp & 0x3F));
-                } else {
-                    out += char(0xE0 | (cp >> 12));
-                    out += char(0x80 | ((cp >> 6) & 0x3F));
-                    out += char(0x80 | (cp & 0x3F));
+                unsigned cp = hex4();
+                if (cp >= 0xDC00 && cp < 0xE000) fail("\\u escape: a low surrogate without a high one");
+                if (cp >= 0xD800 && cp < 0xDC00) { // UTF-16 pair (RFC 8259, section 7)
+                    if (s_.compare(pos_, 2, "\\u") != 0) fail("\\u escape: a high surrogate without a low one");
+                    pos_ += 2;
+                    const unsigned low = hex4();
+                    if (low < 0xDC00 || low >= 0xE000) fail("\\u escape: a high surrogate without a low one");
+                    cp = 0x10000 + ((cp - 0xD800) << 10) + (low - 0xDC00);
                 }
+                appendUtf8(out, cp);
                 break;
             }
             default: fail(std::string("unknown escape \\") + e);
             }
+        }
+    }
+
+    // The four hex digits of a \\u escape; anything else is an error (strtoul would stop silently).
+    unsigned hex4() {
+        if (pos_ + 4 > s_.size()) fail("short \\u escape");
+        unsigned cp = 0;
+        for (int i = 0; i < 4; ++i) {
+            const char h = s_[pos_ + size_t(i)];
+            const int digit = h >= '0' && h <= '9' ? h - '0'
+                              : h >= 'a' && h <= 'f' ? h - 'a' + 10
+                              : h >= 'A' && h <= 'F' ? h - 'A' + 10
+                                                     : -1;
+            if (digit < 0) fail("\\u escape '" + s_.substr(pos_ - 2, 6) + "': expected four hex digits");
+            cp = cp * 16 + unsigned(digit);
+        }
+        pos_ += 4;
+        return cp;
+    }
+
+    static void appendUtf8(std::string& out, unsigned cp) {
+        if (cp < 0x80) {
+            out += char(cp);
+        } else if (cp < 0x800) {
+            out += char(0xC0 | (cp >> 6));
+            out += char(0x80 | (cp & 0x3F));
+        } else if (cp < 0x10000) {
+            out += char(0xE0 | (cp >> 12));
+            out += char(0x80 | ((cp >> 6) & 0x3F));
+            out += char(0x80 | (cp & 0x3F));
+        } else {
+            out += char(0xF0 | (cp >> 18));
+            out += char(0x80 | ((cp >> 12) & 0x3F));
+            out += char(0x80 | ((cp >> 6) & 0x3F));
+            out += char(0x80 | (cp & 0x3F));
         }
     }
 

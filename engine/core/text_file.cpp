@@ -1,6 +1,7 @@
 #include "core/text_file.h"
 
 #include "core/error.h"
+#include "core/input_limits.h"
 
 #include <cctype>
 #include <cerrno>
@@ -59,7 +60,11 @@ std::vector<unsigned char> readBinaryFile(const std::filesystem::path& path) {
 }
 
 TextFile readTextFile(const std::filesystem::path& path) {
+    std::error_code ec;
+    const uintmax_t size = std::filesystem::file_size(path, ec);
+    if (!ec) limits::checkAtMost(path.string(), 0, "the file size in bytes", size, limits::kMaxTextFileBytes);
     std::vector<unsigned char> bytes = readBinaryFile(path);
+    limits::checkAtMost(path.string(), 0, "the file size in bytes", bytes.size(), limits::kMaxTextFileBytes);
     std::string text;
     if (bytes.size() >= 2 && bytes[0] == 0xFF && bytes[1] == 0xFE) {
         text = decodeUtf16(bytes, false);

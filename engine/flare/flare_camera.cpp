@@ -28,7 +28,10 @@ glm::dvec3 lightDirectionLens(const render::FrameSettings& s) {
 
 glm::vec3 sunWorldFromAngles(const render::Camera& camera, double x, double y) {
     const double r = std::numbers::pi / 180.0;
-    const glm::dvec3 toSunView = glm::normalize(glm::dvec3(std::tan(x * r), std::tan(y * r), -1.0));
+    // (tan x, tan y, -1) times cos x cos y: the same direction below 90 degrees, and defined past 90 (behind
+    // the camera) where the tangents are not: x = 120, y = 0 lies 120 degrees off the axis toward +x.
+    const double cx = std::cos(x * r), sx = std::sin(x * r), cy = std::cos(y * r), sy = std::sin(y * r);
+    const glm::dvec3 toSunView = glm::normalize(glm::dvec3(sx * cy, cx * sy, -cx * cy));
     const glm::dmat3 worldFromView = glm::transpose(glm::dmat3(glm::mat3(render::viewFromWorld(camera))));
     return glm::vec3(glm::normalize(worldFromView * toSunView));
 }

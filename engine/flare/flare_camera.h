@@ -27,7 +27,12 @@ double radiancePerIrradiance(double workingFNumber);
 
 // The view-space direction toward the sun and the lens-space light direction for the settings.
 glm::dvec3 lightDirectionLens(const render::FrameSettings& settings);
-// The world direction toward a sun at angles (x, y) from the camera's axis (the reference's convention).
+// The flare draws a light only when the cosine of its angle to the lens axis exceeds this (the renderer's
+// grazing-incidence cut, about 88.85 degrees); a sun further off (behind the camera) draws no ghosts.
+inline constexpr double kFlareMinLightCosine = 0.02;
+// The world direction toward a sun at angles (x, y) from the camera's axis (the reference's convention:
+// toward (tan x, tan y, -1) in view space). Up to 180 degrees: past 90 the sun is behind the camera,
+// along (sin x cos y, cos x sin y, -cos x cos y); undefined for x and y both +-90.
 glm::vec3 sunWorldFromAngles(const render::Camera& camera, double sunXDeg, double sunYDeg);
 
 // The flare pass input of a frame: light direction, sun scale in pre-exposed radiance, frame coverage.

@@ -1,6 +1,7 @@
 #include "optics/lens.h"
 
 #include "core/error.h"
+#include "core/input_limits.h"
 #include "optics/paraxial.h"
 
 #include <cmath>
@@ -47,6 +48,7 @@ void validateLens(const Lens& lens, const std::string& where) {
         throwUserError(where + ": surface " + std::to_string(i + 1) + ": " + what);
     };
     if (lens.surfaces.empty()) throwUserError(where + ": the lens has no surfaces");
+    limits::checkAtMost(where, 0, "the number of surfaces", lens.surfaces.size(), limits::kMaxLensSurfaces);
     int stops = 0;
     for (size_t i = 0; i < lens.surfaces.size(); ++i) {
         const Surface& s = lens.surfaces[i];
@@ -66,6 +68,8 @@ void validateLens(const Lens& lens, const std::string& where) {
         if (s.coating.kind == CoatingKind::SingleLayer &&
             (!(s.coating.designWavelengthNm > 0.0) || s.coating.layerIndex < 0.0 || s.coating.thicknessNm < 0.0))
             fail(i, "bad single-layer coating");
+        if (s.coating.layers.size() > limits::kMaxCoatingLayers)
+            fail(i, "more than " + std::to_string(limits::kMaxCoatingLayers) + " coating layers");
         for (const CoatingLayer& l : s.coating.layers)
             if (!(l.index >= 1.0) || l.thicknessNm < 0.0) fail(i, "bad coating layer");
     }
@@ -74,6 +78,19 @@ void validateLens(const Lens& lens, const std::string& where) {
         throwUserError(where + ": sensor distance must be > 0");
     if (!(lens.sensorWidthMm > 0.0) || !(lens.sensorHeightMm > 0.0))
         throwUserError(where + ": sensor size must be > 0");
+    // Whether the lens forms a real image of a distant object (last: the paraxial trace needs the above).
+    ParaxialResult p;
+    try {
+        p = analyseParaxial(lens);
+    } catch (const UserError& e) {
+        throwUserError(where + ": " + e.what());
+    }
+    if (!(p.eflMm > 0.0))
+        throwUserError(where + ": the lens diverges (EFL " + std::to_string(p.eflMm) +
+                       " mm): it forms no real image of a distant object");
+    if (!lens.sensorDistanceMm && !(p.bflMm > 0.0))
+        throwUserError(where + ": the paraxial focus lies " + std::to_string(-p.bflMm) +
+                       " mm in front of the last surface (negative back focus): there is no room for a sensor");
 }
 
 double surfaceSagMm(const Surface& s, double rMm) {

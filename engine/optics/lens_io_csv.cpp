@@ -52,6 +52,7 @@ Lens parseLensCsv(const TextFile& file) {
                      (c.size() > kColumns.size() ? " (decimal commas are not accepted)" : ""));
         for (int k : {0, 1, 2, 4})
             if (c[static_cast<size_t>(k)].empty()) ctx.fail("missing " + kColumns[static_cast<size_t>(k)]);
+        limits::checkAtMost(file.path, ctx.line, "the number of surfaces", lens.surfaces.size() + 1, limits::kMaxLensSurfaces);
         Surface s;
         s.radiusMm = ctx.number(c[0], "radius_mm");
         s.thicknessMm = ctx.number(c[1], "thickness_mm");

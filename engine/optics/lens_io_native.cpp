@@ -85,6 +85,8 @@ void parseSurfaceKey(const LineContext& ctx, Lens& lens, SurfaceSeen& seen, cons
             if (t.size() == 5) c.thicknessNm = ctx.number(t[4], "coating thickness");
         } else if (t.size() >= 4 && t[1] == "layers" && t.size() % 2 == 0) {
             c.kind = CoatingKind::Multilayer;
+            limits::checkAtMost(ctx.file.path, ctx.line, "the number of coating layers", (t.size() - 2) / 2,
+                                limits::kMaxCoatingLayers);
             for (size_t i = 2; i + 1 < t.size(); i += 2)
                 c.layers.push_back({ctx.number(t[i], "layer index"), ctx.number(t[i + 1], "layer thickness")});
         } else {
@@ -128,6 +130,8 @@ Lens parseLensNative(const TextFile& file) {
         if (key == "surface") {
             finishSurface(ctx, lens, seen);
             want(2);
+            limits::checkAtMost(file.path, ctx.line, "the number of surfaces", lens.surfaces.size() + 1, limits::kMaxLensSurfaces);
+
             Surface s;
             if (t[1] == "spherical") s.kind = SurfaceKind::Spherical;
             else if (t[1] == "flat") s.kind = SurfaceKind::Flat;

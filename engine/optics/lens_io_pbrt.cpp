@@ -25,6 +25,7 @@ Lens parseLensPbrt(const TextFile& file) {
         }
         const std::vector<std::string> t = splitWhitespace(line);
         if (t.size() != 4) ctx.fail("expected 4 numbers (radius thickness eta aperture-diameter), found " + std::to_string(t.size()));
+        limits::checkAtMost(file.path, ctx.line, "the number of surfaces", lens.surfaces.size() + 1, limits::kMaxLensSurfaces);
         Surface s;
         s.radiusMm = ctx.number(t[0], "radius");
         s.thicknessMm = ctx.number(t[1], "thickness");

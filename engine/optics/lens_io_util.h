@@ -1,6 +1,7 @@
 #pragma once
 // Shared helpers of the lens parsers: numbers and errors with file:line.
 #include "core/error.h"
+#include "core/input_limits.h"
 #include "core/text_file.h"
 
 #include <string>

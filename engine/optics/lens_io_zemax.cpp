@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <set>
 
 namespace fl::optics {
 namespace {
@@ -21,6 +22,7 @@ struct ZemaxSurface {
     std::string type = "STANDARD";
     double curvature = 0.0, conic = 0.0, thickness = 0.0, semiDiameter = 0.0;
     bool infiniteThickness = false, stop = false, hasGlass = false;
+    std::set<std::string> keys; // the rows of the block, to tell a block cut short
     std::array<double, kAsphereTerms> parm{};
     Medium glass = Medium::air();
 };
@@ -54,6 +56,29 @@ void parseGlass(const LineContext& ctx, ZemaxSurface& s, const std::vector<std::
     s.hasGlass = true;
 }
 
+// A file cut short (a download stopped, a copy of the first part) reads as a lens with fewer surfaces. What
+// can be seen: the file ends inside its last SURF block and that block lacks one of the rows that shape the
+// optics (TYPE, CURV, DISZ, DIAM) which every other block has (OpticStudio writes them for each surface, the
+// image included). A cut that falls between two blocks, or after the last of those rows, cannot be told
+// from a shorter lens: the format holds no surface count.
+void checkLastBlockComplete(const TextFile& file, const std::vector<ZemaxSurface>& surfs) {
+    if (surfs.size() < 2) return;
+    std::set<std::string> common = {"TYPE", "CURV", "DISZ", "DIAM"};
+    for (size_t i = 0; i + 1 < surfs.size(); ++i) {
+        std::set<std::string> both;
+        for (const std::string& k : surfs[i].keys)
+            if (common.count(k)) both.insert(k);
+        common = std::move(both);
+    }
+    std::string missing;
+    for (const std::string& k : common)
+        if (!surfs.back().keys.count(k)) missing += (missing.empty() ? "" : ", ") + k;
+    if (!missing.empty())
+        LineContext{file, surfs.back().line}.fail(
+            "the file ends inside SURF " + std::to_string(surfs.size() - 1) + ", which lacks the " + missing +
+            " row(s) every other surface has: the file seems cut short");
+}
+
 } // namespace
 
 Lens parseLensZemax(const TextFile& file, int config) {
@@ -74,6 +99,8 @@ Lens parseLensZemax(const TextFile& file, int config) {
         if (key == "SURF") {
             if (t.size() < 2 || ctx.integer(t[1], "SURF") != static_cast<long>(surfs.size()))
                 ctx.fail("SURF numbers must run 0, 1, 2, ...");
+            limits::checkAtMost(file.path, ctx.line, "the number of SURF blocks", surfs.size() + 1,
+                                limits::kMaxLensSurfaces + 2);
             surfs.push_back({});
             surfs.back().line = ctx.line;
             inSurface = true;
@@ -82,6 +109,7 @@ Lens parseLensZemax(const TextFile& file, int config) {
         if (inSurface && !indented) inSurface = false;
         if (inSurface) {
             ZemaxSurface& s = surfs.back();
+            s.keys.insert(key);
             if (key == "TYPE") {
                 if (t.size() < 2) ctx.fail("TYPE without a value");
                 if (t[1] != "STANDARD" && t[1] != "EVENASPH")
@@ -136,6 +164,9 @@ Lens parseLensZemax(const TextFile& file, int config) {
         } else if (key == "MNUM") {
             if (t.size() < 2) ctx.fail("MNUM without a value");
             configs = ctx.integer(t[1], "MNUM");
+            if (configs < 0) ctx.fail("MNUM must be >= 0");
+            limits::checkAtMost(file.path, ctx.line, "MNUM (configurations)", uint64_t(configs),
+                                limits::kMaxZemaxConfigurations);
         } else if (key == "THIC" || key == "SDIA") {
             if (t.size() < 4) ctx.fail(key + " needs surface, configuration and value");
             const long surface = ctx.integer(t[1], "surface");
@@ -148,6 +179,7 @@ Lens parseLensZemax(const TextFile& file, int config) {
         }
     }
     ctx.line = 0;
+    if (inSurface) checkLastBlockComplete(file, surfs);
     if (surfs.size() < 3) ctx.fail("a lens needs an object, at least one surface and an image (SURF rows)");
     if (configs == 0 && config != 1) ctx.fail("configuration " + std::to_string(config) + " asked for, but the file has one");
     if (configs > 0 && (config < 1 || config > configs))

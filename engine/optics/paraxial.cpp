@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -63,6 +64,15 @@ ParaxialResult analyseParaxial(const Lens& lens, double wavelengthNm) {
     r.frontPrincipalFromFirstVertexMm = (m.d - 1.0) / m.c;
     r.rearPrincipalFromLastVertexMm = nImage * (1.0 - m.a) / m.c;
     for (int i = 0; i < last; ++i) r.totalTrackMm += lens.surfaces[static_cast<size_t>(i)].thicknessMm;
+    // Nearly afocal: |C| is tiny but not 0 (rounding in a file's numbers). The focus then lies kilometres
+    // away: no image at a sensor. Relative to the lens's own size, so it does not depend on the units.
+    double sizeMm = r.totalTrackMm;
+    for (const Surface& x : lens.surfaces) sizeMm = std::max(sizeMm, x.semiApertureMm);
+    if (std::abs(r.eflMm) > kMaxFocalLengthPerSize * sizeMm)
+        throwUserError("lens '" + lens.name + "' is nearly afocal (EFL " + std::to_string(r.eflMm) +
+                       " mm for a lens " + std::to_string(sizeMm) +
+                       " mm in size): it forms no image at a finite distance (afocal attachments, used in front "
+                       "of a camera lens, are not supported on their own)");
 
     const int s = apertureStopIndex(lens, wavelengthNm);
     const double stopRadius = lens.surfaces[static_cast<size_t>(s)].semiApertureMm;

@@ -29,9 +29,13 @@ struct ParaxialResult {
     double totalTrackMm = 0.0;        // first vertex to last vertex
 };
 
+// The longest EFL a lens may have, in units of its size (the larger of its length and its largest clear
+// semi-aperture): telephotos reach a few times their length; beyond 10^4 the lens is taken as afocal.
+inline constexpr double kMaxFocalLengthPerSize = 1e4;
+
 // Matrix of surfaces [first, last] inclusive (refraction at each, transfer after each but the last).
 RayTransfer systemMatrix(const Lens& lens, int first, int last, double wavelengthNm = kDLineNm);
-// Throws UserError when the lens has no power or no stop-free pupil can be found.
+// Throws UserError when the lens has no power or is nearly afocal (see kMaxFocalLengthPerSize).
 ParaxialResult analyseParaxial(const Lens& lens, double wavelengthNm = kDLineNm);
 
 } // namespace fl::optics

@@ -3,6 +3,7 @@ target_sources(flarelab_engine PRIVATE
     mesh.cpp
     gpu_scene.cpp
     renderer.cpp
+    shadow_view.cpp
     image_compare.cpp
     demo_scene.cpp
     scene_setup.cpp

@@ -1,4 +1,5 @@
 #include "render/renderer.h"
+#include "render/shadow_view.h"
 
 #include "gpu/vk_check.h"
 
@@ -217,14 +218,9 @@ gpu::FrameConstants Renderer::frameConstants(const FrameSettings& s, VkExtent2D 
                            s.ambient ? 1.0f : 0.0f);
     // The sun's shadow map: an orthographic view along the sun over the scene's bounding sphere.
     if (scene_ && !scene_->bounds.empty()) {
-        glm::vec3 c = scene_->bounds.center();
-        float r = std::max(0.5f * glm::length(scene_->bounds.max - scene_->bounds.min), 0.01f);
-        glm::vec3 up = std::abs(dir.y) > 0.99f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
         if (s.sunLight >= 0 && size_t(s.sunLight) < scene_->lights.size())
             dir = -scene_->lights[s.sunLight].directionWorld;
-        glm::mat4 view = glm::lookAtRH(c + dir * (2.0f * r), c, up);
-        glm::mat4 proj = glm::orthoRH_ZO(-r, r, -r, r, 0.0f, 4.0f * r);
-        fc.shadowClipFromWorld = proj * view;
+        fc.shadowClipFromWorld = shadowClipFromWorld(scene_->bounds, dir);
     }
     return fc;
 }

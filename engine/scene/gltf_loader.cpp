@@ -2,6 +2,7 @@
 #include "scene/gltf_internal.h"
 
 #include "core/error.h"
+#include "core/input_limits.h"
 
 #include <algorithm>
 #include <cmath>
@@ -84,6 +85,15 @@ bool loadImage(tinygltf::Image* image, const int index, std::string* err, std::s
                const unsigned char* bytes, int size, void* user) {
     if (!static_cast<ImageLoaderData*>(user)->decode) return true;
     int w = 0, h = 0, comp = 0;
+    if (stbi_info_from_memory(bytes, size, &w, &h, &comp) &&
+        (w <= 0 || h <= 0 || uint64_t(w) > limits::kMaxImageDimension || uint64_t(h) > limits::kMaxImageDimension ||
+         uint64_t(w) * uint64_t(h) > limits::kMaxImagePixels)) {
+        if (err)
+            *err += "images[" + std::to_string(index) + "]: " + std::to_string(w) + " x " + std::to_string(h) +
+                    " pixels is beyond the maximum " + std::to_string(limits::kMaxImageDimension) +
+                    " per side and " + std::to_string(limits::kMaxImagePixels) + " pixels\n";
+        return false;
+    }
     unsigned char* pixels = stbi_load_from_memory(bytes, size, &w, &h, &comp, 4);
     if (!pixels) {
         if (err) *err += "images[" + std::to_string(index) + "]: cannot decode (" + stbi_failure_reason() + ")\n";

@@ -1,6 +1,8 @@
 #include "scene/gltf_internal.h"
 #include "scene/mesh_geometry.h"
 
+#include "core/input_limits.h"
+
 #include <cstring>
 
 namespace fl::scene::gltf {
@@ -47,27 +49,48 @@ double readComponent(const unsigned char* p, int componentType, bool normalized)
     }
 }
 
-// Reads `count * n` components starting at bufferView + offset with the given stride, checking bounds.
-void readStrided(const Context& c, const std::string& where, int bufferViewIndex, size_t byteOffset, size_t count,
-                 int n, int componentType, bool normalized, size_t strideOverride, std::vector<double>& out,
-                 size_t outOffset) {
+// The bufferView's bytes that `count` elements of n components at byteOffset with the given stride read,
+// checked against the view and the buffer before anything is allocated. Every sum and product is bounded
+// first (count <= kMaxGltfAccessorCount, stride <= 255 bytes by the glTF schema, offsets <= the buffer),
+// so none can wrap in 64 bits.
+const unsigned char* checkedElements(const Context& c, const std::string& where, int bufferViewIndex,
+                                     size_t byteOffset, size_t count, int n, int componentType,
+                                     size_t strideOverride, size_t& stride) {
     checkIndex(c, where, "bufferView", bufferViewIndex, c.model.bufferViews.size());
     const tinygltf::BufferView& view = c.model.bufferViews[size_t(bufferViewIndex)];
     checkIndex(c, where + ": bufferView " + std::to_string(bufferViewIndex), "buffer", view.buffer,
                c.model.buffers.size());
     const tinygltf::Buffer& buffer = c.model.buffers[size_t(view.buffer)];
-    size_t elementBytes = size_t(n) * componentBytes(componentType);
-    size_t stride = strideOverride ? strideOverride : (view.byteStride ? view.byteStride : elementBytes);
-    size_t needed = count == 0 ? 0 : byteOffset + (count - 1) * stride + elementBytes;
-    if (needed > view.byteLength || view.byteOffset + view.byteLength > buffer.data.size())
-        fail(c, where, "reads " + std::to_string(needed) + " bytes of bufferView " + std::to_string(bufferViewIndex) +
-                           " which holds " + std::to_string(view.byteLength) +
-                           " (buffer " + std::to_string(view.buffer) + " has " +
+    const std::string viewName = "bufferView " + std::to_string(bufferViewIndex);
+    if (view.byteOffset > buffer.data.size() || view.byteLength > buffer.data.size() - view.byteOffset)
+        fail(c, where, viewName + " (offset " + std::to_string(view.byteOffset) + ", length " +
+                           std::to_string(view.byteLength) + ") lies outside buffer " + std::to_string(view.buffer) +
+                           " of " + std::to_string(buffer.data.size()) + " bytes");
+    limits::checkAtMost(c.file, 0, where + ": count", count, limits::kMaxGltfAccessorCount);
+    const size_t elementBytes = size_t(n) * size_t(componentBytes(componentType));
+    stride = strideOverride ? strideOverride : (view.byteStride ? view.byteStride : elementBytes);
+    if (stride > 255) fail(c, where, viewName + ": byteStride " + std::to_string(stride) + " is above 252");
+    if (byteOffset > view.byteLength)
+        fail(c, where, "byteOffset " + std::to_string(byteOffset) + " lies past the end of " + viewName + " (" +
+                           std::to_string(view.byteLength) + " bytes)");
+    const size_t needed = count == 0 ? 0 : (count - 1) * stride + elementBytes;
+    if (needed > view.byteLength - byteOffset)
+        fail(c, where, "reads " + std::to_string(byteOffset + needed) + " bytes of " + viewName + " which holds " +
+                           std::to_string(view.byteLength) + " (buffer " + std::to_string(view.buffer) + " has " +
                            std::to_string(buffer.data.size()) + ")");
-    const unsigned char* base = buffer.data.data() + view.byteOffset + byteOffset;
+    return buffer.data.data() + view.byteOffset + byteOffset;
+}
+
+// Reads `count * n` components starting at bufferView + offset with the given stride, checking bounds.
+void readStrided(const Context& c, const std::string& where, int bufferViewIndex, size_t byteOffset, size_t count,
+                 int n, int componentType, bool normalized, std::vector<double>& out) {
+    size_t stride = 0;
+    const unsigned char* base =
+        checkedElements(c, where, bufferViewIndex, byteOffset, count, n, componentType, 0, stride);
+    out.assign(count * size_t(n), 0.0);
     for (size_t i = 0; i < count; ++i)
         for (int k = 0; k < n; ++k)
-            out[outOffset + i * n + k] =
+            out[i * n + k] =
                 readComponent(base + i * stride + k * componentBytes(componentType), componentType, normalized);
 }
 
@@ -80,19 +103,25 @@ std::vector<double> readAccessor(const Context& c, const std::string& where, int
     if (n == 0 || componentBytes(a.componentType) == 0) fail(c, at, "unsupported type or componentType");
     if (expectedComponents && n != expectedComponents)
         fail(c, at, "has " + std::to_string(n) + " components, expected " + std::to_string(expectedComponents));
-    std::vector<double> out(a.count * size_t(n), 0.0);
+    limits::checkAtMost(c.file, 0, at + ": count", a.count, limits::kMaxGltfAccessorCount);
+    std::vector<double> out;
     if (a.bufferView >= 0)
-        readStrided(c, at, a.bufferView, a.byteOffset, a.count, n, a.componentType, a.normalized, 0, out, 0);
+        readStrided(c, at, a.bufferView, a.byteOffset, a.count, n, a.componentType, a.normalized, out);
+    else
+        out.assign(a.count * size_t(n), 0.0); // no bufferView: zeros (glTF 2.0, accessors)
     if (a.sparse.isSparse) {
+        if (a.sparse.count < 1 || size_t(a.sparse.count) > a.count)
+            fail(c, at + ".sparse.count", std::to_string(a.sparse.count) + " is not in 1.." +
+                                              std::to_string(a.count) + " (the accessor's count)");
         size_t m = size_t(a.sparse.count);
-        std::vector<double> idx(m), val(m * n);
+        std::vector<double> idx, val;
         readStrided(c, at + ".sparse.indices", a.sparse.indices.bufferView, a.sparse.indices.byteOffset, m, 1,
-                    a.sparse.indices.componentType, false, 0, idx, 0);
+                    a.sparse.indices.componentType, false, idx);
         readStrided(c, at + ".sparse.values", a.sparse.values.bufferView, a.sparse.values.byteOffset, m, n,
-                    a.componentType, a.normalized, 0, val, 0);
+                    a.componentType, a.normalized, val);
         for (size_t i = 0; i < m; ++i) {
+            if (!(idx[i] < double(a.count))) fail(c, at + ".sparse.indices", "index out of range");
             size_t target = size_t(idx[i]);
-            if (target >= a.count) fail(c, at + ".sparse.indices", "index out of range");
             for (int k = 0; k < n; ++k) out[target * n + k] = val[i * n + k];
         }
     }

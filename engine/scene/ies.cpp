@@ -1,6 +1,7 @@
 #include "scene/ies.h"
 
 #include "core/error.h"
+#include "core/input_limits.h"
 #include "core/text_file.h"
 
 #include <algorithm>
@@ -40,13 +41,31 @@ public:
             throwUserError(path_, t.line, "'" + t.text + "' is not a number (" + what + ")");
         return v;
     }
-    int nextCount(const std::string& what, int minimum) {
+    int nextCount(const std::string& what, int minimum, uint64_t maximum = 100000) {
         int line = pos_ < tokens_.size() ? tokens_[pos_].line : lastLine_;
         double v = next(what);
-        if (v != std::floor(v) || v < minimum || v > 100000)
+        if (v != std::floor(v) || v < minimum || v > 1e9)
             throwUserError(path_, line, what + " must be a whole number >= " + std::to_string(minimum) +
                                             ", not " + tokens_[pos_ - 1].text);
+        limits::checkAtMost(path_, line, what, uint64_t(v), maximum);
         return int(v);
+    }
+    // Before allocating `count` values: the file must still hold them.
+    void expectRemaining(uint64_t count, int line, const std::string& what) const {
+        if (remaining() < count)
+            throwUserError(path_, line, "truncated: " + what + " need " + std::to_string(count) +
+                                            " numbers, the file holds " + std::to_string(remaining()) + " more");
+    }
+    // The same for the angles and the candela table, named as the value where the file ends (as reading
+    // them one by one would say, but before the table is allocated).
+    void expectAnglesAndTable(uint64_t nV, uint64_t nH) const {
+        const uint64_t r = remaining();
+        if (r >= nV + nH + nV * nH) return;
+        std::string what;
+        if (r < nV) what = "vertical angle " + std::to_string(r + 1) + " of " + std::to_string(nV);
+        else if (r < nV + nH) what = "horizontal angle " + std::to_string(r - nV + 1) + " of " + std::to_string(nH);
+        else what = "candela value " + std::to_string(r - nV - nH + 1) + " of " + std::to_string(nV * nH);
+        throwUserError(path_, lastLine_, "truncated: file ends where " + what + " was expected");
     }
     int line() const { return pos_ < tokens_.size() ? tokens_[pos_].line : lastLine_; }
     int previousLine() const { return pos_ > 0 ? tokens_[pos_ - 1].line : lastLine_; }
@@ -133,7 +152,9 @@ IesProfile parseIes(const std::vector<std::string>& lines, const std::string& pa
     NumberReader in(lines, i + 1, path);
     if (tiltUpper == "INCLUDE") {
         in.next("TILT lamp-to-luminaire geometry");
-        int n = in.nextCount("number of TILT angles", 1);
+        const int tiltCountLine = in.line();
+        int n = in.nextCount("number of TILT angles", 1, limits::kMaxIesTiltAngles);
+        in.expectRemaining(2 * uint64_t(n), tiltCountLine, "the TILT angles and factors");
         p.tiltAnglesDeg.resize(n);
         p.tiltFactors.resize(n);
         for (auto& a : p.tiltAnglesDeg) a = in.next("TILT angle");
@@ -147,10 +168,15 @@ IesProfile parseIes(const std::vector<std::string>& lines, const std::string& pa
 
     in.nextCount("number of lamps", 1);
     p.lumensPerLamp = in.next("lumens per lamp");
+    const int multiplierLine = in.line();
     double multiplier = in.next("candela multiplier");
+    if (!(multiplier > 0.0))
+        throwUserError(path, multiplierLine, "the candela multiplier must be > 0, not " + std::to_string(multiplier));
     int countLine = in.line();
-    int nV = in.nextCount("number of vertical angles", 1);
-    int nH = in.nextCount("number of horizontal angles", 1);
+    int nV = in.nextCount("number of vertical angles", 1, limits::kMaxIesAnglesPerAxis);
+    int nH = in.nextCount("number of horizontal angles", 1, limits::kMaxIesAnglesPerAxis);
+    limits::checkAtMost(path, countLine, "the number of candela values (vertical x horizontal angles)",
+                        uint64_t(nV) * uint64_t(nH), limits::kMaxIesCandelaValues);
     int typeLine = in.line();
     int type = in.nextCount("photometric type", 1);
     if (type == 3) throwUserError(path, typeLine, "photometric type A (3) is not supported");
@@ -162,9 +188,14 @@ IesProfile parseIes(const std::vector<std::string>& lines, const std::string& pa
     in.next("luminaire width");
     in.next("luminaire length");
     in.next("luminaire height");
+    const int ballastLine = in.line();
     double ballast = in.next("ballast factor");
-    in.next("ballast-lamp photometric factor");
+    if (!(ballast > 0.0))
+        throwUserError(path, ballastLine, "the ballast factor must be > 0, not " + std::to_string(ballast));
+    in.next("ballast-lamp photometric factor"); // "future use" in LM-63-2002: not applied
     in.next("input watts");
+    // The angles and the table must all be in the file before anything is allocated for them.
+    in.expectAnglesAndTable(uint64_t(nV), uint64_t(nH));
     int vLine = in.line();
     readAngles(in, path, nV, "vertical angle", p.verticalDeg);
     int hLine = in.line();

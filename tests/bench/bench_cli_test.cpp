@@ -136,9 +136,16 @@ TEST(BenchFrame, WithALensTimesTheFlareAndTheOverlay) {
     ASSERT_EQ(r.exitCode, 0) << r.output;
     const std::vector<Row> rows = readCsv(csv);
     std::map<std::string, int> passes;
+    std::map<std::string, double> totalMs; // per size
+    for (const Row& row : rows)
+        if (row.at("pass") == "total") totalMs[row.at("width") + "x" + row.at("height")] = std::stod(row.at("gpu_ms_median"));
     for (const Row& row : rows) {
         EXPECT_NE(row.at("lens").find("dgauss-50mm.lens"), std::string::npos);
-        EXPECT_GE(std::stod(row.at("gpu_ms_median")), 0.0) << row.at("pass");
+        // A pass that was not timed is written as 0 and a NaN as -1: every pass here does GPU work, so its
+        // median is > 0, and no pass takes longer than the whole frame it is part of.
+        const double ms = std::stod(row.at("gpu_ms_median"));
+        EXPECT_GT(ms, 0.0) << row.at("pass");
+        EXPECT_LE(ms, totalMs[row.at("width") + "x" + row.at("height")] * 1.0001) << row.at("pass");
         EXPECT_GT(std::stod(row.at("cpu_frame_ms_median")), 0.0);
         passes[row.at("pass")]++;
     }

@@ -175,3 +175,31 @@ TEST(JsonDoc, DuplicateKeyAndLineNumbers) {
 
 } // namespace
 } // namespace fl::test
+
+namespace fl::test {
+namespace {
+
+std::string jsonError(const std::string& text) {
+    try {
+        parseJson(text, "u.json");
+    } catch (const UserError& e) {
+        return e.what();
+    }
+    return "no error";
+}
+
+// strtoul stopped at the first bad digit: "\u12G4" became U+0012 and the "G4" vanished without a word.
+TEST(JsonDoc, UnicodeEscapesNeedFourHexDigitsAndPairedSurrogates) {
+    EXPECT_EQ(jsonError("{\"a\": \"\\u12G4\"}"), "u.json:1: \\u escape '\\u12G4': expected four hex digits");
+    EXPECT_EQ(jsonError("[\"\\u-123\"]"), "u.json:1: \\u escape '\\u-123': expected four hex digits");
+    EXPECT_EQ(jsonError("[\"\\u12\"]"), "u.json:1: \\u escape '\\u12\"]': expected four hex digits");
+    EXPECT_EQ(jsonError("[\"\\ud83d x\"]"), "u.json:1: \\u escape: a high surrogate without a low one");
+    EXPECT_EQ(jsonError("[\"\\ude00\"]"), "u.json:1: \\u escape: a low surrogate without a high one");
+    // UTF-8 of U+00E9, U+20AC and U+1F600 (RFC 3629 byte patterns), upper and lower case hex.
+    const JsonValue v = parseJson("[\"\\u00e9\\u20AC\\ud83d\\ude00\"]", "u.json");
+    EXPECT_EQ(v.items[0].string, "\xC3\xA9\xE2\x82\xAC\xF0\x9F\x98\x80");
+}
+
+} // namespace
+} // namespace fl::test
+

@@ -91,11 +91,22 @@ TEST(ScreenGhosts, NoNanAtTheImageCentreBehindTheCameraOrInItsPlane) {
             EXPECT_FALSE(r.frame.sources[i].inFront);
             EXPECT_EQ(spritesOf(r, i), 0u);
         }
+    // Every sprite of a source on the axis lies on the axis too: its centre is the source's NDC position times
+    // a ratio (ghosts) or a fixed fraction (halo), so at most a few times that tiny offset from the centre.
+    const glm::dvec2 axisNdc = r.frame.sources[centre].ndc;
+    ASSERT_LT(glm::length(axisNdc), 1e-3);
+    size_t onAxis = 0;
     for (const auto& s : r.sprites) {
         EXPECT_TRUE(std::isfinite(s.centerHalfSize.x) && std::isfinite(s.centerHalfSize.y) &&
                     std::isfinite(s.centerHalfSize.z) && std::isfinite(s.color.x));
-        EXPECT_NEAR(s.params.x == 0.0f ? s.centerHalfSize.x : 0.0f, 0.0f, 1e-6f); // on the axis: at the centre
+        if (size_t(s.color.w) != centre) continue;
+        ++onAxis;
+        const int kind = int(s.params.x);
+        EXPECT_TRUE(kind == 0 || kind == 2 || kind == 3) << "screen ghosts only: aperture, halo or disc, not " << kind;
+        EXPECT_LT(std::abs(s.centerHalfSize.x), 1e-2f + 10.0f * float(glm::length(axisNdc))) << "kind " << kind;
+        EXPECT_LT(std::abs(s.centerHalfSize.y), 1e-2f + 10.0f * float(glm::length(axisNdc))) << "kind " << kind;
     }
+    EXPECT_GT(onAxis, 0u);
     EXPECT_TRUE(allFinite(r.hdr));
     EXPECT_EQ(r.validationMessages, 0u);
 }

@@ -56,3 +56,45 @@ TEST(CaptureCli, ShutterAndIsoGiveEv100) {
 
 } // namespace
 } // namespace fl::test
+
+namespace fl::test {
+namespace {
+
+// A sun behind the camera is an everyday scene: --sun-deg took only angles below 89 degrees. Past 90 the
+// frame renders, the flare draws no ghosts and --flare-stats says why; angles that name no direction or
+// lie beyond 180 degrees are still refused.
+TEST(FrameCli, SunBehindTheCameraRendersWithoutGhosts) {
+    const std::string out = makeTempDir("sun-behind");
+    for (const char* sun : {"120,0", "-95,10", "0,180"}) {
+        SCOPED_TRACE(sun);
+        const std::string file = out + "/f.exr";
+        const CliResult r = runFlarelab({"render", repoPath("scenes/outdoor.gltf"), "--lens",
+                                         repoPath("lenses/dgauss-50mm.lens"), "--sun-deg", sun, "--flare-stats",
+                                         "--width", "64", "--height", "36", "--out", file},
+                                        {"FLARELAB_VALIDATE=1"});
+        ASSERT_EQ(r.exitCode, 0) << r.output;
+        EXPECT_NE(r.output.find("off the optical axis, behind the camera: no ghosts drawn"), std::string::npos)
+            << r.output;
+        EXPECT_NE(r.output.find(" 0 traced and drawn"), std::string::npos) << r.output;
+        const ExrImage exr = readExr(file);
+        for (float v : exr.rgba.at("")) ASSERT_TRUE(std::isfinite(v));
+    }
+    // In front of the camera the stats line is absent and ghosts are drawn.
+    const CliResult front = runFlarelab({"render", repoPath("scenes/outdoor.gltf"), "--lens",
+                                         repoPath("lenses/dgauss-50mm.lens"), "--sun-deg", "10,0", "--flare-stats",
+                                         "--width", "64", "--height", "36", "--out", out + "/front.exr"},
+                                        {"FLARELAB_VALIDATE=1"});
+    ASSERT_EQ(front.exitCode, 0) << front.output;
+    EXPECT_EQ(front.output.find("no ghosts drawn"), std::string::npos) << front.output;
+    for (const char* bad : {"90,90", "181,0", "0,-200"}) {
+        const CliResult r = runFlarelab({"render", repoPath("scenes/outdoor.gltf"), "--lens",
+                                         repoPath("lenses/dgauss-50mm.lens"), "--sun-deg", bad, "--width", "64",
+                                         "--height", "36", "--out", out + "/bad.exr"});
+        EXPECT_EQ(r.exitCode, 1) << bad << ": " << r.output;
+        EXPECT_NE(r.output.find("--sun-deg"), std::string::npos) << r.output;
+        EXPECT_FALSE(std::filesystem::exists(out + "/bad.exr"));
+    }
+}
+
+} // namespace
+} // namespace fl::test

@@ -34,6 +34,7 @@ Rendered renderDemo(uint32_t width, uint32_t height) {
     session.frameLoop().waitIdle();
     r.hdr = session.renderer().readbackHdr();
     r.validationMessages = session.shutdown();
+    EXPECT_EQ(r.validationMessages, 0u) << "validation messages while rendering the demo scene";
     return r;
 }
 

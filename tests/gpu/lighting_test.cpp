@@ -179,3 +179,45 @@ TEST(LightUnits, SunDiscLuminanceMatchesItsIlluminance) {
 
 } // namespace
 } // namespace fl::test
+
+#include "render/shadow_view.h"
+
+#include <glm/geometric.hpp>
+
+namespace fl::test {
+namespace {
+
+// A shadow light pointing straight down (toward-light +Y) gave a NaN shadow matrix: `up` was chosen from
+// the sky's sun direction before the direction was replaced by the light's, so lookAt got up parallel to
+// the view direction. Checked against what an orthographic view along the light must do: the scene's centre
+// maps to the middle of the map, a point nearer the light gets a smaller depth, and the map covers the
+// scene's bounding sphere.
+TEST(ShadowView, AnyLightDirectionGivesAFiniteOrthographicViewOfTheScene) {
+    scene::Bounds b;
+    b.add(glm::vec3(-1.0f, 0.0f, -2.0f));
+    b.add(glm::vec3(3.0f, 2.0f, 2.0f));
+    const glm::vec3 c = b.center();
+    const float radius = 0.5f * glm::length(b.max - b.min);
+    for (const glm::vec3 towardLight : {glm::vec3(0, 1, 0), glm::vec3(0, -1, 0), glm::vec3(0, 2, 1e-7f),
+                                        glm::vec3(0.3f, 0.9f, 0.1f), glm::vec3(1, 0, 0)}) {
+        SCOPED_TRACE(testing::Message() << towardLight.x << "," << towardLight.y << "," << towardLight.z);
+        const glm::mat4 m = render::shadowClipFromWorld(b, towardLight);
+        for (int i = 0; i < 4; ++i)
+            for (int j = 0; j < 4; ++j) ASSERT_TRUE(std::isfinite(m[i][j]));
+        const glm::vec4 centre = m * glm::vec4(c, 1.0f);
+        EXPECT_NEAR(centre.x, 0.0f, 1e-5f);
+        EXPECT_NEAR(centre.y, 0.0f, 1e-5f);
+        EXPECT_NEAR(centre.z, 0.5f, 1e-5f); // the centre sits 2 r from the light, depth range 0..4 r
+        const glm::vec3 d = glm::normalize(towardLight);
+        const glm::vec4 nearer = m * glm::vec4(c + d * radius, 1.0f), farther = m * glm::vec4(c - d * radius, 1.0f);
+        EXPECT_NEAR(nearer.z, 0.25f, 1e-5f);
+        EXPECT_NEAR(farther.z, 0.75f, 1e-5f);
+        // A point on the bounding sphere across the light direction lands on the edge of the map.
+        const glm::vec3 across = glm::normalize(glm::cross(d, std::abs(d.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 0, 1)));
+        const glm::vec4 edge = m * glm::vec4(c + across * radius, 1.0f);
+        EXPECT_NEAR(std::hypot(edge.x, edge.y), 1.0f, 1e-4f);
+    }
+}
+
+} // namespace
+} // namespace fl::test

@@ -1,5 +1,7 @@
 #include "gpu/scene_render.h"
 
+#include <gtest/gtest.h>
+
 #include "render/session.h"
 
 #include <cmath>
@@ -41,6 +43,8 @@ Rendered renderScene(const std::string& scenePath, uint32_t width, uint32_t heig
     r.hdr = session.renderer().readbackHdr();
     render::tearDownScene(session.context(), session.renderer(), *scene);
     r.validationMessages = session.shutdown();
+    // Here and not in each test, so that no render can forget it (some tests only looked at the pixels).
+    EXPECT_EQ(r.validationMessages, 0u) << "validation messages while rendering " << scenePath;
     return r;
 }
 

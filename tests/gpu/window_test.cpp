@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 
 namespace fl::test {
@@ -130,6 +131,32 @@ TEST(WindowXvfb, ViewPreviewsACaptureScript) {
     PngImage shot = readPng(dir + "/shot.png");
     EXPECT_EQ(shot.width, 200);
     EXPECT_EQ(shot.height, 100);
+}
+
+} // namespace
+} // namespace fl::test
+
+namespace fl::test {
+namespace {
+
+// A shader or pipeline the flare cannot build (here: a compiled flare shader missing from the shader
+// folder) threw std::runtime_error out of the viewer, which caught only UserError: the viewer ended with
+// "failure" (exit 4) and the user's session was lost. Now the error is shown and the viewer runs on
+// without the flare.
+TEST(WindowXvfb, FlareThatCannotBuildItsPipelinesLeavesTheViewerRunning) {
+    const std::string shaders = makeTempDir("window-shaders");
+    for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(FLARELAB_EXE).parent_path().parent_path() / "shaders"))
+        if (e.path().filename() != "flare_trace.comp.spv") std::filesystem::copy(e.path(), shaders + "/" + e.path().filename().string());
+    const std::string shot = makeTempDir("window-shader-error") + "/after.png";
+    // No lens at the start (the scene draws); L then sets up the flare of the first lens of lenses/.
+    CliResult r = runProcess({"xvfb-run", "-a", "-s", "-screen 0 640x480x24", FLARELAB_EXE, "view",
+                              repoPath("scenes/outdoor.gltf"), "--frames", "4", "--width", "160", "--height", "90",
+                              "--no-vsync", "--keys", "L", "--screenshot", shot},
+                             {"FLARELAB_VALIDATE=1", "FLARELAB_SHADER_DIR=" + shaders});
+    EXPECT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_NE(r.output.find("flare_trace.comp.spv: cannot open compiled shader"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("failure"), std::string::npos) << r.output;
+    EXPECT_EQ(readPng(shot).width, 160);
 }
 
 } // namespace

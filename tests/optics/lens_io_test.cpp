@@ -225,3 +225,63 @@ TEST(ReferenceCli, WritesExrAndRejectsBadValues) {
 
 } // namespace
 } // namespace fl::optics
+
+namespace fl::optics {
+namespace {
+
+// The first `bytes` bytes of a file as a TextFile (lines as readTextFile would split them).
+TextFile firstBytes(const std::string& path, size_t bytes, const std::string& name) {
+    std::ifstream in(path, std::ios::binary);
+    std::string text((std::istreambuf_iterator<char>(in)), {});
+    text.resize(std::min(bytes, text.size()));
+    TextFile file{name, {}};
+    std::string line;
+    for (char c : text) {
+        if (c == '\n') {
+            if (!line.empty() && line.back() == '\r') line.pop_back();
+            file.lines.push_back(line);
+            line.clear();
+        } else {
+            line += c;
+        }
+    }
+    if (!line.empty()) file.lines.push_back(line);
+    return file;
+}
+
+std::string zemaxError(const TextFile& file) {
+    try {
+        parseLensZemax(file, 1);
+    } catch (const UserError& e) {
+        return e.what();
+    }
+    return "no error";
+}
+
+// The first 1,500 bytes of the 16-surface Zeiss Planar end inside SURF 2: they read as a one-surface lens
+// of EFL 62 mm without a word. Now the block cut short is named; cuts between two blocks cannot be told
+// from a shorter lens (docs/HARDENING.md).
+TEST(LensIo, ZemaxFileCutShortIsRefused) {
+    const std::string planar = fl::test::repoPath("lenses/source/zmx/zeiss-planar-50mm-f1.4.zmx");
+    const std::string cut = zemaxError(firstBytes(planar, 1500, "cut.zmx"));
+    EXPECT_NE(cut.find("the file ends inside SURF 2, which lacks the"), std::string::npos) << cut;
+    EXPECT_NE(cut.find("the file seems cut short"), std::string::npos) << cut;
+    // Cut right after a SURF line: the last surface has none of its rows.
+    TextFile bare = firstBytes(planar, 1500, "bare.zmx");
+    while (bare.lines.back().rfind("SURF", 0) != 0) bare.lines.pop_back();
+    const std::string none = zemaxError(bare);
+    EXPECT_NE(none.find("bare.zmx:" + std::to_string(bare.lines.size()) + ": the file ends inside SURF 2"),
+              std::string::npos)
+        << none;
+    // Whole files still read, also those that end inside their image surface's block.
+    EXPECT_EQ(zemaxError(firstBytes(planar, 1 << 20, "whole.zmx")), "no error");
+    EXPECT_EQ(readLens(test::testData("good-singlet.zmx")).surfaces.size(), 3u);
+    for (const char* f : {"canon-ef-200mm-f2.8l-ii.zmx", "leica-apo-summicron-m-35mm-f2-asph.zmx",
+                          "nikon-af-fisheye-10.5mm-f2.8g.zmx", "sony-sonnar-fe-55mm-f1.8-za.zmx"})
+        EXPECT_EQ(zemaxError(firstBytes(fl::test::repoPath(std::string("lenses/source/zmx/") + f), 1 << 20, f)),
+                  "no error");
+}
+
+} // namespace
+} // namespace fl::optics
+

@@ -1,5 +1,7 @@
 // Paraxial analysis against independent values: lensmaker's formula and Gullstrand's combination computed
 // here, and the published figures of the library lenses (copied from the prescriptions' README).
+#include "core/error.h"
+#include "core/input_limits.h"
 #include "optics/paraxial.h"
 #include "test_lenses.h"
 
@@ -109,6 +111,75 @@ TEST(Paraxial, UnitsAreConverted) {
     EXPECT_NEAR(mm, cm, 1e-9 * mm);
     const ThickLens t{50.0, -200.0, 5.0, 1.5168};
     EXPECT_NEAR(mm, 1.0 / t.power(), 1e-9 * mm);
+}
+
+} // namespace
+} // namespace fl::optics
+
+namespace fl::optics {
+namespace {
+
+std::string validationError(const Lens& lens) {
+    try {
+        validateLens(lens, "t.lens");
+    } catch (const UserError& e) {
+        return e.what();
+    }
+    return "no error";
+}
+
+// Lenses that form no image were accepted (only |C| < 1e-15 was refused). The thick-lens power formula
+// (Hecht, Optics, 6.2) gives the rear radius that makes a singlet afocal; 1e-6 mm off it the EFL is about
+// 10^10 mm, far beyond 10^4 times the lens's size, while C stays near 1e-10.
+TEST(LensValidation, NearlyAfocalDivergingAndNegativeBackFocusAreRefused) {
+    const double r1 = 100.0, d = 5.0, n = 1.5;
+    // power 0: 1/r1 - 1/r2 + (n-1) d / (n r1 r2) = 0  =>  r2 = r1 - (n-1) d / n
+    const double r2 = r1 - (n - 1.0) * d / n + 1e-6;
+    const ThickLens t{r1, r2, d, n};
+    ASSERT_GT(std::abs(1.0 / t.power()), 1e9);
+    Lens afocal;
+    afocal.surfaces = {sphere(r1, d, Medium{n, 0.0}, 10.0), sphere(r2, 50.0, Medium::air(), 10.0)};
+    EXPECT_NE(validationError(afocal).find("t.lens: lens '' is nearly afocal"), std::string::npos)
+        << validationError(afocal);
+    // A biconcave singlet diverges: no real image.
+    Lens diverging;
+    diverging.surfaces = {sphere(-50.0, 3.0, Medium{n, 0.0}, 10.0), sphere(50.0, 20.0, Medium::air(), 10.0)};
+    ASSERT_LT(ThickLens({-50.0, 50.0, 3.0, n}).power(), 0.0);
+    EXPECT_NE(validationError(diverging).find("the lens diverges"), std::string::npos) << validationError(diverging);
+    // A thick ball-like lens focuses inside its own glass: r1 10, r2 -10, d 40, n 1.5 gives f = 30 mm and a
+    // back focus f (1 - (n-1) d / (n r1)) = -10 mm (Hecht 6.2): nowhere to put a sensor.
+    const ThickLens ball{10.0, -10.0, 40.0, n};
+    const double bfl = (1.0 / ball.power()) * (1.0 - (n - 1.0) * 40.0 / (n * 10.0));
+    ASSERT_NEAR(bfl, -10.0, 1e-9);
+    Lens inside;
+    inside.surfaces = {sphere(10.0, 40.0, Medium{n, 0.0}, 3.0), sphere(-10.0, 1.0, Medium::air(), 3.0)};
+    EXPECT_NE(validationError(inside).find("the paraxial focus lies 10.000000 mm in front of the last surface"),
+              std::string::npos)
+        << validationError(inside);
+    // The same lens with an explicit sensor distance is the user's choice and passes; so does a plain singlet.
+    inside.sensorDistanceMm = 1.0;
+    EXPECT_EQ(validationError(inside), "no error");
+    Lens singlet;
+    singlet.surfaces = {sphere(50.0, 5.0, Medium{n, 0.0}, 10.0), sphere(-200.0, 50.0, Medium::air(), 10.0)};
+    EXPECT_EQ(validationError(singlet), "no error");
+}
+
+// More surfaces than the documented maximum are refused at the line of the first one too many.
+TEST(LensValidation, SurfaceCountLimit) {
+    std::string text = "flarelab-lens 1\n";
+    for (uint64_t i = 0; i <= limits::kMaxLensSurfaces; ++i)
+        text += "surface flat\n thickness_mm 1\n semi_aperture_mm 5\n medium air\n";
+    TextFile file{"many.lens", {}};
+    for (size_t start = 0, nl; (nl = text.find('\n', start)) != std::string::npos; start = nl + 1)
+        file.lines.push_back(text.substr(start, nl - start));
+    try {
+        parseLensNative(file);
+        FAIL() << "accepted";
+    } catch (const UserError& e) {
+        EXPECT_EQ(std::string(e.what()), "many.lens:" + std::to_string(2 + 4 * limits::kMaxLensSurfaces) +
+                                             ": the number of surfaces is 129, more than the maximum 128 (see the "
+                                             "README, file formats)");
+    }
 }
 
 } // namespace

@@ -241,3 +241,41 @@ TEST(Gltf, BadFiles) {
     EXPECT_EQ(errorOf(cycle), cycle + ": nodes[0]: the node hierarchy has a cycle");
     EXPECT_NE(errorOf(cycle).find("cycle"), std::string::npos) << errorOf(cycle);
 }
+
+// Counts that make size_t products wrap or ask for gigabytes are refused before anything is allocated or read.
+// A VEC3 float accessor with count 6148914691236517206 (about 2^64 / 3): count * 3 wraps to 2 and
+// (count - 1) * 12 + 12 wraps to 8, so the old bounds check passed and the copy wrote past a 2-element vector.
+TEST(Gltf, AccessorCountsThatWrapOrExceedTheLimitAreRefused) {
+    auto file = [](const std::string& name, const std::string& accessor) {
+        return writeTemp(name, R"({"asset":{"version":"2.0"},
+            "buffers":[{"byteLength":36,"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAA"}],
+            "bufferViews":[{"buffer":0,"byteLength":36}],
+            "accessors":[)" + accessor + R"(],
+            "meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}]})");
+    };
+    const std::string wrap =
+        file("wrap.gltf", R"({"bufferView":0,"componentType":5126,"count":6148914691236517206,"type":"VEC3"})");
+    EXPECT_NE(errorOf(wrap).find("accessor 0: count is 6148914691236517206, more than the maximum 16777216"),
+              std::string::npos)
+        << errorOf(wrap);
+    // No bufferView: the accessor is zeros, and 1e10 of them would be 240 GB of doubles.
+    const std::string huge = file("huge.gltf", R"({"componentType":5126,"count":10000000000,"type":"VEC3"})");
+    EXPECT_NE(errorOf(huge).find("count is 10000000000, more than the maximum"), std::string::npos) << errorOf(huge);
+    // Within the limit but more than the view holds: the bytes are checked before the vector is made.
+    const std::string many = file("many.gltf", R"({"bufferView":0,"componentType":5126,"count":16777216,"type":"VEC3"})");
+    EXPECT_NE(errorOf(many).find("reads 201326592 bytes of bufferView 0 which holds 36"), std::string::npos)
+        << errorOf(many);
+    // A sparse substitution with more entries than the accessor has elements.
+    const std::string sparse = file("sparse.gltf", R"({"bufferView":0,"componentType":5126,"count":3,"type":"VEC3",
+        "sparse":{"count":2000000000,"indices":{"bufferView":0,"componentType":5125},"values":{"bufferView":0}}})");
+    EXPECT_NE(errorOf(sparse).find("sparse.count"), std::string::npos) << errorOf(sparse);
+    // A byteOffset past the view's end (would wrap the sum in the old check).
+    const std::string offset = file("offset.gltf",
+        R"({"bufferView":0,"byteOffset":18446744073709551612,"componentType":5126,"count":1,"type":"VEC3"})");
+    EXPECT_NE(errorOf(offset).find("byteOffset 18446744073709551612 lies past the end of bufferView 0"),
+              std::string::npos)
+        << errorOf(offset);
+    // The same file with a count that fits reads normally.
+    const Scene ok = loadGltf(file("fits.gltf", R"({"bufferView":0,"componentType":5126,"count":3,"type":"VEC3"})"));
+    EXPECT_EQ(ok.vertices.size(), 3u);
+}

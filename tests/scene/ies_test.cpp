@@ -169,3 +169,33 @@ TEST(Ies, FilesOnDiskInTestData) {
     }
     EXPECT_THROW(loadIes("/nonexistent/x.ies"), fl::UserError);
 }
+
+// Counts are checked against the documented maxima and the numbers the file holds before the table is
+// allocated: 100000 x 100000 angles asked for 80 GB (std::bad_alloc, exit 4) where a file:line error is due.
+TEST(Ies, AngleCountsBeyondTheLimitOrTheFileAreRefusedBeforeAllocating) {
+    const std::string huge = errorOf("IESNA:LM-63-2002\nTILT=NONE\n1 1000 1.0 100000 100000 1 2 0.1 0.1 0.0\n1.0 1.0 50\n0 1 2\n");
+    EXPECT_EQ(huge, "t.ies:3: number of vertical angles is 100000, more than the maximum 3601 (see the README, "
+                    "file formats)");
+    // Within the per-axis maximum, but the table would exceed the maximum number of candela values.
+    const std::string table = errorOf("IESNA:LM-63-2002\nTILT=NONE\n1 1000 1.0 3000 3000 1 2 0.1 0.1 0.0\n1.0 1.0 50\n");
+    EXPECT_NE(table.find("t.ies:3: the number of candela values (vertical x horizontal angles) is 9000000, more than "
+                         "the maximum 2000000"),
+              std::string::npos)
+        << table;
+    // Allowed counts, but the file holds far fewer numbers than they announce.
+    const std::string shortFile = errorOf("IESNA:LM-63-2002\nTILT=NONE\n1 1000 1.0 1000 1000 1 2 0.1 0.1 0.0\n1.0 1.0 50\n0 1 2\n");
+    EXPECT_EQ(shortFile, "t.ies:5: truncated: file ends where vertical angle 4 of 1000 was expected");
+    const std::string tilt = errorOf("IESNA:LM-63-2002\nTILT=INCLUDE\n1\n3000\n0 1 2\n");
+    EXPECT_NE(tilt.find("truncated: the TILT angles and factors need 6000 numbers"), std::string::npos) << tilt;
+}
+
+// Negative (or zero) multipliers and ballast factors were taken as they came: negative candela everywhere.
+TEST(Ies, NegativeMultiplierOrBallastFactorIsAnError) {
+    std::string text = kBilateral;
+    std::string negMultiplier = text;
+    negMultiplier.replace(negMultiplier.find("1 1000 2.0"), 10, "1 1000 -2.0");
+    EXPECT_EQ(errorOf(negMultiplier), "t.ies:5: the candela multiplier must be > 0, not -2.000000");
+    std::string negBallast = text;
+    negBallast.replace(negBallast.find("1.0 1.0 50"), 10, "-1.0 1.0 50");
+    EXPECT_EQ(errorOf(negBallast), "t.ies:6: the ballast factor must be > 0, not -1.000000");
+}
