@@ -10,6 +10,7 @@ packages=(
     libglm-dev libtinygltf-dev libstb-dev nlohmann-json3-dev libcli11-dev libvkfft-dev
     libopenexr-dev libimath-dev openexr
     libgtest-dev
+    clang-14 libclang-rt-14-dev
     xvfb xauth
     imagemagick ffmpeg gnuplot-nox
     blender

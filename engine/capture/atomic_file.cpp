@@ -16,7 +16,10 @@ void writeAtomically(const std::filesystem::path& path, const std::function<void
                     ("." + path.stem().string() + ".tmp" + std::to_string(getpid()) + path.extension().string());
     try {
         write(temp.string());
-        fs::rename(temp, path);
+        // A folder that cannot be written (full disk, no permission) is the user's to fix: a UserError
+        // naming the file, never a filesystem_error, and never a half-written file under the final name.
+        fs::rename(temp, path, ec);
+        if (ec) throwUserError(path.string(), 0, "cannot write (" + ec.message() + ")");
     } catch (...) {
         fs::remove(temp, ec);
         throw;

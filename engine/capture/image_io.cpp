@@ -3,6 +3,7 @@
 #include "capture/atomic_file.h"
 #include "core/error.h"
 #include "core/input_limits.h"
+#include "core/text_file.h"
 
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
@@ -71,8 +72,48 @@ void writeExr(const std::string& path, int width, int height, const std::vector<
     });
 }
 
+namespace {
+
+// Walks the EXR header(s) before OpenEXR reads them: every attribute's stated size must fit in the file.
+// OpenEXR 3.1 allocates a string attribute of the stated size before reading it, so a 2 KB file asked for
+// gigabytes and took seconds (a fuzzing finding). Layout (OpenEXR, "The OpenEXR File Layout"): magic
+// 76 2f 31 01, a version word whose bit 12 marks multi-part files, then per part attributes
+// (name NUL, type NUL, int32 size, value) ended by an empty name; multi-part files end with an empty header.
+void checkExrHeaderSizes(const std::string& path) {
+    const std::vector<unsigned char> bytes = readBinaryFile(path);
+    auto fail = [&](const std::string& what) { throwUserError(path, 0, "not a readable EXR file: " + what); };
+    if (bytes.size() < 8 || bytes[0] != 0x76 || bytes[1] != 0x2f || bytes[2] != 0x31 || bytes[3] != 0x01)
+        fail("no OpenEXR magic number");
+    const bool multiPart = bytes[5] & 0x10;
+    size_t pos = 8;
+    auto cString = [&]() {
+        const size_t start = pos;
+        while (pos < bytes.size() && bytes[pos] != 0) ++pos;
+        if (pos >= bytes.size()) fail("the header ends inside a name");
+        return std::string(bytes.begin() + long(start), bytes.begin() + long(pos++));
+    };
+    for (int part = 0;; ++part) {
+        size_t attributes = 0;
+        for (std::string name = cString(); !name.empty(); name = cString(), ++attributes) {
+            cString(); // type
+            if (pos + 4 > bytes.size()) fail("the header ends inside attribute " + name);
+            const uint32_t size = uint32_t(bytes[pos]) | uint32_t(bytes[pos + 1]) << 8 | uint32_t(bytes[pos + 2]) << 16 |
+                                  uint32_t(bytes[pos + 3]) << 24;
+            pos += 4;
+            if (size > bytes.size() - pos)
+                fail("attribute " + name + " states " + std::to_string(int32_t(size)) + " bytes, the file holds " +
+                     std::to_string(bytes.size() - pos) + " more");
+            pos += size;
+        }
+        if (!multiPart || attributes == 0) return;
+    }
+}
+
+} // namespace
+
 ExrImage readExr(const std::string& path) {
     ExrImage image;
+    checkExrHeaderSizes(path);
     try {
         Imf::InputFile file(path.c_str());
         const Imf::Header& header = file.header();
@@ -94,6 +135,10 @@ ExrImage readExr(const std::string& path) {
             image.layers.push_back("");
         image.layers.insert(image.layers.end(), layerNames.begin(), layerNames.end());
         limits::checkAtMost(path, 0, "the number of EXR layers", image.layers.size(), limits::kMaxExrLayers);
+        // Every layer is read as float RGBA: bound the pixels of all layers together.
+        limits::checkAtMost(path, 0, "the pixels of all EXR layers (width x height x layers)",
+                            uint64_t(image.width) * uint64_t(image.height) * image.layers.size(),
+                            limits::kMaxImagePixels);
         const size_t count = size_t(image.width) * image.height;
         Imf::FrameBuffer frame;
         for (const std::string& layer : image.layers) {

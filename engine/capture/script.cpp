@@ -52,8 +52,11 @@ std::string resolveFile(const Ctx& c, const JsonValue& v, const std::string& wha
     std::filesystem::path p(v.string);
     if (p.is_relative())
         p = std::filesystem::path(c.path).parent_path() / p;
-    if (!std::filesystem::is_regular_file(p))
-        c.fail(v.line, what + ": no such file: " + p.string());
+    // The error_code form: a name too long for the system (or otherwise unusable) is a mistake in the
+    // script, not a std::filesystem_error out of the reader (a fuzzing finding).
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(p, ec))
+        c.fail(v.line, what + ": no such file: " + p.string() + (ec ? " (" + ec.message() + ")" : ""));
     return p.string();
 }
 

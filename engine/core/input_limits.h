@@ -1,8 +1,9 @@
 #pragma once
 // The most a user's file may ask for. Every count read from a file (lens, IES, glTF, image header,
 // script) is checked against the maximum here and, where the file has to hold that many values,
-// against what the file still holds, before anything is allocated: a file cannot make the program
-// allocate more than a few hundred MB or write past a buffer. Exceeding a maximum is a UserError
+// against what the file still holds, before anything is allocated: a file cannot make the program write
+// past a buffer, and the most it can make it allocate is bounded by these maxima (the largest, an image
+// at kMaxImagePixels read as float RGBA, is 1 GiB). Exceeding a maximum is a UserError
 // "file:line: what" (exit 1). The README's file-format section lists the same numbers; change both
 // together.
 
@@ -30,6 +31,9 @@ inline constexpr uint64_t kMaxIesAnglesPerAxis = 3601; // 0.05 degree steps over
 inline constexpr uint64_t kMaxIesCandelaValues =
     2000000; // vertical x horizontal (16 MB of doubles)
 inline constexpr uint64_t kMaxIesTiltAngles = 3601;
+// A candela value times the multiplier and the ballast factor: the brightest searchlights reach about 1e9 cd;
+// beyond 1e12 a value is a mistake (and overflows the float table the GPU samples).
+inline constexpr double kMaxIesCandela = 1e12;
 
 // glTF: elements of one accessor (a vertex attribute or an index list) and of its sparse
 // substitution.
@@ -37,7 +41,7 @@ inline constexpr uint64_t kMaxGltfAccessorCount = 1ull << 24; // 16.8 million ve
 
 // Images (PNG apertures and textures, HDR and EXR environments, EXR files read back).
 inline constexpr uint64_t kMaxImageDimension = 16384;           // width or height in pixels
-inline constexpr uint64_t kMaxImagePixels = 16384ull * 8192ull; // a 16K equirectangular map
+inline constexpr uint64_t kMaxImagePixels = 8192ull * 8192ull; // all EXR layers together too: 1 GiB as float RGBA
 inline constexpr uint64_t kMaxExrLayers = 16;
 
 // Throws "file:line: <what> is N, more than the maximum M" when value > maximum.

@@ -205,7 +205,7 @@ private:
             if (pos_ >= s_.size() || s_[pos_] != ':')
                 fail("expected ':' after the key \"" + key + "\"");
             ++pos_;
-            v.members.emplace_back(key, parseValue(depth + 1));
+            v.members.push_back(JsonMember{key, parseValue(depth + 1)});
             v.memberLines.push_back(keyLine);
             skipSpace();
             if (pos_ >= s_.size())

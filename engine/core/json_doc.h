@@ -9,6 +9,8 @@
 
 namespace fl {
 
+struct JsonMember;
+
 struct JsonValue {
     enum class Type { Null, Bool, Number, String, Array, Object };
     Type type = Type::Null;
@@ -17,7 +19,9 @@ struct JsonValue {
     double number = 0.0;
     std::string string;
     std::vector<JsonValue> items;                              // Array
-    std::vector<std::pair<std::string, JsonValue>> members;    // Object, in file order
+    // Object, in file order. Not std::pair<std::string, JsonValue>: a pair of the incomplete type inside its
+    // own definition does not compile with clang and libstdc++ 12 (the sanitizer and fuzz builds).
+    std::vector<JsonMember> members;
     std::vector<int> memberLines;                              // line of each member's key
 
     bool isNumber() const { return type == Type::Number; }
@@ -26,6 +30,11 @@ struct JsonValue {
     bool isObject() const { return type == Type::Object; }
     const JsonValue* find(const std::string& key) const;
     static const char* typeName(Type t);
+};
+
+struct JsonMember {
+    std::string first; // the key
+    JsonValue second;
 };
 
 // Throws UserError "path:line: what" for malformed JSON (duplicate keys included).

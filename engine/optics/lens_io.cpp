@@ -11,7 +11,8 @@ Lens readLens(const std::filesystem::path& path, const LensReadOptions& options)
         throwUserError(path.string() + ": unknown lens format '" + ext + "' (.lens, .zmx, .dat, .csv)");
     if (ext != ".zmx" && options.config != 1)
         throwUserError(path.string() + ": --config applies to Zemax multi-configuration files only");
-    if (!std::filesystem::exists(path)) throwUserError(path.string() + ": file not found");
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) throwUserError(path.string() + ": file not found" + (ec ? " (" + ec.message() + ")" : ""));
     const TextFile file = readTextFile(path);
     if (ext == ".lens") return parseLensNative(file);
     if (ext == ".zmx") return parseLensZemax(file, options.config);

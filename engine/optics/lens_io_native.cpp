@@ -63,6 +63,9 @@ void parseSurfaceKey(const LineContext& ctx, Lens& lens, SurfaceSeen& seen, cons
         want(2), s.thicknessMm = ctx.number(t[1], "thickness_mm"), seen.thickness = true;
     } else if (key == "semi_aperture_mm") {
         want(2), s.semiApertureMm = ctx.number(t[1], "semi_aperture_mm"), seen.aperture = true;
+    } else if ((key == "conic" || key == "asphere") && s.kind != SurfaceKind::Asphere) {
+        // They only act on an asphere: elsewhere they were read, ignored and dropped on writing (fuzzing).
+        ctx.fail("'" + key + "' on a " + kindName(s.kind) + " surface (write 'surface asphere')");
     } else if (key == "conic") {
         want(2), s.conic = ctx.number(t[1], "conic");
     } else if (key == "asphere") {

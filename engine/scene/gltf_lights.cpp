@@ -34,7 +34,8 @@ int iesIndex(Context& c, std::map<std::string, int>& cache, const std::string& u
     auto it = cache.find(uri);
     if (it != cache.end()) return it->second;
     std::filesystem::path path = c.directory / uri;
-    if (!std::filesystem::exists(path)) fail(c, where, "IES file '" + uri + "' not found (" + path.string() + ")");
+    std::error_code ec; // a URI too long for a file name is the file's mistake, not a filesystem_error
+    if (!std::filesystem::exists(path, ec)) fail(c, where, "IES file '" + uri + "' not found (" + path.string() + ")");
     c.scene.iesProfiles.push_back(loadIes(path)); // its own errors name the IES file and line
     int index = int(c.scene.iesProfiles.size()) - 1;
     cache[uri] = index;

@@ -241,7 +241,8 @@ void loadInstancesAndCameras(Context& c, const LoadOptions& options) {
 
 Scene loadGltf(const std::string& path, const LoadOptions& options) {
     namespace fs = std::filesystem;
-    if (!fs::exists(path)) throwUserError(path + ": cannot open (no such file)");
+    std::error_code ec;
+    if (!fs::exists(path, ec)) throwUserError(path + ": cannot open (" + (ec ? ec.message() : "no such file") + ")");
     tinygltf::Model model;
     tinygltf::TinyGLTF loader;
     gltf::ImageLoaderData imageData{options.loadImages};

@@ -120,7 +120,8 @@ std::vector<double> readAccessor(const Context& c, const std::string& where, int
         readStrided(c, at + ".sparse.values", a.sparse.values.bufferView, a.sparse.values.byteOffset, m, n,
                     a.componentType, a.normalized, val);
         for (size_t i = 0; i < m; ++i) {
-            if (!(idx[i] < double(a.count))) fail(c, at + ".sparse.indices", "index out of range");
+            // Also negative ones (a signed or float componentType): converting them to size_t is undefined.
+            if (!(idx[i] >= 0.0 && idx[i] < double(a.count))) fail(c, at + ".sparse.indices", "index out of range");
             size_t target = size_t(idx[i]);
             for (int k = 0; k < n; ++k) out[target * n + k] = val[i * n + k];
         }
@@ -187,6 +188,14 @@ void loadMeshes(Context& c) {
 
             std::vector<uint32_t> idx;
             if (p.indices >= 0) {
+                // glTF 2.0: indices are UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT. A signed type gave
+                // negative indices, whose conversion to uint32_t is undefined (a fuzzing finding).
+                checkIndex(c, where + ".indices", "accessor", p.indices, c.model.accessors.size());
+                const int type = c.model.accessors[size_t(p.indices)].componentType;
+                if (type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+                    type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+                    fail(c, where + ".indices", "componentType " + std::to_string(type) +
+                                                    ": indices must be unsigned (5121, 5123 or 5125)");
                 std::vector<double> d = readAccessor(c, where + ".indices", p.indices, 1);
                 idx.resize(d.size());
                 for (size_t i = 0; i < d.size(); ++i) {

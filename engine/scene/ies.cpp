@@ -207,6 +207,11 @@ IesProfile parseIes(const std::vector<std::string>& lines, const std::string& pa
         double c = in.next("candela value " + std::to_string(k + 1) + " of " + std::to_string(p.candela.size()));
         if (c < 0.0) throwUserError(path, in.previousLine(), "negative candela value");
         p.candela[k] = c * p.candelaScale;
+        // A fuzzing finding: a ballast factor of 1e89 gave finite doubles and Inf in the float GPU table.
+        if (p.candela[k] > limits::kMaxIesCandela)
+            throwUserError(path, in.previousLine(), "candela value x multiplier x ballast factor = " +
+                                                        std::to_string(p.candela[k]) + " cd, more than the maximum " +
+                                                        std::to_string(limits::kMaxIesCandela));
         p.maxCandela = std::max(p.maxCandela, p.candela[k]);
     }
     if (in.remaining() > 0)

@@ -9,6 +9,7 @@
 #include <Imath/half.h>
 
 #include <filesystem>
+#include <fstream>
 #include <random>
 
 namespace fl::test {
@@ -82,6 +83,57 @@ TEST(Exr, MissingFileNamesThePath) {
     } catch (const UserError& e) {
         EXPECT_NE(std::string(e.what()).find("/nonexistent/x.exr"), std::string::npos);
     }
+}
+
+} // namespace
+} // namespace fl::test
+
+namespace fl {
+namespace {
+
+// Found by fuzzing (tests/fuzz/corpus/env_exr): OpenEXR allocates a string attribute of the size the file
+// states before reading it; a 2 KB file asked for 2 GB and took seconds. The header walk refuses it first.
+TEST(Exr, AttributeLargerThanTheFileIsRefusedBeforeOpenExrReadsIt) {
+    const std::string dir = test::makeTempDir("exr-attribute");
+    std::string bytes("\x76\x2f\x31\x01\x02\x00\x00\x00", 8);
+    bytes += std::string("comments\0string\0", 16);
+    bytes += std::string("\xff\xff\xff\x7f", 4); // 2^31 - 1 bytes of comment
+    bytes += "just a few bytes";
+    std::ofstream(dir + "/big.exr", std::ios::binary) << bytes;
+    try {
+        readExr(dir + "/big.exr");
+        FAIL() << "accepted";
+    } catch (const UserError& e) {
+        EXPECT_EQ(std::string(e.what()), dir + "/big.exr: not a readable EXR file: attribute comments states "
+                                               "2147483647 bytes, the file holds 16 more");
+    }
+    // Files the program writes still read (the header walk accepts them).
+    const std::vector<float> rgba(4 * 4 * 4, 0.5f);
+    writeExr(dir + "/ok.exr", 4, 4, {{"", rgba.data()}}, {{"flarelab.note", "x"}});
+    EXPECT_EQ(readExr(dir + "/ok.exr").width, 4);
+}
+
+} // namespace
+} // namespace fl
+
+namespace fl::test {
+namespace {
+
+// The final rename failing (here: the output name is a folder; a full disk or a read-only folder fail the
+// same call) threw std::filesystem_error, which the program reports as a system failure (exit 4). It is
+// the user's to fix: a UserError naming the file, and the temporary file is gone.
+TEST(AtomicFile, FailedRenameIsAUserErrorAndLeavesNoTemporary) {
+    const std::string dir = makeTempDir("atomic-rename");
+    std::filesystem::create_directories(dir + "/frame.png/occupied");
+    const std::vector<uint8_t> rgba(2 * 2 * 4, 255);
+    try {
+        writePng(dir + "/frame.png", 2, 2, rgba);
+        FAIL() << "written";
+    } catch (const UserError& e) {
+        EXPECT_EQ(std::string(e.what()).rfind(dir + "/frame.png: cannot write (", 0), 0u) << e.what();
+    }
+    for (const auto& entry : std::filesystem::directory_iterator(dir))
+        EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
 }
 
 } // namespace

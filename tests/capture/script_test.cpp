@@ -203,3 +203,20 @@ TEST(JsonDoc, UnicodeEscapesNeedFourHexDigitsAndPairedSurrogates) {
 } // namespace
 } // namespace fl::test
 
+namespace fl::test {
+namespace {
+
+// Found by fuzzing (tests/fuzz/corpus/capture_script): a path longer than the system allows made
+// std::filesystem throw filesystem_error out of the script reader instead of a file:line message.
+TEST(CaptureScript, AFileNameTooLongIsAMistakeInTheScript) {
+    const std::string json = "{\n\"scene\": \"" + std::string(5000, 'x') + ".gltf\"\n}";
+    try {
+        parseCaptureScript(parseJson(json, "long.json"), "long.json");
+        FAIL() << "accepted";
+    } catch (const UserError& e) {
+        EXPECT_EQ(std::string(e.what()).rfind("long.json:2: scene: no such file: ", 0), 0u) << e.what();
+    }
+}
+
+} // namespace
+} // namespace fl::test

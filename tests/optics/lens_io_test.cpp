@@ -285,3 +285,34 @@ TEST(LensIo, ZemaxFileCutShortIsRefused) {
 } // namespace
 } // namespace fl::optics
 
+namespace fl::optics {
+namespace {
+
+TextFile linesOfText(const std::string& name, const std::string& text) {
+    TextFile file{name, {}};
+    for (size_t start = 0, nl; (nl = text.find('\n', start)) != std::string::npos; start = nl + 1)
+        file.lines.push_back(text.substr(start, nl - start));
+    return file;
+}
+
+// Found by fuzzing (tests/fuzz/corpus/lens_native): conic and asphere rows on a spherical surface were read,
+// ignored by the tracer and dropped on writing, so the file meant something else than it said.
+TEST(LensIo, AsphereRowsOnANonAsphereSurfaceAreAnError) {
+    const std::string body = "flarelab-lens 1\nsurface spherical\n radius_mm 50\n thickness_mm 5\n medium 1.5 60\n"
+                             " semi_aperture_mm 10\n ROW\nsurface spherical\n radius_mm -200\n thickness_mm 40\n"
+                             " medium air\n semi_aperture_mm 10\n";
+    for (const std::string row : {"conic -0.5", "asphere 0 1e-5 0 0 0 0 0 0"}) {
+        std::string text = body;
+        text.replace(text.find("ROW"), 3, row);
+        try {
+            parseLensNative(linesOfText("a.lens", text));
+            FAIL() << row;
+        } catch (const UserError& e) {
+            EXPECT_EQ(std::string(e.what()), "a.lens:7: '" + row.substr(0, row.find(' ')) +
+                                                 "' on a spherical surface (write 'surface asphere')");
+        }
+    }
+}
+
+} // namespace
+} // namespace fl::optics

@@ -1,5 +1,6 @@
 // Every scene in scenes/ loads with the counts its JSON holds (read here with nlohmann::json, not
 // tinygltf); hand-composed transforms; bad files give clear messages.
+#include "scene/environment.h"
 #include "scene/scene.h"
 #include "scene/sun.h"
 
@@ -278,4 +279,39 @@ TEST(Gltf, AccessorCountsThatWrapOrExceedTheLimitAreRefused) {
     // The same file with a count that fits reads normally.
     const Scene ok = loadGltf(file("fits.gltf", R"({"bufferView":0,"componentType":5126,"count":3,"type":"VEC3"})"));
     EXPECT_EQ(ok.vertices.size(), 3u);
+}
+
+// Found by fuzzing (tests/fuzz/corpus/glb): indices of a signed componentType gave negative values whose
+// conversion to uint32_t is undefined behaviour (UBSan); glTF 2.0 allows only unsigned index types.
+TEST(Gltf, SignedIndicesAreRefused) {
+    // Three VEC3 positions (36 bytes of zeros) and three SHORT indices (6 bytes, 0xFFFF = -1).
+    const std::string path = writeTemp("signed.gltf", R"({"asset":{"version":"2.0"},
+        "buffers":[{"byteLength":42,"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAA//8AAAAA"}],
+        "bufferViews":[{"buffer":0,"byteLength":36},{"buffer":0,"byteOffset":36,"byteLength":6}],
+        "accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3"},
+                     {"bufferView":1,"componentType":5122,"count":3,"type":"SCALAR"}],
+        "meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1}]}]})");
+    EXPECT_EQ(errorOf(path), path + ": meshes[0].primitives[0].indices: componentType 5122: indices must be "
+                                    "unsigned (5121, 5123 or 5125)");
+}
+
+// Found by fuzzing (tests/fuzz/corpus/env_hdr): stb_image's HDR decoder loops forever on this 152-byte file
+// (a run of length 0 at the end of the data); the scan in environment.cpp refuses it first. The test
+// would hang (ctest's timeout) without the scan.
+TEST(Environment, HdrWithAZeroLengthRunIsRefusedNotDecodedForever) {
+    const unsigned char bytes[] = {0x23, 0x3f, 0x52, 0x41, 0x44, 0x49, 0x41, 0x4e, 0x43, 0x45, 0x0a, 0x47, 0x41, 0x4d, 0x4d, 0x41, 0x3d, 0x30, 0x2e, 0x34, 0x35, 0x34, 0x35, 0x34, 0x35, 0x0a, 0x50, 0x52, 0x49, 0x4d, 0x41, 0x52, 0x49, 0x45, 0x53, 0x3d, 0x30, 0x2e, 0x36, 0x43, 0x45, 0x0a, 0x47, 0x41, 0x4d, 0x4d, 0x41, 0x3d, 0x30, 0x2e, 0x34, 0x35, 0x34, 0x35, 0x34, 0x35, 0x0a, 0x50, 0x52, 0x49, 0x4d, 0x41, 0x52, 0x49, 0x45, 0x53, 0x3d, 0x30, 0x2e, 0x36, 0x34, 0x20, 0x30, 0x2e, 0x33, 0x33, 0x20, 0x30, 0x2e, 0x33, 0x20, 0x30, 0x2e, 0x36, 0x20, 0x30, 0x2e, 0x31, 0x35, 0x20, 0x30, 0x2e, 0x30, 0x36, 0x20, 0x30, 0x2e, 0x33, 0x31, 0x32, 0x37, 0x20, 0x30, 0x2e, 0x33, 0x32, 0x39, 0x0a, 0x46, 0x4f, 0x52, 0x4d, 0x41, 0x54, 0x3d, 0x33, 0x32, 0x2d, 0x62, 0x69, 0x74, 0x5f, 0x72, 0x6c, 0x65, 0x5f, 0x72, 0x67, 0x62, 0x65, 0x0a, 0x0a, 0x2d, 0x59, 0x20, 0x34, 0x20, 0x2b, 0x58, 0x20, 0x38, 0x0a, 0x02, 0x02, 0x00, 0x08, 0x08, 0x7f, 0x7f, 0x7e, 0x7e, 0x7e};
+    const fs::path path = fs::temp_directory_path() / "flarelab_scene_tests" / "zero-run.hdr";
+    fs::create_directories(path.parent_path());
+    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes), sizeof(bytes));
+    try {
+        loadEnvironmentHdr(path);
+        FAIL() << "accepted";
+    } catch (const fl::UserError& e) {
+        EXPECT_NE(std::string(e.what()).find("zero-run.hdr: "), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("scanline 1"), std::string::npos) << e.what();
+    }
+    // A well-formed run-length encoded file written by ImageMagick (the fuzz seed) still reads.
+    const EnvironmentMap seed = loadEnvironmentHdr(repo("tests/fuzz/corpus/env_hdr/sky16x8.hdr"));
+    EXPECT_EQ(seed.width, 16u);
+    EXPECT_EQ(seed.height, 8u);
 }

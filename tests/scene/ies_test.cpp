@@ -199,3 +199,12 @@ TEST(Ies, NegativeMultiplierOrBallastFactorIsAnError) {
     negBallast.replace(negBallast.find("1.0 1.0 50"), 10, "-1.0 1.0 50");
     EXPECT_EQ(errorOf(negBallast), "t.ies:6: the ballast factor must be > 0, not -1.000000");
 }
+
+// Found by fuzzing (tests/fuzz/corpus/ies): a ballast factor of 1.3e89 made every value finite as a double
+// and Inf in the float table the GPU samples.
+TEST(Ies, ScaledCandelaBeyondTheMaximumIsAnError) {
+    std::string text = kBilateral;
+    text.replace(text.find("1.0 1.0 50"), 10, "1e89 1.0 50");
+    EXPECT_NE(errorOf(text).find("t.ies:9: candela value x multiplier x ballast factor = "), std::string::npos)
+        << errorOf(text);
+}
