@@ -85,11 +85,17 @@ void checkExrHeaderSizes(const std::string& path) {
     if (bytes.size() < 8 || bytes[0] != 0x76 || bytes[1] != 0x2f || bytes[2] != 0x31 || bytes[3] != 0x01)
         fail("no OpenEXR magic number");
     const bool multiPart = bytes[5] & 0x10;
+    // OpenEXR reads at most 31 characters of a name or type (255 with the long-names flag, bit 10) and
+    // parses on from there: a longer one would make its reading differ from this walk (a fuzzing finding).
+    const size_t maxName = (bytes[5] & 0x04) ? 255 : 31;
     size_t pos = 8;
     auto cString = [&]() {
         const size_t start = pos;
         while (pos < bytes.size() && bytes[pos] != 0) ++pos;
         if (pos >= bytes.size()) fail("the header ends inside a name");
+        if (pos - start > maxName)
+            fail("an attribute name or type of " + std::to_string(pos - start) + " characters (at most " +
+                 std::to_string(maxName) + ")");
         return std::string(bytes.begin() + long(start), bytes.begin() + long(pos++));
     };
     for (int part = 0;; ++part) {

@@ -107,6 +107,18 @@ TEST(Exr, AttributeLargerThanTheFileIsRefusedBeforeOpenExrReadsIt) {
         EXPECT_EQ(std::string(e.what()), dir + "/big.exr: not a readable EXR file: attribute comments states "
                                                "2147483647 bytes, the file holds 16 more");
     }
+    // A name longer than OpenEXR reads (31 characters without the long-names flag): it would parse the rest
+    // differently from the walk, and a 1 KB file of that kind again took seconds.
+    std::string longName("\x76\x2f\x31\x01\x02\x00\x00\x00", 8);
+    longName += std::string(40, 'n') + std::string("\0string\0\x01\x00\x00\x00x\0", 14);
+    std::ofstream(dir + "/long.exr", std::ios::binary) << longName;
+    try {
+        readExr(dir + "/long.exr");
+        FAIL() << "accepted";
+    } catch (const UserError& e) {
+        EXPECT_EQ(std::string(e.what()), dir + "/long.exr: not a readable EXR file: an attribute name or type of 40 "
+                                               "characters (at most 31)");
+    }
     // Files the program writes still read (the header walk accepts them).
     const std::vector<float> rgba(4 * 4 * 4, 0.5f);
     writeExr(dir + "/ok.exr", 4, 4, {{"", rgba.data()}}, {{"flarelab.note", "x"}});
