@@ -10,6 +10,7 @@
 #include "render/sun_visibility.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace fl::app {
@@ -101,7 +102,7 @@ void FlareHook::init(const FrameOptions& o, render::Session& session, render::Fr
     settings.camera.verticalFovDeg = float(camera.verticalFovDeg);
     if (!f.sunDeg.empty()) {
         double x = 0.0, y = 0.0;
-        parseSunPair(f.sunDeg, x, y);
+        parseSunPair(f.sunDeg, x, y, true);
         settings.sun.directionToSunWorld = flare::sunWorldFromAngles(settings.camera, x, y);
     }
     enabled = true;
@@ -151,15 +152,18 @@ void FlareHook::printSummary(const render::FrameSettings& settings, bool perGhos
     if (!enabled)
         return;
     const flare::FlareStats st = renderer.readStats();
-    const glm::dvec2 sun = flare::sunAnglesDeg(flare::lightDirectionLens(settings));
+    const glm::dvec3 light = flare::lightDirectionLens(settings);
+    const glm::dvec2 sun = flare::sunAnglesDeg(light);
     std::printf("flare: %s, EFL %.2f mm, N %.2f, vfov %.2f deg, sun %.2f,%.2f deg, %d wavelength(s)\n",
                 renderer.lens().name.c_str(), camera.eflMm, camera.workingFNumber, camera.verticalFovDeg, sun.x, sun.y,
                 renderer.wavelengthCount());
     std::printf("flare: %zu ghosts, %u traced and drawn, %u culled (cut %.3g, culled peaks sum %.3g), %u "
                 "vertices, %u grids lowered, %u fold vertices\n",
                 st.ghosts.size(), st.drawn, st.culled, st.cutLevel, st.culledPeakSum, st.vertices, st.lowered, st.folds);
-    if (!st.sunActive)
-        std::printf("flare: the sun is behind the camera or grazing the lens: no ghosts traced\n");
+    if (!(light.z > flare::kFlareMinLightCosine))
+        std::printf("flare: the sun is %.2f deg off the optical axis, %s: no ghosts drawn\n",
+                    std::acos(std::clamp(light.z, -1.0, 1.0)) * 180.0 / 3.14159265358979323846,
+                    light.z <= 0.0 ? "behind the camera" : "grazing the lens (past 88.85 deg)");
     printReuse();
     if (familyOn && family.settings.starburst)
         std::printf("flare: starburst spectrum once per aperture: FFT %.1f ms, spectrum + filter %.1f ms (wall)\n",

@@ -32,7 +32,8 @@ render::SessionOptions sessionOptions(const FrameOptions& o, bool window);
 int finish(render::Session& session);
 std::map<std::string, std::string> frameAttributes(const FrameOptions& o, const render::FrameSettings& s,
                                                    const std::string& scene);
-void parseSunPair(const std::string& text, double& x, double& y);
+// --sun-deg X,Y. allowBehind: up to 180 degrees (a sun behind the camera); else below 89 (the reference).
+void parseSunPair(const std::string& text, double& x, double& y, bool allowBehind = false);
 // Throws when a frame holds NaN or Inf (nothing is written then).
 void checkFinite(const std::vector<float>& pixels, const std::string& what);
 

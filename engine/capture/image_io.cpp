@@ -2,6 +2,8 @@
 
 #include "capture/atomic_file.h"
 #include "core/error.h"
+#include "core/input_limits.h"
+#include "core/text_file.h"
 
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
@@ -70,12 +72,60 @@ void writeExr(const std::string& path, int width, int height, const std::vector<
     });
 }
 
+namespace {
+
+// Walks the EXR header(s) before OpenEXR reads them: every attribute's stated size must fit in the file.
+// OpenEXR 3.1 allocates a string attribute of the stated size before reading it, so a 2 KB file asked for
+// gigabytes and took seconds (a fuzzing finding). Layout (OpenEXR, "The OpenEXR File Layout"): magic
+// 76 2f 31 01, a version word whose bit 12 marks multi-part files, then per part attributes
+// (name NUL, type NUL, int32 size, value) ended by an empty name; multi-part files end with an empty header.
+void checkExrHeaderSizes(const std::string& path) {
+    const std::vector<unsigned char> bytes = readBinaryFile(path);
+    auto fail = [&](const std::string& what) { throwUserError(path, 0, "not a readable EXR file: " + what); };
+    if (bytes.size() < 8 || bytes[0] != 0x76 || bytes[1] != 0x2f || bytes[2] != 0x31 || bytes[3] != 0x01)
+        fail("no OpenEXR magic number");
+    const bool multiPart = bytes[5] & 0x10;
+    // OpenEXR reads at most 31 characters of a name or type (255 with the long-names flag, bit 10) and
+    // parses on from there: a longer one would make its reading differ from this walk (a fuzzing finding).
+    const size_t maxName = (bytes[5] & 0x04) ? 255 : 31;
+    size_t pos = 8;
+    auto cString = [&]() {
+        const size_t start = pos;
+        while (pos < bytes.size() && bytes[pos] != 0) ++pos;
+        if (pos >= bytes.size()) fail("the header ends inside a name");
+        if (pos - start > maxName)
+            fail("an attribute name or type of " + std::to_string(pos - start) + " characters (at most " +
+                 std::to_string(maxName) + ")");
+        return std::string(bytes.begin() + long(start), bytes.begin() + long(pos++));
+    };
+    for (int part = 0;; ++part) {
+        size_t attributes = 0;
+        for (std::string name = cString(); !name.empty(); name = cString(), ++attributes) {
+            cString(); // type
+            if (pos + 4 > bytes.size()) fail("the header ends inside attribute " + name);
+            const uint32_t size = uint32_t(bytes[pos]) | uint32_t(bytes[pos + 1]) << 8 | uint32_t(bytes[pos + 2]) << 16 |
+                                  uint32_t(bytes[pos + 3]) << 24;
+            pos += 4;
+            if (size > bytes.size() - pos)
+                fail("attribute " + name + " states " + std::to_string(int32_t(size)) + " bytes, the file holds " +
+                     std::to_string(bytes.size() - pos) + " more");
+            pos += size;
+        }
+        if (!multiPart || attributes == 0) return;
+    }
+}
+
+} // namespace
+
 ExrImage readExr(const std::string& path) {
     ExrImage image;
+    checkExrHeaderSizes(path);
     try {
         Imf::InputFile file(path.c_str());
         const Imf::Header& header = file.header();
         Imath::Box2i dw = header.dataWindow();
+        // In 64 bits: a data window of +-2^31 would overflow int.
+        limits::checkImageSize(path, int64_t(dw.max.x) - dw.min.x + 1, int64_t(dw.max.y) - dw.min.y + 1);
         image.width = dw.max.x - dw.min.x + 1;
         image.height = dw.max.y - dw.min.y + 1;
         for (auto it = header.begin(); it != header.end(); ++it)
@@ -90,6 +140,11 @@ ExrImage readExr(const std::string& path) {
         if (hasDefault)
             image.layers.push_back("");
         image.layers.insert(image.layers.end(), layerNames.begin(), layerNames.end());
+        limits::checkAtMost(path, 0, "the number of EXR layers", image.layers.size(), limits::kMaxExrLayers);
+        // Every layer is read as float RGBA: bound the pixels of all layers together.
+        limits::checkAtMost(path, 0, "the pixels of all EXR layers (width x height x layers)",
+                            uint64_t(image.width) * uint64_t(image.height) * image.layers.size(),
+                            limits::kMaxImagePixels);
         const size_t count = size_t(image.width) * image.height;
         Imf::FrameBuffer frame;
         for (const std::string& layer : image.layers) {
@@ -125,6 +180,9 @@ void writePng(const std::string& path, int width, int height, const std::vector<
 PngImage readPng(const std::string& path) {
     PngImage image;
     int channels = 0;
+    if (!stbi_info(path.c_str(), &image.width, &image.height, &channels))
+        throwUserError(path, 0, std::string("cannot read image: ") + stbi_failure_reason());
+    limits::checkImageSize(path, image.width, image.height);
     unsigned char* data = stbi_load(path.c_str(), &image.width, &image.height, &channels, 4);
     if (!data)
         throwUserError(path, 0, std::string("cannot read image: ") + stbi_failure_reason());
