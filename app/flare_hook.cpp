@@ -132,8 +132,7 @@ void FlareHook::recordGhosts(VkCommandBuffer cmd, const render::HdrPassInfo& inf
         lastLight_ = in.lightDirection;
     }
     const bool moving = std::chrono::duration<double>(now - lastMove_).count() < kStillSeconds;
-    lastDraft = draft.initialised() && moving;
-    composite.record(cmd, info, lastDraft ? draft : renderer, in, timer);
+    composite.record(cmd, info, draft.initialised() && moving ? draft : renderer, in, timer);
 }
 
 void FlareHook::attach(render::Session& session) const {

@@ -36,7 +36,6 @@ struct FlareHook {
     bool ghosts = true, familyOn = false;
     render::HdrPass familyPass;
     double sunVisibility = 1.0;      // of the last frame
-    bool lastDraft = false;          // the last frame was drawn by the draft renderer
     render::HdrPass pass;
 
     // Throws UserError for bad options or files.

@@ -2,7 +2,7 @@
 // (engine/flare/flare_renderer.cpp pushes all bindings), and the sequential ghost tracer.
 // The tracer follows optics/trace.cpp step for step, in float: the cap nearest the vertex, Snell, TIR ends
 // the ray, a miss ends the ray, leaving a clear aperture only raises the max relative radius; every stop
-// crossing is recorded (a ghost with b < stop < a crosses it three times, NOTES-optics).
+// crossing is recorded (a ghost with b < stop < a crosses it three times: docs/FACTS.md).
 #ifndef FLARELAB_FLARE_COMMON_H
 #define FLARELAB_FLARE_COMMON_H
 

@@ -2,6 +2,7 @@
 // Reading user text files: the whole file as UTF-8 lines, whatever its encoding on disk (UTF-8 with or
 // without BOM, UTF-16 LE/BE with BOM), line endings LF, CRLF or CR. Line numbers are 1-based.
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -17,6 +18,8 @@ struct TextFile {
 TextFile readTextFile(const std::filesystem::path& path);
 std::vector<unsigned char> readBinaryFile(const std::filesystem::path& path);
 
+// Appends the code point as UTF-8 (1 to 4 bytes).
+void appendUtf8(std::string& out, uint32_t codePoint);
 // Trim ASCII whitespace at both ends.
 std::string trim(const std::string& s);
 // Split on runs of whitespace.

@@ -253,7 +253,10 @@ void FlareRenderer::dispatchCompute(VkCommandBuffer cmd, const gpu::Pipeline& p,
     if (gx) vkCmdDispatch(cmd, gx, gy, 1);
 }
 
-void FlareRenderer::recordResolve(VkCommandBuffer cmd) {
+void FlareRenderer::recordResolve(VkCommandBuffer cmd, VkImageView target, VkExtent2D extent, bool clear,
+                                  gpu::GpuTimer& timer) {
+    timer.begin(cmd, "flare.resolve");
+    gpu::beginColorRendering(cmd, target, extent, clear ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_LOAD);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, resolve_.pipeline);
     VkDescriptorBufferInfo ri[4] = {{header_.buffer, 0, VK_WHOLE_SIZE},
                                     {frame_.buffer, 0, VK_WHOLE_SIZE},
@@ -263,6 +266,8 @@ void FlareRenderer::recordResolve(VkCommandBuffer cmd) {
     for (uint32_t i = 0; i < 4; ++i) writes.push_back(gpu::writeBuffer(i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &ri[i]));
     gpu::pushDescriptors(*ctx_, cmd, resolve_, writes);
     vkCmdDraw(cmd, 3, 1, 0, 0);
+    vkCmdEndRendering(cmd);
+    timer.end(cmd);
 }
 
 void FlareRenderer::record(VkCommandBuffer cmd, VkImageView target, VkExtent2D extent, const FlareFrameInput& in,
@@ -342,11 +347,7 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
 
     if (sameImage) { // nothing traced: the kept sums under this frame's sun scale
         ++resolvesOnly_;
-        timer.begin(cmd, "flare.resolve");
-        gpu::beginColorRendering(cmd, target, extent, in.clearTarget ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_LOAD);
-        recordResolve(cmd);
-        vkCmdEndRendering(cmd);
-        timer.end(cmd);
+        recordResolve(cmd, target, extent, in.clearTarget, timer);
         return;
     }
 
@@ -401,11 +402,7 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
         if (active) dispatchCompute(cmd, splatPass_, 0, 0, vertices_, true);
         barrier(cmd, cs, rw, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
         timer.end(cmd);
-        timer.begin(cmd, "flare.resolve");
-        gpu::beginColorRendering(cmd, target, extent, in.clearTarget ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_LOAD);
-        recordResolve(cmd);
-        vkCmdEndRendering(cmd);
-        timer.end(cmd);
+        recordResolve(cmd, target, extent, in.clearTarget, timer);
         return;
     }
     timer.begin(cmd, "flare.raster");
@@ -447,14 +444,12 @@ std::vector<uint8_t> FlareRenderer::readBuffer(const gpu::Buffer& buffer) const 
 }
 
 FlareStats FlareRenderer::statsFrom(const uint8_t* c, const uint8_t* p) const {
-    FlareStats s;
+    FlareStats s = reuseStats();
     gpu::FlareCounters counters;
     std::memcpy(&counters, c, sizeof(counters));
     s.items = counters.counts.x, s.vertices = counters.counts.y, s.drawn = counters.counts.z;
     s.culled = counters.counts.w, s.lowered = counters.misc.x, s.folds = counters.misc.y;
     s.cutLevel = counters.cull.x, s.culledPeakSum = counters.cull.y;
-    s.frames = frames_, s.plansMade = plansMade_, s.traces = traces_, s.resolvesOnly = resolvesOnly_;
-    s.sunActive = lastActive_;
     for (size_t i = 0; i < upload_.ghostList.size(); ++i) {
         gpu::FlareGhostPlan plan;
         std::memcpy(&plan, p + i * sizeof(plan), sizeof(plan));

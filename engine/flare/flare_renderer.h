@@ -129,7 +129,7 @@ private:
                          const gpu::Buffer& vertexBuffer, bool indirect);
     std::vector<uint8_t> readBuffer(const gpu::Buffer& buffer) const;
     VkDeviceSize ensureSplatCapacity(VkExtent2D extent); // bytes of the sums for this extent
-    void recordResolve(VkCommandBuffer cmd);
+    void recordResolve(VkCommandBuffer cmd, VkImageView target, VkExtent2D extent, bool clear, gpu::GpuTimer& timer);
     void recordPasses(VkCommandBuffer cmd, VkImageView target, VkExtent2D extent, const FlareFrameInput& input,
                       gpu::GpuTimer& timer);
     FlareStats statsFrom(const uint8_t* counters, const uint8_t* plans) const;

@@ -2,7 +2,7 @@
 // Interface reflectance for unpolarised light (the mean of s and p):
 //  - a bare interface: Fresnel equations;
 //  - a single thin layer: the Airy sum R = |(r01 + r12 e^{i delta}) / (1 + r01 r12 e^{i delta})|^2 with
-//    delta = (4 pi / lambda) n1 d cos(theta1) (Hecht, Optics, 9.7; NOTES-optics "Formulas");
+//    delta = (4 pi / lambda) n1 d cos(theta1) (Hecht, Optics, 9.7; docs/FACTS.md, "Single-layer coating");
 //  - a multilayer stack: characteristic matrices (Macleod, Thin-Film Optical Filters, ch. 2), one complex
 //    2x2 matrix per layer, tilted admittances eta_s = n cos(theta), eta_p = n / cos(theta).
 // No absorption anywhere, so T = 1 - R. Total internal reflection gives R = 1.

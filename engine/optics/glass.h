@@ -1,7 +1,7 @@
 #pragma once
 // Optical media given by nd and Abbe number Vd. Dispersion is a two-term Cauchy fit
 // n(lambda) = A + B / lambda^2 (lambda in micrometres), exact at the d line and with
-// nF - nC = (nd - 1) / Vd: B = 0.52345 (nd - 1) / Vd, A = nd - B / 0.34522792 (NOTES-optics, "Formulas").
+// nF - nC = (nd - 1) / Vd: B = 0.52345 (nd - 1) / Vd, A = nd - B / 0.34522792 (docs/FACTS.md, "Dispersion from nd and Vd").
 // Those constants use lambda_d = 587.561 nm, F = 486.1 nm, C = 656.3 nm; with the five-digit line
 // wavelengths (486.1327, 656.2725) the fitted Abbe number is 0.04% higher than Vd. Without an Abbe number (Vd = 0)
 // the index is constant: the medium has no dispersion data.

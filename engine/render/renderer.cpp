@@ -197,7 +197,7 @@ gpu::FrameConstants Renderer::frameConstants(const FrameSettings& s, VkExtent2D 
     fc.clipFromWorld = clipFromWorld(s.camera, aspect);
     fc.worldFromClip = glm::inverse(fc.clipFromWorld);
     fc.cameraPositionWorld = glm::vec4(s.camera.positionWorld, 1.0f);
-    // Pre-exposure in double precision (NOTES-shading: so FP16 neither overflows nor loses dim light).
+    // Pre-exposure in double precision (docs/FACTS.md, "Pre-exposure": so FP16 neither overflows nor loses dim light).
     const double e = s.exposure;
     const double halfAngle = s.sun.angularDiameterDeg * 0.5 * M_PI / 180.0;
     const double solidAngleSr = 2.0 * M_PI * (1.0 - std::cos(halfAngle));
@@ -233,7 +233,7 @@ void Renderer::fillLights(const FrameSettings& s, gpu::FrameConstants& fc) {
     auto* out = static_cast<gpu::GpuLight*>(buffer.mapped);
     for (size_t i = 0; i < scene_->lights.size(); ++i) {
         const scene::Light& l = scene_->lights[i];
-        // Pre-exposure in double: candela or lux times exposure (NOTES-shading.md).
+        // Pre-exposure in double: candela or lux times exposure (docs/FACTS.md, "Pre-exposure").
         double value = (l.ies >= 0 ? double(l.iesScale) : double(l.intensity)) * s.exposure;
         gpu::GpuLight g{};
         g.positionType = glm::vec4(l.positionWorld, float(uint32_t(l.type)));

@@ -1,6 +1,6 @@
 #pragma once
 // IES LM-63 photometric files (LM-63-1986 without a version line, IESNA91, LM-63-1995, -2002, -2019),
-// photometric types C and B. See NOTES-shading.md for the layout.
+// photometric types C and B. Layout: docs/FACTS.md, "IES LM-63 layout".
 //
 // Angles: type C, vertical 0 = nadir = the light's aim (-Z of its node), horizontal 0 along the node's +X,
 // 90 along +Y. Type B: horizontal angle H turns about the node's Y axis (0 = aim, +90 toward +X), vertical
