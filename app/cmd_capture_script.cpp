@@ -49,6 +49,8 @@ FrameOptions optionsFor(const CaptureScript& s, const FrameOptions& base) {
     o.camera = s.gltfCamera ? *s.gltfCamera : -1;
     o.flare.lens = s.lensPath;
     o.flare.config = s.lensConfig;
+    if (!s.lensCoatings.empty())
+        o.flare.coatings = s.lensCoatings;
     o.flare.view = "beauty";
     return o;
 }

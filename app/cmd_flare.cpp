@@ -8,6 +8,7 @@
 #include "flare/compare.h"
 #include "flare_family/paraxial_compare.h"
 #include "gpu/context.h"
+#include "optics/coating.h"
 #include "optics/ghosts.h"
 #include "optics/lens_io.h"
 
@@ -23,7 +24,7 @@ namespace fl::app {
 namespace {
 
 struct CompareArgs {
-    std::string lens, sun = "5,0", device, out;
+    std::string lens, sun = "5,0", device, out, coatings = "auto";
     std::vector<std::string> ghosts;
     int config = 1, blades = 0;
     bool validate = false;
@@ -57,7 +58,8 @@ void writeComparisonImages(const std::string& dir, const optics::Lens& lens, con
 
 // flarelab flare compare: each of the brightest ghosts on the GPU (sensor mode) against the reference.
 void runCompare(const CompareArgs& a) {
-    const optics::Lens lens = optics::readLens(a.lens, {a.config});
+    optics::Lens lens = optics::readLens(a.lens, {a.config});
+    optics::applyCoatingPolicy(lens, optics::parseCoatingPolicy(a.coatings));
     flare::CompareSettings s = a.settings;
     parseSunPair(a.sun, s.sunXDeg, s.sunYDeg);
     s.aperture.blades = a.blades;
@@ -100,7 +102,7 @@ void runCompare(const CompareArgs& a) {
 }
 
 struct ParaxialArgs {
-    std::string lens, angles = "0:25:1", dat;
+    std::string lens, angles = "0:25:1", dat, coatings = "auto";
     std::vector<std::string> ghosts;
     int config = 1;
     flare_family::ParaxialCompareSettings settings;
@@ -138,7 +140,8 @@ double median(std::vector<double> v) {
 // flarelab flare paraxial-compare: the screen-space ghosts' paraxial sprites against the exact ray tracer
 // (CPU, no GPU), per sun angle along +x and ghost: centre and rms size errors, clipping.
 void runParaxialCompare(const ParaxialArgs& a) {
-    const optics::Lens lens = optics::readLens(a.lens, {a.config});
+    optics::Lens lens = optics::readLens(a.lens, {a.config});
+    optics::applyCoatingPolicy(lens, optics::parseCoatingPolicy(a.coatings));
     flare_family::ParaxialCompareSettings s = a.settings;
     for (const std::string& g : a.ghosts) s.ghosts.push_back(optics::parseGhost(lens, g));
     const std::vector<double> angles = parseAngleRange(a.angles);
@@ -206,6 +209,10 @@ void registerFlareCommands(CLI::App& app) {
                                                         "image) against the Monte Carlo reference: energy and L1");
     cmp->add_option("--lens", compare.lens, "Lens file")->required()->check(CLI::ExistingFile);
     cmp->add_option("--config", compare.config, "Zemax configuration")->check(CLI::PositiveNumber);
+    cmp->add_option("--coatings", compare.coatings, "Lens coatings: auto (the file's, else a typical multilayer on every "
+                                      "glass-air surface), none, single (quarter-wave MgF2) or multi")
+        ->check(CLI::IsMember({"auto", "none", "single", "multi"}));
+
     cmp->add_option("--sun-deg", compare.sun, "Sun angles X,Y from the axis, degrees");
     cmp->add_option("--grid", compare.settings.grid, "GPU grid N x N per ghost")->check(CLI::Range(4, 256));
     cmp->add_option("--rays", compare.settings.rays, "Reference rays per ghost")->check(CLI::Range(1000L, 1000000000L));
@@ -235,6 +242,10 @@ void registerFlareCommands(CLI::App& app) {
                                                                 "the exact ray tracer (CPU) across sun angles");
     pc->add_option("--lens", par.lens, "Lens file")->required()->check(CLI::ExistingFile);
     pc->add_option("--config", par.config, "Zemax configuration")->check(CLI::PositiveNumber);
+    pc->add_option("--coatings", par.coatings, "Lens coatings: auto (the file's, else a typical multilayer on every "
+                                      "glass-air surface), none, single (quarter-wave MgF2) or multi")
+        ->check(CLI::IsMember({"auto", "none", "single", "multi"}));
+
     pc->add_option("--angles", par.angles, "Sun angles along x, degrees: FROM:TO:STEP or a comma list");
     pc->add_option("--top", par.settings.top, "How many of the brightest ghosts (paraxial estimate)")
         ->check(CLI::Range(1, 1000));

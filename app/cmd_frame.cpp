@@ -116,8 +116,9 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o, bool withSize) {
     cmd->add_option("--coating-offset-nm", f.coatingOffsetNm, "Added to the thickness of every coating layer (nm)")
         ->check(finiteNumber())
         ->check(CLI::Range(-500.0, 500.0));
-    cmd->add_option("--coatings", f.coatings, "Lens coatings: on (as the prescription) or off (bare surfaces)")
-        ->check(CLI::IsMember({"on", "off"}));
+    cmd->add_option("--coatings", f.coatings, "Lens coatings: auto (the file's, else a typical multilayer on every "
+                                              "glass-air surface), none (bare), single (quarter-wave MgF2) or multi")
+        ->check(CLI::IsMember({"auto", "none", "single", "multi", "on", "off"}));
     cmd->add_option("--flare-resolution", f.resolutionDivisor,
                     "Draw the ghosts at 1/N of the frame size and upsample (1, 2, 4 or 8; default 4)")
         ->check(CLI::IsMember({1, 2, 4, 8}));

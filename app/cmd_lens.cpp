@@ -1,15 +1,17 @@
-// flarelab lens info|draw|convert: the optics core on the command line.
+// flarelab lens info|draw|convert|list: the optics core on the command line.
 #include "commands.h"
 
 #include "capture/image_io.h"
 #include "core/error.h"
 #include "optics/ghosts.h"
+#include "optics/lens_catalogue.h"
 #include "optics/lens_draw.h"
 #include "optics/lens_io.h"
 #include "optics/paraxial.h"
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -28,8 +30,30 @@ void addLensArgs(CLI::App* cmd, LensArgs& a) {
     cmd->add_option("--config", a.config, "Zemax configuration (zoom position), 1-based")->check(CLI::PositiveNumber);
 }
 
+// One line per aspheric surface: its kind, terms and normalisation radius.
+std::vector<std::string> asphereLines(const optics::Lens& lens) {
+    std::vector<std::string> lines;
+    for (size_t i = 0; i < lens.surfaces.size(); ++i) {
+        const optics::Surface& s = lens.surfaces[i];
+        if (!s.isAspheric()) continue;
+        char text[256];
+        if (s.isExtended())
+            std::snprintf(text, sizeof(text), "surface %zu: %s, %zu terms of (r / %.6g mm)^%s, conic %.6g%s%s", i + 1,
+                          optics::surfaceKindLabel(s.kind), s.extendedTermsMm.size(), s.normRadiusMm,
+                          s.kind == optics::SurfaceKind::OddAsphere ? "i" : "2i", s.conic,
+                          s.radiusMm == 0.0 ? ", flat base" : "",
+                          optics::hasAxiconTerm(s) ? "; rho^1 term (a cone): left out of the paraxial values" : "");
+        else
+            std::snprintf(text, sizeof(text), "surface %zu: even asphere, r^2 .. r^16, conic %.6g%s", i + 1, s.conic,
+                          s.radiusMm == 0.0 ? ", flat base" : "");
+        lines.push_back(text);
+    }
+    return lines;
+}
+
 void printInfo(const optics::Lens& lens, bool json) {
     const optics::ParaxialResult p = optics::analyseParaxial(lens);
+    const std::vector<std::string> aspheres = asphereLines(lens);
     const size_t ghosts = optics::enumerateGhosts(lens).size();
     const int stop = lens.stopIndex();
     if (json) {
@@ -57,6 +81,9 @@ void printInfo(const optics::Lens& lens, bool json) {
         j["total_track_mm"] = p.totalTrackMm;
         j["has_dispersion"] = lens.hasDispersionData();
         j["ghosts"] = ghosts;
+        j["aspheric_surfaces"] = aspheres.size();
+        j["aspheres"] = aspheres;
+        j["notes"] = lens.notes;
         std::printf("%s\n", j.dump(2).c_str());
         return;
     }
@@ -81,6 +108,8 @@ void printInfo(const optics::Lens& lens, bool json) {
     std::printf("field of view:   %.2f deg diagonal (paraxial, rectilinear)\n", p.fieldOfViewDiagonalDeg);
     std::printf("dispersion:      %s\n", lens.hasDispersionData() ? "yes (Cauchy fit from nd, Vd)" : "no (constant nd)");
     std::printf("ghosts:          %zu two-bounce paths\n", ghosts);
+    for (const std::string& line : aspheres) std::printf("asphere:         %s\n", line.c_str());
+    for (const std::string& note : lens.notes) std::printf("note:            %s\n", note.c_str());
 }
 
 void registerDraw(CLI::App* lens) {
@@ -123,10 +152,55 @@ void registerDraw(CLI::App* lens) {
     });
 }
 
+void printCatalogue(const std::string& folder, bool json) {
+    const std::vector<optics::CatalogueEntry> entries = optics::readLensCatalogue(folder);
+    if (json) {
+        nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+        for (const optics::CatalogueEntry& e : entries) {
+            nlohmann::ordered_json j;
+            j["file"] = e.path;
+            if (e.ok()) {
+                j["name"] = e.name;
+                j["efl_mm"] = e.eflMm;
+                j["fnumber"] = e.fNumber;
+                j["surfaces"] = e.surfaces;
+                j["aspheric_surfaces"] = e.asphericSurfaces;
+                j["ghosts"] = e.ghosts;
+            } else {
+                j["error"] = e.error;
+            }
+            rows.push_back(j);
+        }
+        std::printf("%s\n", rows.dump(2).c_str());
+        return;
+    }
+    size_t nameWidth = 4, fileWidth = 4, refused = 0;
+    for (const optics::CatalogueEntry& e : entries) {
+        nameWidth = std::max(nameWidth, std::min<size_t>(e.name.size(), 48));
+        fileWidth = std::max(fileWidth, e.path.size());
+    }
+    std::printf("%-*s  %-*s %10s %7s %8s %9s %6s\n", int(nameWidth), "name", int(fileWidth), "file", "EFL_mm", "f/#",
+                "surfaces", "aspheres", "ghosts");
+    for (const optics::CatalogueEntry& e : entries) {
+        if (!e.ok()) {
+            ++refused;
+            continue;
+        }
+        std::printf("%-*.*s  %-*s %10.3f %7.2f %8d %9d %6d\n", int(nameWidth), int(nameWidth), e.name.c_str(),
+                    int(fileWidth), e.path.c_str(), e.eflMm, e.fNumber, e.surfaces, e.asphericSurfaces, e.ghosts);
+    }
+    if (refused > 0) {
+        std::printf("\nrefused (%zu):\n", refused);
+        for (const optics::CatalogueEntry& e : entries)
+            if (!e.ok()) std::printf("  %s\n", e.error.c_str());
+    }
+    std::printf("%zu lens files, %zu read, %zu refused\n", entries.size(), entries.size() - refused, refused);
+}
+
 } // namespace
 
 void registerLensCommands(CLI::App& app) {
-    CLI::App* lens = app.add_subcommand("lens", "Lens prescriptions: info, draw, convert");
+    CLI::App* lens = app.add_subcommand("lens", "Lens prescriptions: info, draw, convert, list");
     lens->require_subcommand(1);
 
     auto info = std::make_shared<LensArgs>();
@@ -150,6 +224,14 @@ void registerLensCommands(CLI::App& app) {
     });
 
     registerDraw(lens);
+
+    auto listDir = std::make_shared<std::string>();
+    auto listJson = std::make_shared<bool>(false);
+    CLI::App* listCmd = lens->add_subcommand("list", "Every lens file under a folder: name, EFL, f-number, surfaces, "
+                                                     "aspheres, ghosts, sorted by focal length (refused files last)");
+    listCmd->add_option("folder", *listDir, "Folder to read (recursively)")->required();
+    listCmd->add_flag("--json", *listJson, "Print one JSON array");
+    listCmd->callback([listDir, listJson] { printCatalogue(*listDir, *listJson); });
 
 }
 

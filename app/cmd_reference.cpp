@@ -7,6 +7,7 @@
 #include "capture/image_io.h"
 #include "core/error.h"
 #include "core/text_file.h"
+#include "optics/coating.h"
 #include "optics/lens_io.h"
 #include "optics/reference.h"
 
@@ -22,7 +23,7 @@ namespace fl::app {
 namespace {
 
 struct ReferenceArgs {
-    std::string lens, out, sun = "0,0", report;
+    std::string lens, out, sun = "0,0", report, coatings = "auto";
     std::vector<std::string> ghosts;
     int config = 1, threads = 0, blades = 0, top = 10;
     long rays = 20000;
@@ -40,7 +41,8 @@ void parsePair(const std::string& text, double& x, double& y) {
 
 void runReference(const ReferenceArgs& a) {
     if (std::filesystem::path(a.out).extension() != ".exr") throwUserError(a.out + ": the output must be an .exr file");
-    const optics::Lens lens = optics::readLens(a.lens, {a.config});
+    optics::Lens lens = optics::readLens(a.lens, {a.config});
+    optics::applyCoatingPolicy(lens, optics::parseCoatingPolicy(a.coatings));
     optics::ReferenceSettings s;
     parsePair(a.sun, s.sunXDeg, s.sunYDeg);
     s.sunDiameterDeg = a.sunDiameterDeg;
@@ -130,6 +132,10 @@ void registerReferenceCommands(CLI::App& app) {
     CLI::App* g = ref->add_subcommand("ghosts", "Monte Carlo ghost reference image of a lens and a sun");
     g->add_option("--lens", a->lens, "Lens file")->required();
     g->add_option("--config", a->config, "Zemax configuration")->check(CLI::PositiveNumber);
+    g->add_option("--coatings", a->coatings, "Lens coatings: auto (the file's, else a typical multilayer on every "
+                                      "glass-air surface), none, single (quarter-wave MgF2) or multi")
+        ->check(CLI::IsMember({"auto", "none", "single", "multi"}));
+
     g->add_option("--sun-deg", a->sun, "Sun angles from the axis in x and y, degrees: X,Y")->required();
     g->add_option("--sun-diameter-deg", a->sunDiameterDeg, "Angular diameter of the sun disk (0.53)");
     g->add_option("--rays", a->rays, "Rays per path (each ghost and the direct path)")->check(CLI::PositiveNumber);

@@ -29,7 +29,7 @@ struct FlareOptions {
     bool stats = false;             // --flare-stats: per-ghost plan table
     int resolutionDivisor = 4;      // --flare-resolution: ghosts drawn at 1/N of the frame size
     double coatingOffsetNm = 0.0;   // --coating-offset-nm: added to every coating layer's thickness
-    std::string coatings = "on";    // --coatings off: bare surfaces (Fresnel reflection only)
+    std::string coatings = "auto";  // --coatings auto|none|single|multi (optics/coating.h CoatingPolicy)
     std::string parts = "auto";     // --flare: ghosts,starburst,screen,anamorphic (auto: all but anamorphic,
                                     // which is on only for anamorphic lenses)
 };

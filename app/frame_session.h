@@ -10,6 +10,7 @@
 #include "flare_family/flare_family.h"
 #include "core/text_file.h"
 #include "core/error.h"
+#include "optics/coating.h"
 #include "optics/paraxial.h"
 #include "optics/ghosts.h"
 #include "optics/lens_io.h"
@@ -55,9 +56,7 @@ struct FlareHook {
             return;
         optics::Lens lens = optics::readLens(f.lens, {f.config});
         lens.coatingThicknessOffsetNm = f.coatingOffsetNm;
-        if (f.coatings == "off")
-            for (optics::Surface& surface : lens.surfaces)
-                surface.coating = {};
+        optics::applyCoatingPolicy(lens, optics::parseCoatingPolicy(f.coatings));
         flare_family::FlareFamilySettings familySettings;
         familySettings.anamorphic = flare_family::defaultAnamorphic(lens);
         if (f.parts != "auto") {

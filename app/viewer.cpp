@@ -12,6 +12,7 @@
 #include "core/error.h"
 #include "core/paths.h"
 #include "core/text_file.h"
+#include "optics/lens_catalogue.h"
 #include "scene/exposure.h"
 
 #define GLFW_INCLUDE_NONE
@@ -77,7 +78,7 @@ struct ViewArgs {
     ViewerExtras extras;
     uint32_t maxFrames = 0;
     bool noVsync = false, noOverlay = false;
-    std::string screenshot, keys, script;
+    std::string screenshot, keys, script, lensDir;
 };
 
 // Sets the flare up again from `o` (a new lens, or changed options); on a mistake (a lens file being edited,
@@ -123,17 +124,15 @@ void setUpFlare(FrameOptions& o, const FrameOptions& previous, bool sameLens, Vi
     flare.attach(session);
 }
 
-std::string nextLensOf(const std::string& current) {
-    std::error_code ec;
-    std::vector<std::string> lenses;
-    for (const auto& e : std::filesystem::directory_iterator(dataDir() / "lenses", ec))
-        if (e.path().extension() == ".lens")
-            lenses.push_back(e.path().string());
-    std::sort(lenses.begin(), lenses.end());
+// The lens file `step` (+1 or -1) after `current` among the lens files of `folder` ("" : lenses/), in a loop.
+std::string nextLensOf(const std::string& current, const std::string& folder, int step) {
+    const std::vector<std::string> lenses = optics::lensFilesIn(folder.empty() ? dataDir() / "lenses" : std::filesystem::path(folder));
     if (lenses.empty())
         return current;
-    auto it = std::find(lenses.begin(), lenses.end(), current);
-    return (it == lenses.end() || it + 1 == lenses.end()) ? lenses.front() : *(it + 1);
+    const auto it = std::find(lenses.begin(), lenses.end(), current);
+    const long n = long(lenses.size());
+    const long at = it == lenses.end() ? (step > 0 ? -1 : 0) : long(it - lenses.begin());
+    return lenses[size_t(((at + step) % n + n) % n)];
 }
 
 void installCallbacks(GLFWwindow* window, ViewState* state) {
@@ -292,7 +291,7 @@ void runView(const ViewArgs& args) {
         if (state.nextLens || changed || state.reinitFlare) {
             const FrameOptions previous = lensOptions;
             if (state.nextLens)
-                lensOptions.flare.lens = nextLensOf(lensOptions.flare.lens);
+                lensOptions.flare.lens = nextLensOf(lensOptions.flare.lens, args.lensDir, state.lensStep);
             setUpFlare(lensOptions, previous, !state.nextLens, state, session, settings, flareHook);
             state.nextLens = state.reinitFlare = false;
             lensTime = std::filesystem::last_write_time(lensOptions.flare.lens, ec);
@@ -390,6 +389,8 @@ void registerViewCommand(CLI::App& app) {
     view->add_option("--keys", a.keys, "Simulated key presses, one a frame, e.g. V,V,Right,N,Shift+N,C (for scripted "
                                        "checks; H in the viewer lists every key)");
     view->add_flag("--no-overlay", a.noOverlay, "Start with the overlay hidden (O toggles it)");
+    view->add_option("--lens-dir", a.lensDir, "Folder of lens files the L / Shift+L keys walk (default lenses/)")
+        ->check(CLI::ExistingDirectory);
     view->callback([] { runView(a); });
 }
 

@@ -36,7 +36,7 @@ const std::vector<std::string>& viewerHelpLines() {
         "K / Shift+K aperture blades",
         "U / Shift+U blade curvature +-0.05",
         "I / Shift+I coating offset +-10 nm",
-        "Y           coatings on/off",
+        "Y           coatings auto/none/single/multi",
         "G / Shift+G ray grid (adaptive, 8..128)",
         "Z / Shift+Z wavelengths (auto, 1..16)",
         "X / Shift+X culling threshold x10 / /10",
@@ -44,7 +44,7 @@ const std::vector<std::string>& viewerHelpLines() {
         ", / .       move the wipe (Ctrl+mouse)",
         "+ / -       exposure +-0.5 EV",
         "T           next tone mapper",
-        "L           next lens of lenses/",
+        "L / Shift+L next / previous lens of --lens-dir",
         "R           reload shaders",
         "P           screenshot (PNG)",
         "Esc         quit",
@@ -149,7 +149,9 @@ bool flareOptionKey(int key, bool shift, ViewState& st, const FlareHook& flare, 
         std::snprintf(text, sizeof(text), "coating offset %+.0f nm", f.coatingOffsetNm);
         break;
     case GLFW_KEY_Y:
-        f.coatings = f.coatings == "off" ? "on" : "off";
+        f.coatings = f.coatings == "auto" || f.coatings == "on" ? "none"
+                     : f.coatings == "none" || f.coatings == "off" ? "single"
+                     : f.coatings == "single" ? "multi" : "auto";
         std::snprintf(text, sizeof(text), "coatings %s", f.coatings.c_str());
         break;
     case GLFW_KEY_G:
@@ -186,7 +188,10 @@ void handleKey(int key, int mods, ViewState& st, render::Session& session, rende
     case GLFW_KEY_F1: st.help = !st.help; break;
     case GLFW_KEY_O: st.overlay = !st.overlay; break;
     case GLFW_KEY_C: st.crossSection = !st.crossSection; break;
-    case GLFW_KEY_L: st.nextLens = true; break;
+    case GLFW_KEY_L:
+        st.nextLens = true;
+        st.lensStep = shift ? -1 : 1;
+        break;
     case GLFW_KEY_T: settings.tonemapper = render::Tonemapper((int(settings.tonemapper) + 1) % 3); break;
     case GLFW_KEY_EQUAL:
     case GLFW_KEY_KP_ADD:

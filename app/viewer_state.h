@@ -11,6 +11,7 @@ namespace fl::app {
 
 struct ViewState {
     bool reloadRequested = false, screenshotRequested = false, nextLens = false;
+    int lensStep = 1;                  // L: the next lens file of --lens-dir (+1), Shift+L the previous (-1)
     bool reinitFlare = false;          // a flare option changed: set the flare up again
     bool overlay = true, help = false, crossSection = false;
     GhostBrowser browser;

@@ -32,6 +32,31 @@ uint globalInvocation() {
 
 float apertureValue(vec2 stopCoord) { return flareApertureAt(apertureSdf, stopCoord); }
 
+// The extended asphere's sum A_i x^i (derivative false) or sum i A_i x^(i-1) (true), by Horner's rule from
+// the highest block down; blocks past the count hold zeros, and the loop has constant bounds so that every
+// index is a constant once unrolled (no dynamically indexed copy of the surface).
+float extendedPolynomial(FlareSurface s, float x, bool derivative) {
+    int blocks = (int(s.extended.y) + 3) / 4;
+    float sum = 0.0;
+    for (int b = FL_SURFACE_MAX_TERMS / 4 - 1; b >= 0; --b) {
+        if (b >= blocks) continue;
+        vec4 a = s.terms[b];
+        float i0 = float(4 * b + 1);
+        if (derivative) {
+            sum = sum * x + (i0 + 3.0) * a.w;
+            sum = sum * x + (i0 + 2.0) * a.z;
+            sum = sum * x + (i0 + 1.0) * a.y;
+            sum = sum * x + i0 * a.x;
+        } else {
+            sum = (sum + a.w) * x;
+            sum = (sum + a.z) * x;
+            sum = (sum + a.y) * x;
+            sum = (sum + a.x) * x;
+        }
+    }
+    return sum;
+}
+
 float sagOf(FlareSurface s, float r2) {
     float c = s.geometry.y;
     float k = s.kind.x == FL_SURFACE_ASPHERE ? s.geometry.z : 0.0;
@@ -42,11 +67,16 @@ float sagOf(FlareSurface s, float r2) {
         float p = r2;
         for (int i = 0; i < 4; ++i, p *= r2) z += s.asphere0[i] * p;
         for (int i = 0; i < 4; ++i, p *= r2) z += s.asphere1[i] * p;
+        if (s.extended.y > 0.0) {
+            float rho2 = r2 * s.extended.x * s.extended.x;
+            z += extendedPolynomial(s, s.extended.z == 1.0 ? sqrt(rho2) : rho2, false);
+        }
     }
     return z;
 }
 
-// d sag / d r, divided by r (finite at r = 0).
+// d sag / d r, divided by r (finite at r = 0, except for an odd asphere's rho^1 term, a cone: there r is
+// kept above 1e-12 R, so that the normal (-k x, -k y, 1) stays finite and tends to the cone's).
 float sagSlopeOverR(FlareSurface s, float r2) {
     float c = s.geometry.y;
     float k = s.kind.x == FL_SURFACE_ASPHERE ? s.geometry.z : 0.0;
@@ -56,6 +86,18 @@ float sagSlopeOverR(FlareSurface s, float r2) {
         float p = 1.0; // d/dr a_i r^(2i) / r = 2i a_i r^(2i-2)
         for (int i = 0; i < 4; ++i, p *= r2) slope += 2.0 * float(i + 1) * s.asphere0[i] * p;
         for (int i = 0; i < 4; ++i, p *= r2) slope += 2.0 * float(i + 5) * s.asphere1[i] * p;
+        if (s.extended.y > 0.0) {
+            float invR = s.extended.x;
+            float rho2 = r2 * invR * invR;
+            if (s.extended.z == 1.0) {
+                // d/dr sum A_i rho^i / r = (sum i A_i rho^(i-1)) / (R r)
+                float rho = max(sqrt(rho2), 1e-12);
+                slope += extendedPolynomial(s, rho, true) * invR * invR / rho;
+            } else {
+                // d/dr sum A_i rho^(2i) / r = 2 (sum i A_i rho^(2i-2)) / R^2
+                slope += 2.0 * extendedPolynomial(s, rho2, true) * invR * invR;
+            }
+        }
     }
     return slope;
 }
@@ -98,7 +140,8 @@ bool intersectSurface(FlareSurface s, vec3 pWorld, vec3 d, out float t, out vec3
         normal = normalize(vec3(-c * h.x, -c * h.y, 1.0 - c * h.z));
         return true;
     }
-    // Even asphere: Newton on z(t) - sag(r(t)) from the base sphere (bounded iterations, as the CPU tracer).
+    // Aspheres (even, extended, odd): Newton on z(t) - sag(r(t)) from the base sphere or, for a flat base, the
+    // vertex plane (bounded iterations, as the CPU tracer).
     if (!intersectSphere(c, p, d, t)) {
         if (d.z == 0.0) return false;
         t = -p.z / d.z;

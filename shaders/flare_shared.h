@@ -34,6 +34,8 @@ using uvec4 = glm::uvec4;
 #define FL_SURFACE_FLAT 1
 #define FL_SURFACE_ASPHERE 2
 #define FL_SURFACE_STOP 3
+// Terms of an extended (XASPHERE) or extended odd (XOSPHERE) asphere a surface holds (optics kMaxExtendedTerms).
+#define FL_SURFACE_MAX_TERMS 32
 
 // Debug views (FlareFrame.config.w).
 #define FL_FLARE_VIEW_BEAUTY 0   // physical light (also `flare` and `ghost:A,B`, which differ in what is drawn)
@@ -47,8 +49,12 @@ struct FlareSurface {
     vec4 asphere0;   // coefficients of r^2, r^4, r^6, r^8
     vec4 asphere1;   // r^10 .. r^16
     vec4 kind;       // x: FL_SURFACE_*, y: 1 when coated (a refraction between equal media still counts)
+    // FL_SURFACE_ASPHERE only, added to the even polynomial: sum A_i x^i, x = rho (odd) or rho^2 (even),
+    // rho = r / R with R the upload's normalisation radius (the clear aperture's, so rho^i stays in float range).
+    vec4 extended;   // x: 1 / R (1/mm), y: term count (0: none), z: 1 odd powers of rho, 2 even powers
+    vec4 terms[FL_SURFACE_MAX_TERMS / 4]; // A_1 .. A_32 (mm); zero past the count
 };
-FL_CHECK_SIZE(FlareSurface, 64);
+FL_CHECK_SIZE(FlareSurface, 64 + 16 + 16 * (FL_SURFACE_MAX_TERMS / 4));
 
 struct FlareLensHeader {
     uvec4 counts;            // x: surfaces, y: ghosts, z: wavelengths, w: stop index (0xffffffff: none)

@@ -174,7 +174,7 @@ CaptureScript parseCaptureScript(const JsonValue& root, const std::string& path)
     CaptureScript s;
     s.path = path;
     expect(c, root, JsonValue::Type::Object, "the script");
-    checkKeys(c, root, {"scene", "lens", "lens_config", "width", "height", "frames", "fps", "ev100", "gltf_camera",
+    checkKeys(c, root, {"scene", "lens", "lens_config", "lens_coatings", "width", "height", "frames", "fps", "ev100", "gltf_camera",
                         "output", "camera", "sun", "lens_keys", "shots", "comment"},
               "the script");
     const JsonValue* scene = root.find("scene");
@@ -185,6 +185,12 @@ CaptureScript parseCaptureScript(const JsonValue& root, const std::string& path)
         s.lensPath = resolveFile(c, *v, "lens");
     if (const JsonValue* v = root.find("lens_config"))
         s.lensConfig = integer(c, *v, "lens_config", 1, 1000);
+    if (const JsonValue* v = root.find("lens_coatings")) {
+        expect(c, *v, JsonValue::Type::String, "lens_coatings");
+        if (v->string != "auto" && v->string != "none" && v->string != "single" && v->string != "multi")
+            c.fail(v->line, "lens_coatings: \"" + v->string + "\" is not one of auto, none, single, multi");
+        s.lensCoatings = v->string;
+    }
     if (const JsonValue* v = root.find("width"))
         s.width = integer(c, *v, "width", 16, 16384);
     if (const JsonValue* v = root.find("height"))

@@ -42,6 +42,7 @@ struct CaptureScript {
     std::string scenePath;        // resolved against the script's folder
     std::string lensPath;         // "" : no lens flare
     int lensConfig = 1;
+    std::string lensCoatings;     // auto | none | single | multi (optics/coating.h); "": the command line's
     int width = 1280, height = 720;
     int frameCount = 1;
     double fps = 24.0;

@@ -59,10 +59,28 @@ uint32_t surfaceKind(const optics::Surface& s) {
     switch (s.kind) {
     case optics::SurfaceKind::Spherical: return s.radiusMm == 0.0 ? FL_SURFACE_FLAT : FL_SURFACE_SPHERICAL;
     case optics::SurfaceKind::Flat: return FL_SURFACE_FLAT;
-    case optics::SurfaceKind::Asphere: return FL_SURFACE_ASPHERE;
+    case optics::SurfaceKind::Asphere:
+    case optics::SurfaceKind::ExtendedAsphere:
+    case optics::SurfaceKind::OddAsphere: return FL_SURFACE_ASPHERE;
     case optics::SurfaceKind::Stop: return FL_SURFACE_STOP;
     }
     return FL_SURFACE_FLAT;
+}
+
+static_assert(optics::kMaxExtendedTerms <= FL_SURFACE_MAX_TERMS, "the GPU surface holds fewer terms than the model");
+
+// An extended asphere's terms, renormalised to the clear aperture R' (A_i' = A_i (R' / R)^(p i), p = 1 odd,
+// 2 even): the same surface, but rho' stays near 1 inside the aperture, so that rho'^i neither overflows nor
+// vanishes in float (a patent's R = 1 mm with r = 30 mm and 16 even terms would give 30^32).
+void setExtendedTerms(const optics::Surface& s, gpu::FlareSurface& g) {
+    if (!s.isExtended())
+        return;
+    const double normMm = s.semiApertureMm;
+    const double power = s.kind == optics::SurfaceKind::OddAsphere ? 1.0 : 2.0;
+    const double ratio = normMm / s.normRadiusMm;
+    for (size_t i = 0; i < s.extendedTermsMm.size(); ++i)
+        g.terms[i / 4][int(i % 4)] = float(s.extendedTermsMm[i] * std::pow(ratio, power * double(i + 1)));
+    g.extended = glm::vec4(float(1.0 / normMm), float(s.extendedTermsMm.size()), float(power), 0.0f);
 }
 
 } // namespace
@@ -86,6 +104,7 @@ LensUpload buildLensUpload(const optics::Lens& lens, const std::vector<optics::G
             g.asphere1[k] = float(s.asphereCoefficients[size_t(k + 4)]);
         }
         g.kind = glm::vec4(float(kind), s.coating.kind != optics::CoatingKind::None ? 1.0f : 0.0f, 0.0f, 0.0f);
+        setExtendedTerms(s, g);
         up.surfaces.push_back(g);
     }
     const optics::SpectralSamples spectrum = optics::spectralSamples(wavelengths);

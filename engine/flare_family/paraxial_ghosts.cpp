@@ -2,6 +2,7 @@
 
 #include "flare/flare_lens.h"
 #include "optics/coating.h"
+#include "optics/paraxial.h"
 #include "optics/spectrum.h"
 
 #include <algorithm>
@@ -11,11 +12,7 @@ namespace fl::flare_family {
 
 namespace {
 
-double paraxialCurvature(const optics::Surface& s) {
-    double c = s.curvature();
-    if (s.kind == optics::SurfaceKind::Asphere) c += 2.0 * s.asphereCoefficients[0];
-    return c;
-}
+using optics::paraxialCurvature;
 
 struct Ray {
     double y = 0.0, u = 0.0;

@@ -5,6 +5,7 @@ target_sources(flarelab_optics PRIVATE
     coating.cpp
     ghosts.cpp
     lens.cpp
+    lens_catalogue.cpp
     lens_draw.cpp
     lens_io.cpp
     lens_io_csv.cpp

@@ -1,5 +1,7 @@
 #include "optics/coating.h"
 
+#include "core/error.h"
+
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -124,6 +126,56 @@ double surfaceReflectance(const Lens& lens, int surface, bool fromImageSide, dou
     }
     if (layers.size() == 1) return singleLayerReflectance(n0, layers[0].index, layers[0].thicknessNm, n2, cosIncident, wavelengthNm);
     return multilayerReflectance(n0, layers, n2, cosIncident, wavelengthNm);
+}
+
+CoatingPolicy parseCoatingPolicy(const std::string& text) {
+    if (text == "auto" || text == "on") return CoatingPolicy::Auto;
+    if (text == "none" || text == "off") return CoatingPolicy::None;
+    if (text == "single") return CoatingPolicy::Single;
+    if (text == "multi") return CoatingPolicy::Multi;
+    throwUserError("--coatings: unknown value '" + text + "' (auto, none, single, multi)");
+}
+
+const char* coatingPolicyName(CoatingPolicy policy) {
+    switch (policy) {
+    case CoatingPolicy::Auto: return "auto";
+    case CoatingPolicy::None: return "none";
+    case CoatingPolicy::Single: return "single";
+    case CoatingPolicy::Multi: return "multi";
+    }
+    return "?";
+}
+
+Coating typicalMultilayerCoating(double glassIndex, bool airBefore) {
+    const double l0 = kTypicalMultilayerDesignNm;
+    const double n1 = 1.38, n2 = 2.05, n3 = n1 * std::sqrt(glassIndex);
+    Coating c;
+    c.kind = CoatingKind::Multilayer;
+    c.layers = {{n1, l0 / (4.0 * n1)}, {n2, l0 / (2.0 * n2)}, {n3, l0 / (4.0 * n3)}};
+    if (!airBefore) std::reverse(c.layers.begin(), c.layers.end());
+    return c;
+}
+
+void applyCoatingPolicy(Lens& lens, CoatingPolicy policy) {
+    for (size_t i = 0; i < lens.surfaces.size(); ++i) {
+        Surface& s = lens.surfaces[i];
+        if (policy == CoatingPolicy::None) {
+            s.coating = {};
+            continue;
+        }
+        const bool airBefore = lens.mediumBefore(int(i)).isAir(), airAfter = s.mediumAfter.isAir();
+        if (s.isStop() || airBefore == airAfter) continue; // the stop, cemented or air-air surfaces
+        if (policy == CoatingPolicy::Auto && s.coating.kind != CoatingKind::None) continue;
+        if (policy == CoatingPolicy::Single) {
+            s.coating = Coating{};
+            s.coating.kind = CoatingKind::SingleLayer;
+            s.coating.designWavelengthNm = 550.0;
+            s.coating.layerIndex = 1.38;
+        } else {
+            const Medium& glass = airBefore ? s.mediumAfter : lens.mediumBefore(int(i));
+            s.coating = typicalMultilayerCoating(glass.iorAt(kTypicalMultilayerDesignNm), airBefore);
+        }
+    }
 }
 
 } // namespace fl::optics

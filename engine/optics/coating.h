@@ -9,6 +9,8 @@
 
 #include "optics/lens.h"
 
+#include <string>
+
 namespace fl::optics {
 
 // cosIncident: cosine of the angle of incidence in medium n0 (0..1].
@@ -34,5 +36,31 @@ std::vector<CoatingLayer> coatingLayers(const Coating& coating, const Medium& be
 // Reflectance of surface i's interface for light arriving from the object side (fromImageSide false) or
 // from the image side, at the given wavelength and angle of incidence.
 double surfaceReflectance(const Lens& lens, int surface, bool fromImageSide, double cosIncident, double wavelengthNm);
+
+// Which coatings a lens is drawn with (--coatings):
+//  Auto   each surface keeps the file's coating; an uncoated glass-air surface gets the typical multilayer
+//         (Zemax and pbrt files carry no coatings, and bare glass reflects some 4-5 % at every surface:
+//         ten to a hundred times the ghosts of the multi-coated lens such a file describes);
+//  None   bare surfaces everywhere (Fresnel reflection only);
+//  Single every glass-air surface a quarter-wave MgF2 layer at 550 nm (the CSV lenses' kind of coating);
+//  Multi  every glass-air surface the typical multilayer stack (typicalMultilayerCoating).
+// Cemented (glass-glass) and air-air surfaces are left as the file has them in every policy but None.
+enum class CoatingPolicy { Auto, None, Single, Multi };
+// "auto", "none", "single", "multi" (and the older "on" = auto, "off" = none); throws UserError otherwise.
+CoatingPolicy parseCoatingPolicy(const std::string& text);
+const char* coatingPolicyName(CoatingPolicy policy);
+void applyCoatingPolicy(Lens& lens, CoatingPolicy policy);
+
+// The typical broadband multilayer anti-reflection coating, the quarter-half-quarter stack (Macleod,
+// Thin-Film Optical Filters, 4th ed. 2010, ch. 4): from the air side MgF2 (n1 = 1.38) a quarter wave, a
+// high-index layer (ZrO2, 2.05) a half wave, and a medium-index layer of n3 = n1 sqrt(ns) a quarter wave,
+// all at 520 nm, ns the glass's index there. At the design wavelength the half wave is an absentee layer
+// and the two quarter waves reflect ((n3^2 - ns n1^2) / (n3^2 + ns n1^2))^2 = 0; the half wave flattens R
+// across the visible (mean 0.25-0.4 % over 420-680 nm on glasses of index 1.45-2.0, about 1.1-1.4 % at
+// 45 degrees). A fixed medium layer (Al2O3, 1.63) would leave high-index glass worse off than one MgF2
+// layer; real coaters pick the material (or a mixture) for the glass. `airBefore`: the air is on the object
+// side of the surface (layers are listed object side first).
+Coating typicalMultilayerCoating(double glassIndex, bool airBefore);
+constexpr double kTypicalMultilayerDesignNm = 520.0;
 
 } // namespace fl::optics

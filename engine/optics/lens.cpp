@@ -60,6 +60,19 @@ void validateLens(const Lens& lens, const std::string& where) {
             fail(i, "index of refraction must be between 1 and 4 (mirrors are not supported)");
         if (s.mediumAfter.abbeVd < 0.0) fail(i, "Abbe number must be >= 0");
         if (s.kind == SurfaceKind::Spherical && s.radiusMm == 0.0) fail(i, "spherical surface with radius 0");
+        if (!std::isfinite(s.conic)) fail(i, "non-finite conic");
+        for (double a : s.asphereCoefficients)
+            if (!std::isfinite(a)) fail(i, "non-finite asphere coefficient");
+        if (s.isExtended()) {
+            if (!(s.normRadiusMm > 0.0) || !std::isfinite(s.normRadiusMm))
+                fail(i, "the normalisation radius of an extended asphere must be > 0");
+            if (s.extendedTermsMm.empty() || s.extendedTermsMm.size() > size_t(kMaxExtendedTerms))
+                fail(i, "an extended asphere needs 1.." + std::to_string(kMaxExtendedTerms) + " terms");
+            for (double a : s.extendedTermsMm)
+                if (!std::isfinite(a)) fail(i, "non-finite extended asphere term");
+        } else if (!s.extendedTermsMm.empty() || s.normRadiusMm != 0.0) {
+            fail(i, "extended asphere terms on a surface of another kind");
+        }
         if ((s.kind == SurfaceKind::Flat || s.isStop()) && s.radiusMm != 0.0) fail(i, "flat surface with a radius");
         if (s.isStop() && s.mediumAfter != lens.mediumBefore(static_cast<int>(i)))
             fail(i, "the medium must not change at the aperture stop");
@@ -76,19 +89,70 @@ void validateLens(const Lens& lens, const std::string& where) {
         throwUserError(where + ": sensor size must be > 0");
 }
 
+namespace {
+
+// The extended polynomial by Horner's rule in rho (odd) or rho^2 (extended): sum A_i rho^(step i).
+double extendedSum(const Surface& s, double rho) {
+    const double x = s.kind == SurfaceKind::OddAsphere ? rho : rho * rho;
+    double sum = 0.0;
+    for (size_t i = s.extendedTermsMm.size(); i-- > 0;) sum = (sum + s.extendedTermsMm[i]) * x;
+    return sum;
+}
+
+// d/d rho of extendedSum: sum step i A_i rho^(step i - 1).
+double extendedSumDerivative(const Surface& s, double rho) {
+    const bool odd = s.kind == SurfaceKind::OddAsphere;
+    const double x = odd ? rho : rho * rho;
+    double sum = 0.0; // sum i A_i x^(i-1)
+    for (size_t i = s.extendedTermsMm.size(); i-- > 0;) sum = sum * x + double(i + 1) * s.extendedTermsMm[i];
+    return odd ? sum : 2.0 * rho * sum; // d x / d rho = 2 rho for the even form
+}
+
+} // namespace
+
 double surfaceSagMm(const Surface& s, double rMm) {
+    if (s.kind == SurfaceKind::Flat || s.isStop()) return 0.0;
     const double c = s.curvature();
     const double r2 = rMm * rMm;
-    if (s.kind == SurfaceKind::Flat || s.isStop()) return 0.0;
-    const double k = s.kind == SurfaceKind::Asphere ? s.conic : 0.0;
+    const double k = s.isAspheric() ? s.conic : 0.0;
     const double root = 1.0 - (1.0 + k) * c * c * r2;
     if (root < 0.0) return std::numeric_limits<double>::quiet_NaN();
     double z = c * r2 / (1.0 + std::sqrt(root));
     if (s.kind == SurfaceKind::Asphere) {
         double rp = r2;
         for (int i = 0; i < kAsphereTerms; ++i, rp *= r2) z += s.asphereCoefficients[static_cast<size_t>(i)] * rp;
+    } else if (s.isExtended()) {
+        z += extendedSum(s, std::abs(rMm) / s.normRadiusMm);
     }
     return z;
+}
+
+double surfaceSagSlope(const Surface& s, double rMm) {
+    if (s.kind == SurfaceKind::Flat || s.isStop()) return 0.0;
+    const double c = s.curvature();
+    const double k = s.isAspheric() ? s.conic : 0.0;
+    const double root = 1.0 - (1.0 + k) * c * c * rMm * rMm;
+    double slope = root > 0.0 ? c * rMm / std::sqrt(root) : INFINITY;
+    if (s.kind == SurfaceKind::Asphere) {
+        double rp = rMm; // d/dr a_i r^(2i) = 2i a_i r^(2i-1)
+        for (int i = 0; i < kAsphereTerms; ++i, rp *= rMm * rMm)
+            slope += 2.0 * (i + 1) * s.asphereCoefficients[static_cast<size_t>(i)] * rp;
+    } else if (s.isExtended()) {
+        slope += extendedSumDerivative(s, rMm / s.normRadiusMm) / s.normRadiusMm;
+    }
+    return slope;
+}
+
+const char* surfaceKindLabel(SurfaceKind kind) {
+    switch (kind) {
+    case SurfaceKind::Spherical: return "spherical";
+    case SurfaceKind::Flat: return "flat";
+    case SurfaceKind::Asphere: return "even asphere";
+    case SurfaceKind::Stop: return "stop";
+    case SurfaceKind::ExtendedAsphere: return "extended asphere";
+    case SurfaceKind::OddAsphere: return "extended odd asphere";
+    }
+    return "?";
 }
 
 } // namespace fl::optics

@@ -18,6 +18,10 @@ enum class SurfaceKind {
     Flat,      // plane, no power
     Asphere,   // even asphere: base curvature, conic, coefficients of r^2 .. r^16
     Stop,      // the aperture stop: a flat opening, does not refract or reflect
+    // Extended aspheres (Zemax OpticStudio "Extended Asphere" XASPHERE and "Extended Odd Asphere"
+    // XOSPHERE): base curvature, conic and N terms A_i of the normalised radius rho = r / R:
+    ExtendedAsphere, // sum A_i rho^(2i), i = 1..N (even powers only)
+    OddAsphere,      // sum A_i rho^i, i = 1..N (every power: rho^1 is a cone, an axicon at the vertex)
 };
 
 enum class CoatingKind { None, SingleLayer, Multilayer };
@@ -41,12 +45,17 @@ struct Coating {
 };
 
 constexpr int kAsphereTerms = 8; // coefficients of r^2, r^4, ..., r^16
+// Terms of an extended asphere: the GPU surface holds this many (FL_SURFACE_MAX_TERMS in flare_shared.h).
+constexpr int kMaxExtendedTerms = 32;
 
 struct Surface {
     SurfaceKind kind = SurfaceKind::Spherical;
     double radiusMm = 0.0;     // signed radius of curvature; + = centre toward the sensor; 0 for flat/stop
-    double conic = 0.0;        // asphere only
+                               // and for an asphere on a flat base
+    double conic = 0.0;        // aspheres only
     std::array<double, kAsphereTerms> asphereCoefficients{}; // asphere only: r^2, r^4, ... r^16 (mm^(1-2i))
+    double normRadiusMm = 0.0; // extended aspheres: normalisation radius R of rho = r / R
+    std::vector<double> extendedTermsMm; // extended aspheres: A_1 .. A_N (mm, rho is dimensionless)
     double thicknessMm = 0.0;  // axial distance to the next vertex (last surface: the prescription's gap)
     Medium mediumAfter;        // medium between this surface and the next
     double semiApertureMm = 0.0; // clear semi-aperture (the stop's opening radius for the stop)
@@ -55,6 +64,9 @@ struct Surface {
 
     double curvature() const { return radiusMm == 0.0 ? 0.0 : 1.0 / radiusMm; }
     bool isStop() const { return kind == SurfaceKind::Stop; }
+    bool isExtended() const { return kind == SurfaceKind::ExtendedAsphere || kind == SurfaceKind::OddAsphere; }
+    // Any polynomial departure from the base conic (even, extended or odd asphere).
+    bool isAspheric() const { return kind == SurfaceKind::Asphere || isExtended(); }
 };
 
 struct Lens {
@@ -88,7 +100,12 @@ struct Lens {
 // indices >= 1): throws UserError prefixed with `where`.
 void validateLens(const Lens& lens, const std::string& where);
 
-// Sag of a surface at radial distance r (mm); NaN outside the domain of a conic.
+// Sag of a surface at radial distance r >= 0 (mm); NaN outside the domain of a conic.
 double surfaceSagMm(const Surface& s, double rMm);
+// d sag / d r at r >= 0 (dimensionless); infinite where the conic's root vanishes. An odd asphere's rho^1
+// term gives the slope A_1 / R at r = 0 (the cone's), taken as the limit r -> 0+.
+double surfaceSagSlope(const Surface& s, double rMm);
+// Human name of a surface kind ("even asphere", "extended odd asphere", ...).
+const char* surfaceKindLabel(SurfaceKind kind);
 
 } // namespace fl::optics

@@ -20,6 +20,8 @@ const char* kindName(SurfaceKind k) {
     case SurfaceKind::Flat: return "flat";
     case SurfaceKind::Asphere: return "asphere";
     case SurfaceKind::Stop: return "stop";
+    case SurfaceKind::ExtendedAsphere: return "extended_asphere";
+    case SurfaceKind::OddAsphere: return "odd_asphere";
     }
     return "?";
 }
@@ -36,7 +38,7 @@ std::string stripComment(const std::string& line) {
 }
 
 struct SurfaceSeen {
-    bool radius = false, thickness = false, medium = false, aperture = false;
+    bool radius = false, thickness = false, medium = false, aperture = false, normRadius = false;
     int line = 0;
 };
 
@@ -44,8 +46,10 @@ void finishSurface(const LineContext& ctx, Lens& lens, const SurfaceSeen& seen) 
     if (lens.surfaces.empty()) return;
     const Surface& s = lens.surfaces.back();
     LineContext at{ctx.file, seen.line};
-    const bool curved = s.kind == SurfaceKind::Spherical || s.kind == SurfaceKind::Asphere;
-    if (curved && !seen.radius) at.fail("surface without radius_mm");
+    const bool curved = s.kind == SurfaceKind::Spherical || s.isAspheric();
+    if (curved && !seen.radius) at.fail("surface without radius_mm (0 for an asphere on a flat base)");
+    if (s.isExtended() && !seen.normRadius) at.fail("extended asphere without norm_radius_mm");
+    if (s.isExtended() && s.extendedTermsMm.empty()) at.fail("extended asphere without terms");
     if (!seen.thickness) at.fail("surface without thickness_mm");
     if (!seen.aperture) at.fail("surface without semi_aperture_mm");
     if (!s.isStop() && !seen.medium) at.fail("surface without medium (write 'medium air' for air)");
@@ -64,8 +68,19 @@ void parseSurfaceKey(const LineContext& ctx, Lens& lens, SurfaceSeen& seen, cons
     } else if (key == "semi_aperture_mm") {
         want(2), s.semiApertureMm = ctx.number(t[1], "semi_aperture_mm"), seen.aperture = true;
     } else if (key == "conic") {
+        if (!s.isAspheric()) ctx.fail("'conic' on a surface that is not an asphere");
         want(2), s.conic = ctx.number(t[1], "conic");
+    } else if (key == "norm_radius_mm") {
+        if (!s.isExtended()) ctx.fail("'norm_radius_mm' on a surface that is not an extended asphere");
+        want(2), s.normRadiusMm = ctx.number(t[1], "norm_radius_mm"), seen.normRadius = true;
+    } else if (key == "terms") {
+        if (!s.isExtended()) ctx.fail("'terms' on a surface that is not an extended asphere");
+        if (t.size() < 2 || t.size() > size_t(kMaxExtendedTerms) + 1)
+            ctx.fail("'terms' expects 1.." + std::to_string(kMaxExtendedTerms) + " values");
+        s.extendedTermsMm.clear();
+        for (size_t i = 1; i < t.size(); ++i) s.extendedTermsMm.push_back(ctx.number(t[i], "terms"));
     } else if (key == "asphere") {
+        if (s.kind != SurfaceKind::Asphere) ctx.fail("'asphere' on a surface that is not an even asphere");
         want(1 + kAsphereTerms);
         for (int i = 0; i < kAsphereTerms; ++i)
             s.asphereCoefficients[static_cast<size_t>(i)] = ctx.number(t[static_cast<size_t>(i) + 1], "asphere");
@@ -133,7 +148,10 @@ Lens parseLensNative(const TextFile& file) {
             else if (t[1] == "flat") s.kind = SurfaceKind::Flat;
             else if (t[1] == "asphere") s.kind = SurfaceKind::Asphere;
             else if (t[1] == "stop") s.kind = SurfaceKind::Stop;
-            else ctx.fail("unknown surface kind '" + t[1] + "' (spherical, flat, asphere, stop)");
+            else if (t[1] == "extended_asphere") s.kind = SurfaceKind::ExtendedAsphere;
+            else if (t[1] == "odd_asphere") s.kind = SurfaceKind::OddAsphere;
+            else ctx.fail("unknown surface kind '" + t[1] +
+                          "' (spherical, flat, asphere, extended_asphere, odd_asphere, stop)");
             if (s.isStop()) s.mediumAfter = lens.surfaces.empty() ? Medium::air() : lens.surfaces.back().mediumAfter;
             lens.surfaces.push_back(s);
             seen = SurfaceSeen{};
@@ -185,10 +203,16 @@ std::string formatLensNative(const Lens& lens) {
     for (size_t i = 0; i < lens.surfaces.size(); ++i) {
         const Surface& s = lens.surfaces[i];
         o << "\nsurface " << kindName(s.kind) << "  # " << (i + 1) << "\n";
-        if (s.kind == SurfaceKind::Spherical || s.kind == SurfaceKind::Asphere) o << "  radius_mm " << n(s.radiusMm) << "\n";
+        if (s.kind == SurfaceKind::Spherical || s.isAspheric()) o << "  radius_mm " << n(s.radiusMm) << "\n";
+        if (s.isAspheric()) o << "  conic " << n(s.conic) << "\n";
         if (s.kind == SurfaceKind::Asphere) {
-            o << "  conic " << n(s.conic) << "\n  asphere";
+            o << "  asphere";
             for (double a : s.asphereCoefficients) o << " " << n(a);
+            o << "\n";
+        }
+        if (s.isExtended()) {
+            o << "  norm_radius_mm " << n(s.normRadiusMm) << "\n  terms";
+            for (double a : s.extendedTermsMm) o << " " << n(a);
             o << "\n";
         }
         o << "  thickness_mm " << n(s.thicknessMm) << "\n";

@@ -1,9 +1,15 @@
-// Zemax OpticStudio .zmx (sequential) import. Supported: SURF blocks with TYPE STANDARD or EVENASPH,
-// CURV, CONI, PARM (EVENASPH: r^2 .. r^16), DISZ (INFINITY for the object), GLAS ___BLANK (nd, Vd), DIAM
-// (semi-diameter), STOP, UNIT (MM, CM, IN, METER converted to mm), FNUM, NAME, MNUM with THIC and SDIA rows.
-// Surface 0 is the object (at infinity), the last SURF is the image plane. Everything else that changes
-// the optics (other surface types, catalogue glasses, mirrors, unsupported multi-configuration operands,
-// named coatings) is an error at its line.
+// Zemax OpticStudio .zmx (sequential) import. Supported: SURF blocks with TYPE STANDARD, EVENASPH,
+// XASPHERE (Extended Asphere) or XOSPHERE (Extended Odd Asphere), CURV, CONI, PARM (EVENASPH: r^2 .. r^16),
+// XDAT (extended aspheres' extra data: 1 the maximum term number N, 2 the normalisation radius R, 3 .. N+2
+// the terms A_i of (r / R)^(2i) (XASPHERE) or (r / R)^i (XOSPHERE)), DISZ (INFINITY for the object),
+// GLAS ___BLANK (nd, Vd), DIAM (semi-diameter), STOP, UNIT (MM, CM, IN, METER converted to mm), FNUM, NAME,
+// MNUM with THIC and SDIA rows. An XASPHERE without XDAT rows but with PARM 1..8 is read in the even-asphere
+// layout (PARM k the coefficient of r^(2k), no normalisation radius) and says so in a note.
+// SURF 0 is the object (at infinity, in air) and the last SURF the image plane. Files whose numbering
+// starts at 1 have no object surface (the object is at infinity in air); in them the last SURF is the image
+// plane only when its DISZ is 0 and it has no glass, else it is the last lens surface and its DISZ the gap
+// to the image. Everything else that changes the optics (other surface types, catalogue glasses, mirrors,
+// unsupported multi-configuration operands, named coatings) is an error at its line.
 #include "optics/lens_io.h"
 #include "optics/lens_io_util.h"
 
@@ -22,8 +28,12 @@ struct ZemaxSurface {
     double curvature = 0.0, conic = 0.0, thickness = 0.0, semiDiameter = 0.0;
     bool infiniteThickness = false, stop = false, hasGlass = false;
     std::array<double, kAsphereTerms> parm{};
+    bool hasParm = false; // a non-zero PARM 1..8
+    std::map<long, std::pair<double, int>> xdat; // extra data: index -> (value, line)
     Medium glass = Medium::air();
 };
+
+constexpr long kZemaxMaxExtendedTerms = 240; // OpticStudio's largest "maximum term number"
 
 struct ConfigRow {
     int line;
@@ -54,6 +64,44 @@ void parseGlass(const LineContext& ctx, ZemaxSurface& s, const std::vector<std::
     s.hasGlass = true;
 }
 
+// The extended asphere of a XASPHERE / XOSPHERE surface from its XDAT rows (lens units scaled by s to mm).
+// Empty terms (every term 0) make a plain conic. Refuses truncated lists and terms past the term count.
+void readExtendedTerms(const TextFile& file, const ZemaxSurface& z, double s, Surface& out) {
+    const LineContext at{file, z.line};
+    const auto count = z.xdat.find(1), norm = z.xdat.find(2);
+    if (count == z.xdat.end()) at.fail(z.type + " without XDAT 1 (the number of terms)");
+    const LineContext atCount{file, count->second.second};
+    const double nValue = count->second.first;
+    if (nValue != std::floor(nValue) || nValue < 0.0 || nValue > double(kZemaxMaxExtendedTerms))
+        atCount.fail("XDAT 1 (the number of terms) must be a whole number 0.." + std::to_string(kZemaxMaxExtendedTerms));
+    const long n = long(nValue);
+    if (norm == z.xdat.end()) at.fail(z.type + " without XDAT 2 (the normalisation radius)");
+    if (!(norm->second.first > 0.0)) LineContext{file, norm->second.second}.fail("XDAT 2 (the normalisation radius) must be > 0");
+    std::vector<double> terms;
+    for (long i = 1; i <= n; ++i) {
+        const auto it = z.xdat.find(i + 2);
+        if (it == z.xdat.end())
+            atCount.fail("XDAT 1 gives " + std::to_string(n) + " terms but XDAT " + std::to_string(i + 2) +
+                         " (term " + std::to_string(i) + ") is missing: a truncated XDAT list");
+        terms.push_back(it->second.first * s);
+    }
+    for (const auto& [index, row] : z.xdat)
+        if (index > n + 2)
+            LineContext{file, row.second}.fail("XDAT " + std::to_string(index) + " lies past the " + std::to_string(n) +
+                                               " terms of XDAT 1: the term count does not match the XDAT lines");
+    while (!terms.empty() && terms.back() == 0.0) terms.pop_back();
+    if (terms.size() > size_t(kMaxExtendedTerms))
+        atCount.fail(std::to_string(terms.size()) + " non-zero terms: at most " + std::to_string(kMaxExtendedTerms) +
+                     " are supported");
+    if (terms.empty()) {
+        out.kind = SurfaceKind::Asphere; // a conic alone
+        return;
+    }
+    out.kind = z.type == "XOSPHERE" ? SurfaceKind::OddAsphere : SurfaceKind::ExtendedAsphere;
+    out.normRadiusMm = norm->second.first * s;
+    out.extendedTermsMm = terms;
+}
+
 } // namespace
 
 Lens parseLensZemax(const TextFile& file, int config) {
@@ -64,6 +112,7 @@ Lens parseLensZemax(const TextFile& file, int config) {
     long configs = 0;
     LineContext ctx{file, 0};
     bool inSurface = false;
+    long firstSurf = -1; // 0: the file has an object surface; 1: it starts at the first lens surface
     for (size_t i = 0; i < file.lines.size(); ++i) {
         ctx.line = static_cast<int>(i) + 1;
         const std::string& raw = file.lines[i];
@@ -72,8 +121,14 @@ Lens parseLensZemax(const TextFile& file, int config) {
         const std::string& key = t[0];
         const bool indented = !raw.empty() && (raw[0] == ' ' || raw[0] == '\t');
         if (key == "SURF") {
-            if (t.size() < 2 || ctx.integer(t[1], "SURF") != static_cast<long>(surfs.size()))
-                ctx.fail("SURF numbers must run 0, 1, 2, ...");
+            if (t.size() < 2) ctx.fail("SURF without a number");
+            const long number = ctx.integer(t[1], "SURF");
+            if (firstSurf < 0) {
+                if (number != 0 && number != 1) ctx.fail("SURF numbers must start at 0 (object) or 1");
+                firstSurf = number;
+            }
+            if (number != firstSurf + static_cast<long>(surfs.size()))
+                ctx.fail("SURF numbers must run " + std::string(firstSurf == 0 ? "0, 1, 2" : "1, 2, 3") + ", ...");
             surfs.push_back({});
             surfs.back().line = ctx.line;
             inSurface = true;
@@ -84,8 +139,8 @@ Lens parseLensZemax(const TextFile& file, int config) {
             ZemaxSurface& s = surfs.back();
             if (key == "TYPE") {
                 if (t.size() < 2) ctx.fail("TYPE without a value");
-                if (t[1] != "STANDARD" && t[1] != "EVENASPH")
-                    ctx.fail("unsupported surface type '" + t[1] + "' (STANDARD, EVENASPH)");
+                if (t[1] != "STANDARD" && t[1] != "EVENASPH" && t[1] != "XASPHERE" && t[1] != "XOSPHERE")
+                    ctx.fail("unsupported surface type '" + t[1] + "' (STANDARD, EVENASPH, XASPHERE, XOSPHERE)");
                 s.type = t[1];
             } else if (key == "CURV") {
                 if (t.size() < 2) ctx.fail("CURV without a value");
@@ -101,7 +156,14 @@ Lens parseLensZemax(const TextFile& file, int config) {
                     if (v != 0.0) ctx.fail("PARM " + t[1] + " is not an even-asphere coefficient (1..8)");
                 } else {
                     s.parm[static_cast<size_t>(k - 1)] = v;
+                    s.hasParm = s.hasParm || v != 0.0;
                 }
+            } else if (key == "XDAT") {
+                if (t.size() < 3) ctx.fail("XDAT needs an index and a value");
+                const long k = ctx.integer(t[1], "XDAT index");
+                const double v = ctx.number(t[2], "XDAT");
+                if (k < 1) ctx.fail("XDAT index must be >= 1");
+                if (!s.xdat.emplace(k, std::make_pair(v, ctx.line)).second) ctx.fail("XDAT " + t[1] + " given twice");
             } else if (key == "DISZ") {
                 if (t.size() < 2) ctx.fail("DISZ without a value");
                 s.thicknessLine = ctx.line;
@@ -148,24 +210,40 @@ Lens parseLensZemax(const TextFile& file, int config) {
         }
     }
     ctx.line = 0;
-    if (surfs.size() < 3) ctx.fail("a lens needs an object, at least one surface and an image (SURF rows)");
     if (configs == 0 && config != 1) ctx.fail("configuration " + std::to_string(config) + " asked for, but the file has one");
     if (configs > 0 && (config < 1 || config > configs))
         ctx.fail("configuration " + std::to_string(config) + " out of range 1.." + std::to_string(configs));
+    if (surfs.empty()) ctx.fail("the file has no SURF rows");
+    // THIC and SDIA rows name Zemax's surface numbers.
     for (const auto& [surface, row] : thic) {
-        if (surface < 0 || surface >= static_cast<long>(surfs.size())) LineContext{file, row.line}.fail("THIC surface out of range");
-        ZemaxSurface& z = surfs[static_cast<size_t>(surface)];
+        if (surface < firstSurf || surface - firstSurf >= static_cast<long>(surfs.size()))
+            LineContext{file, row.line}.fail("THIC surface out of range");
+        ZemaxSurface& z = surfs[static_cast<size_t>(surface - firstSurf)];
         z.thickness = row.value, z.infiniteThickness = false, z.thicknessLine = row.line;
     }
     for (const auto& [surface, row] : sdia) {
-        if (surface < 0 || surface >= static_cast<long>(surfs.size())) LineContext{file, row.line}.fail("SDIA surface out of range");
-        surfs[static_cast<size_t>(surface)].semiDiameter = row.value;
+        if (surface < firstSurf || surface - firstSurf >= static_cast<long>(surfs.size()))
+            LineContext{file, row.line}.fail("SDIA surface out of range");
+        surfs[static_cast<size_t>(surface - firstSurf)].semiDiameter = row.value;
     }
-    if (surfs.front().hasGlass && !surfs.front().glass.isAir())
+    // Lens surfaces are surfs[first, end): the object (SURF 0) and the image plane are not among them.
+    const size_t first = firstSurf == 0 ? 1 : 0;
+    size_t end = surfs.size();
+    if (firstSurf == 0) {
+        if (surfs.size() < 3) ctx.fail("a lens needs an object, at least one surface and an image (SURF rows)");
+        end = surfs.size() - 1;
+    } else {
+        const ZemaxSurface& last = surfs.back();
+        if (!last.infiniteThickness && last.thickness == 0.0 && !last.hasGlass) end = surfs.size() - 1;
+    }
+    if (end <= first) ctx.fail("the file has no lens surfaces (SURF rows)");
+
+    if (firstSurf == 0 && surfs.front().hasGlass && !surfs.front().glass.isAir())
         LineContext{file, surfs.front().line}.fail("the object space must be air");
     const double s = mmPerUnit;
-    for (size_t i = 1; i + 1 < surfs.size(); ++i) {
+    for (size_t i = first; i < end; ++i) {
         const ZemaxSurface& z = surfs[i];
+        const int index = static_cast<int>(i - first); // in lens.surfaces
         LineContext at{file, z.line};
         const LineContext atThickness{file, z.thicknessLine ? z.thicknessLine : z.line};
         if (z.infiniteThickness) atThickness.fail("infinite thickness inside the lens");
@@ -174,17 +252,28 @@ Lens parseLensZemax(const TextFile& file, int config) {
         Surface out;
         if (z.stop) {
             if (z.curvature != 0.0 || z.type != "STANDARD") at.fail("a curved or aspheric aperture stop is not supported");
-            if (z.hasGlass && !(z.glass == lens.mediumBefore(static_cast<int>(i - 1))))
+            if (z.hasGlass && !(z.glass == lens.mediumBefore(index)))
                 at.fail("the medium must not change at the aperture stop");
             out.kind = SurfaceKind::Stop;
-        } else if (z.type == "EVENASPH") {
+        } else if (z.type == "EVENASPH" || (z.type == "XASPHERE" && z.xdat.empty())) {
+            // (A flat base, CURV 0, is a plane plus the polynomial.)
             out.kind = SurfaceKind::Asphere;
             out.radiusMm = z.curvature == 0.0 ? 0.0 : s / z.curvature;
-            if (z.curvature == 0.0) at.fail("a flat even asphere is not supported (base radius 0)");
             out.conic = z.conic;
             // a_i multiplies r^(2i): in mm it scales by s^(1-2i).
             for (int k = 0; k < kAsphereTerms; ++k)
                 out.asphereCoefficients[static_cast<size_t>(k)] = z.parm[static_cast<size_t>(k)] * std::pow(s, 1 - 2 * (k + 1));
+            if (z.type == "XASPHERE") {
+                if (!z.hasParm) at.fail("XASPHERE without XDAT terms or PARM coefficients");
+                lens.notes.push_back("surface " + std::to_string(index + 1) + ": Zemax XASPHERE without XDAT rows; " +
+                                     "its PARM 1..8 read in the even-asphere layout, the coefficients of " +
+                                     "r^2 .. r^16 in lens units (no normalisation radius)");
+            }
+        } else if (z.type == "XASPHERE" || z.type == "XOSPHERE") {
+            if (z.hasParm) at.fail(z.type + " with both XDAT terms and non-zero PARM values: which one is meant?");
+            readExtendedTerms(file, z, s, out);
+            out.radiusMm = z.curvature == 0.0 ? 0.0 : s / z.curvature;
+            out.conic = z.conic;
         } else {
             if (z.conic != 0.0) at.fail("a conic on a STANDARD surface is not supported (use EVENASPH)");
             out.kind = z.curvature == 0.0 ? SurfaceKind::Flat : SurfaceKind::Spherical;
@@ -193,7 +282,10 @@ Lens parseLensZemax(const TextFile& file, int config) {
         out.thicknessMm = z.thickness * s;
         out.semiApertureMm = z.semiDiameter * s;
         out.mediumAfter = z.glass;
-        if (out.isStop()) out.mediumAfter = lens.mediumBefore(static_cast<int>(i - 1));
+        if (out.isStop()) out.mediumAfter = lens.mediumBefore(index);
+        if (!z.xdat.empty() && !out.isExtended() && !(z.type == "XASPHERE" || z.type == "XOSPHERE"))
+            for (const auto& [k, row] : z.xdat)
+                if (row.first != 0.0) LineContext{file, row.second}.fail("XDAT on a " + z.type + " surface (extra data of extended aspheres only)");
         lens.surfaces.push_back(out);
     }
     if (lens.name.empty()) lens.name = std::filesystem::path(file.path).stem().string();

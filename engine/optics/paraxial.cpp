@@ -12,12 +12,6 @@ RayTransfer multiply(const RayTransfer& l, const RayTransfer& r) {
     return {l.a * r.a + l.b * r.c, l.a * r.b + l.b * r.d, l.c * r.a + l.d * r.c, l.c * r.b + l.d * r.d};
 }
 
-// Paraxial curvature: an even asphere's r^2 term adds 2 a1 to the base curvature.
-double paraxialCurvature(const Surface& s) {
-    if (s.kind == SurfaceKind::Asphere) return s.curvature() + 2.0 * s.asphereCoefficients[0];
-    return s.curvature();
-}
-
 // The surface that limits an axial beam: the stop if there is one, else the tightest clear aperture.
 int apertureStopIndex(const Lens& lens, double wavelengthNm) {
     if (lens.stopIndex() >= 0) return lens.stopIndex();
@@ -36,6 +30,21 @@ int apertureStopIndex(const Lens& lens, double wavelengthNm) {
 }
 
 } // namespace
+
+double paraxialCurvature(const Surface& s) {
+    if (s.kind == SurfaceKind::Asphere) return s.curvature() + 2.0 * s.asphereCoefficients[0];
+    if (s.isExtended()) {
+        // The rho^2 term: A rho^2 = (A / R^2) r^2 adds 2 A / R^2 (the first extended term, the second odd one).
+        const size_t i = s.kind == SurfaceKind::ExtendedAsphere ? 0 : 1;
+        const double a = i < s.extendedTermsMm.size() ? s.extendedTermsMm[i] : 0.0;
+        return s.curvature() + 2.0 * a / (s.normRadiusMm * s.normRadiusMm);
+    }
+    return s.curvature();
+}
+
+bool hasAxiconTerm(const Surface& s) {
+    return s.kind == SurfaceKind::OddAsphere && !s.extendedTermsMm.empty() && s.extendedTermsMm[0] != 0.0;
+}
 
 RayTransfer systemMatrix(const Lens& lens, int first, int last, double wavelengthNm) {
     RayTransfer m;

@@ -29,6 +29,14 @@ struct ParaxialResult {
     double totalTrackMm = 0.0;        // first vertex to last vertex
 };
 
+// Curvature seen by paraxial rays: the base curvature plus twice the r^2 coefficient of the polynomial
+// (even asphere a1; extended asphere A1 / R^2; odd asphere A2 / R^2). An odd asphere's rho^1 term
+// (A1 rho, a cone) has no paraxial equivalent: its slope A1 / R does not vanish on the axis, so it bends
+// every ray by about the same angle (an axicon) and has no focal power. The paraxial analysis leaves it
+// out (hasAxiconTerm says when it is there; `lens info` warns); the exact tracer includes it.
+double paraxialCurvature(const Surface& s);
+bool hasAxiconTerm(const Surface& s);
+
 // Matrix of surfaces [first, last] inclusive (refraction at each, transfer after each but the last).
 RayTransfer systemMatrix(const Lens& lens, int first, int last, double wavelengthNm = kDLineNm);
 // Throws UserError when the lens has no power or no stop-free pupil can be found.

@@ -10,25 +10,13 @@ namespace {
 
 constexpr int kNewtonMaxIterations = 40;
 constexpr double kNewtonToleranceMm = 1e-12;
-
-// Derivative of the sag with respect to r.
-double sagSlope(const Surface& s, double r) {
-    const double c = s.curvature();
-    const double k = s.kind == SurfaceKind::Asphere ? s.conic : 0.0;
-    const double root = 1.0 - (1.0 + k) * c * c * r * r;
-    double slope = root > 0.0 ? c * r / std::sqrt(root) : INFINITY;
-    if (s.kind == SurfaceKind::Asphere) {
-        double rp = r; // d/dr a_i r^(2i) = 2i a_i r^(2i-1)
-        for (int i = 0; i < kAsphereTerms; ++i, rp *= r * r)
-            slope += 2.0 * (i + 1) * s.asphereCoefficients[static_cast<size_t>(i)] * rp;
-    }
-    return slope;
-}
+constexpr double kResidualToleranceMm = 1e-9; // |z - sag| at a converged point
+constexpr int kBacktrackHalvings = 30;
 
 glm::dvec3 sagNormal(const Surface& s, const glm::dvec3& p) {
     const double r = std::hypot(p.x, p.y);
     if (r == 0.0) return {0.0, 0.0, 1.0};
-    const double slope = sagSlope(s, r);
+    const double slope = surfaceSagSlope(s, r);
     return glm::normalize(glm::dvec3(-slope * p.x / r, -slope * p.y / r, 1.0));
 }
 
@@ -80,23 +68,41 @@ bool intersectSurface(const Surface& s, double zVertexMm, const Ray& ray, double
         normal = glm::normalize(glm::dvec3(0.0, 0.0, s.radiusMm) - hit) * std::copysign(1.0, s.radiusMm);
         return true;
     }
-    // Even asphere: Newton on f(t) = z(t) - sag(r(t)), started on the base sphere (or the vertex plane).
-    if (!intersectSphere(s.radiusMm, p, d, t)) {
+    // Aspheres: Newton on f(t) = z(t) - sag(r(t)), started on the base sphere (or the vertex plane for a
+    // flat base). An odd asphere's rho^1 term puts a kink (a cone's tip) in f where the ray crosses the axis,
+    // so the derivative there is the one-sided one in the ray's direction and every step is backtracked
+    // (halved) while it does not reduce |f|: Newton cannot then cycle across the kink.
+    if (s.radiusMm == 0.0 || !intersectSphere(s.radiusMm, p, d, t)) {
         if (d.z == 0.0) return false;
         t = -p.z / d.z;
     }
-    for (int i = 0; i < kNewtonMaxIterations; ++i) {
-        const glm::dvec3 q = p + t * d;
+    auto evaluate = [&](double tAt, double& f, double& df) {
+        const glm::dvec3 q = p + tAt * d;
         const double r = std::hypot(q.x, q.y);
         const double sag = surfaceSagMm(s, r);
         if (!std::isfinite(sag)) return false;
-        const double f = q.z - sag;
-        const double drdt = r > 0.0 ? (q.x * d.x + q.y * d.y) / r : 0.0;
-        const double df = d.z - sagSlope(s, r) * drdt;
-        if (df == 0.0 || !std::isfinite(df)) return false;
-        const double step = f / df;
-        t -= step;
-        if (std::abs(step) < kNewtonToleranceMm) {
+        f = q.z - sag;
+        const double drdt = r > 0.0 ? (q.x * d.x + q.y * d.y) / r : std::hypot(d.x, d.y);
+        df = d.z - surfaceSagSlope(s, r) * drdt;
+        return std::isfinite(df) && df != 0.0;
+    };
+    double f = 0.0, df = 0.0;
+    if (!evaluate(t, f, df)) return false;
+    for (int i = 0; i < kNewtonMaxIterations; ++i) {
+        double step = f / df;
+        double fNext = 0.0, dfNext = 0.0;
+        // A step out of the conic's domain is a miss (the ray passes beside the surface), as for a sphere.
+        if (!evaluate(t - step, fNext, dfNext)) return false;
+        // (No backtracking once |f| is down to the tolerance: there rounding, not the kink, moves it.)
+        bool ok = true;
+        for (int h = 0; h < kBacktrackHalvings && std::abs(fNext) > std::abs(f) && std::abs(f) > kResidualToleranceMm; ++h) {
+            step *= 0.5;
+            ok = evaluate(t - step, fNext, dfNext);
+            if (!ok) break;
+        }
+        if (!ok) return false;
+        t -= step, f = fNext, df = dfNext;
+        if (std::abs(step) < kNewtonToleranceMm && std::abs(f) < kResidualToleranceMm) {
             normal = sagNormal(s, p + t * d);
             return true;
         }

@@ -17,7 +17,10 @@ namespace {
 class FlareTracerMatch : public GpuTest {
 protected:
     void check(const std::string& lensPath, double sunXDeg, const std::vector<std::string>& labels) {
-        const optics::Lens lens = repoLens(lensPath);
+        check(repoLens(lensPath), lensPath, sunXDeg, labels);
+    }
+    void check(const optics::Lens& lens, const std::string& lensPath, double sunXDeg,
+               const std::vector<std::string>& labels) {
         std::vector<optics::Ghost> ghosts;
         for (const std::string& l : labels) ghosts.push_back(ghost(lens, l));
         flare::FlareRenderer renderer;
@@ -63,6 +66,30 @@ protected:
 
 TEST_F(FlareTracerMatch, Nikon) { check("lenses/nikon-28-75mm.lens", 10.0, {"6,5", "3,1", "19,14"}); }
 TEST_F(FlareTracerMatch, Planar) { check("lenses/zeiss-planar-50mm-f1.4.lens", 15.0, {"8,3", "4,2", "3,1"}); }
+// The Planar with four surfaces made extended aspheres: odd powers on surfaces 1 and 3, even powers of rho
+// on 4 and 8, departures of some 10-50 um at the rim (20 terms on surface 1), normalised to the clear aperture
+// or to a smaller radius (the upload renormalises).
+optics::Lens planarWithExtendedAspheres() {
+    optics::Lens lens = repoLens("lenses/zeiss-planar-50mm-f1.4.lens");
+    auto make = [&](int surface, optics::SurfaceKind kind, double normScale, std::vector<double> terms) {
+        optics::Surface& s = lens.surfaces[size_t(surface - 1)];
+        s.kind = kind;
+        s.normRadiusMm = s.semiApertureMm * normScale;
+        s.extendedTermsMm = std::move(terms);
+    };
+    std::vector<double> twenty(20, 0.0);
+    twenty[2] = 0.03, twenty[3] = -0.02, twenty[4] = 0.008, twenty[6] = -0.002, twenty[19] = 1e-4;
+    make(1, optics::SurfaceKind::OddAsphere, 1.0, twenty);
+    make(3, optics::SurfaceKind::OddAsphere, 0.5, {0.0, 0.0, -2e-3, 1.5e-3, -3e-4});
+    make(4, optics::SurfaceKind::ExtendedAsphere, 1.0, {0.0, 0.04, -0.02, 0.005});
+    make(8, optics::SurfaceKind::ExtendedAsphere, 0.25, {0.0, 2e-4, -5e-6, 1e-7});
+    optics::validateLens(lens, "planar with extended aspheres");
+    return lens;
+}
+
+TEST_F(FlareTracerMatch, ExtendedAspheres) {
+    check(planarWithExtendedAspheres(), "planar+extended", 15.0, {"8,3", "4,2", "3,1"});
+}
 TEST_F(FlareTracerMatch, DoubleGauss) { check("lenses/dgauss-50mm.lens", 5.0, {"9,5", "5,4"}); }
 
 } // namespace

@@ -1,4 +1,5 @@
 // Coatings: energy conservation, the quarter-wave condition, single layer against the matrix method.
+#include "core/error.h"
 #include "optics/coating.h"
 #include "test_lenses.h"
 
@@ -75,6 +76,62 @@ TEST(Coating, SurfaceReflectanceUsesTheLensCoating) {
     EXPECT_NEAR(surfaceReflectance(lens, 1, true, 1.0, 550.0), fresnelReflectance(1.52, 1.0, 1.0), 1e-15);
     lens.coatingThicknessOffsetNm = 30.0; // the global control detunes it
     EXPECT_GT(surfaceReflectance(lens, 0, false, 1.0, 550.0), 1e-4);
+}
+
+// The typical multilayer (quarter-half-quarter): at its design wavelength the half wave is absent and the
+// two quarter waves reflect ((n3^2 - ns n1^2) / (n3^2 + ns n1^2))^2, zero for n3 = n1 sqrt(ns) (Macleod,
+// Thin-Film Optical Filters, ch. 4); across the visible it stays far below the bare glass and below one
+// MgF2 layer, on crown and on dense flint glass.
+TEST(Coating, TypicalMultilayerAgainstItsClosedForm) {
+    for (double ns : {1.52, 1.75, 1.9}) {
+        SCOPED_TRACE(ns);
+        const Coating c = typicalMultilayerCoating(ns, true);
+        ASSERT_EQ(c.layers.size(), 3u);
+        EXPECT_EQ(c.layers.front().index, 1.38); // MgF2 against the air
+        EXPECT_NEAR(multilayerReflectance(1.0, c.layers, ns, 1.0, kTypicalMultilayerDesignNm), 0.0, 1e-12);
+        double multi = 0.0, single = 0.0;
+        int n = 0;
+        for (double l = 420.0; l <= 680.0; l += 10.0, ++n) {
+            multi += multilayerReflectance(1.0, c.layers, ns, 1.0, l);
+            single += singleLayerReflectance(1.0, 1.38, quarterWaveThicknessNm(550.0, 1.38), ns, 1.0, l);
+        }
+        multi /= n, single /= n;
+        const double bare = std::pow((ns - 1.0) / (ns + 1.0), 2.0);
+        EXPECT_LT(multi, 0.005);
+        EXPECT_LT(multi, 0.7 * single);
+        EXPECT_LT(multi, 0.1 * bare);
+        // The stack reversed for a surface with the air behind it: MgF2 still faces the air.
+        EXPECT_EQ(typicalMultilayerCoating(ns, false).layers.back().index, 1.38);
+    }
+}
+
+TEST(Coating, PolicyCoatsOnlyBareGlassAirSurfaces) {
+    Lens lens;
+    const Medium glass{1.5168, 64.17}, flint{1.7, 30.0};
+    lens.surfaces = {test::sphere(50.0, 5.0, glass, 12.0), test::sphere(-30.0, 2.0, flint, 12.0), // cemented
+                     test::sphere(-200.0, 3.0, Medium::air(), 12.0), test::stop(5.0, 6.0),
+                     test::sphere(40.0, 4.0, glass, 10.0), test::sphere(0.0, 40.0, Medium::air(), 10.0)};
+    lens.surfaces[4].coating.kind = CoatingKind::SingleLayer; // the file's own coating
+    Lens autoLens = lens, none = lens, single = lens, multi = lens;
+    applyCoatingPolicy(autoLens, CoatingPolicy::Auto);
+    applyCoatingPolicy(none, CoatingPolicy::None);
+    applyCoatingPolicy(single, CoatingPolicy::Single);
+    applyCoatingPolicy(multi, CoatingPolicy::Multi);
+    const double nGlass = glass.iorAt(kTypicalMultilayerDesignNm);
+    EXPECT_EQ(autoLens.surfaces[0].coating, typicalMultilayerCoating(nGlass, true));
+    EXPECT_EQ(autoLens.surfaces[1].coating.kind, CoatingKind::None); // glass to glass: cemented, not coated
+    EXPECT_EQ(autoLens.surfaces[2].coating, typicalMultilayerCoating(flint.iorAt(kTypicalMultilayerDesignNm), false));
+    EXPECT_EQ(autoLens.surfaces[3].coating.kind, CoatingKind::None); // the stop
+    EXPECT_EQ(autoLens.surfaces[4].coating, lens.surfaces[4].coating); // kept
+    EXPECT_EQ(multi.surfaces[4].coating, typicalMultilayerCoating(nGlass, true)); // replaced
+    EXPECT_EQ(single.surfaces[5].coating.kind, CoatingKind::SingleLayer);
+    EXPECT_EQ(single.surfaces[5].coating.layerIndex, 1.38);
+    for (const Surface& s : none.surfaces) EXPECT_EQ(s.coating.kind, CoatingKind::None);
+    // Coated, the front surface reflects far less than bare at normal incidence.
+    EXPECT_LT(surfaceReflectance(autoLens, 0, false, 1.0, 550.0), 0.1 * surfaceReflectance(none, 0, false, 1.0, 550.0));
+    EXPECT_EQ(parseCoatingPolicy("off"), CoatingPolicy::None);
+    EXPECT_EQ(parseCoatingPolicy("multi"), CoatingPolicy::Multi);
+    EXPECT_THROW(parseCoatingPolicy("double"), UserError);
 }
 
 } // namespace
