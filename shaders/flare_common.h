@@ -124,6 +124,16 @@ bool intersectSphere(float c, vec3 p, vec3 d, out float t) {
     return true;
 }
 
+// z(t) - sag(r(t)) of an asphere along the ray and its derivative; false outside the conic's domain.
+bool asphereResidual(FlareSurface s, vec3 p, vec3 d, float t, out float f, out float df) {
+    vec3 q = p + t * d;
+    float r2 = dot(q.xy, q.xy);
+    float sag = sagOf(s, r2);
+    f = q.z - sag;
+    df = d.z - sagSlopeOverR(s, r2) * dot(q.xy, d.xy);
+    return sag < 1e29 && df != 0.0 && !isnan(df) && !isinf(df);
+}
+
 bool intersectSurface(FlareSurface s, vec3 pWorld, vec3 d, out float t, out vec3 normal) {
     vec3 p = pWorld - vec3(0.0, 0.0, s.geometry.x);
     normal = vec3(0.0, 0.0, 1.0);
@@ -146,18 +156,27 @@ bool intersectSurface(FlareSurface s, vec3 pWorld, vec3 d, out float t, out vec3
         if (d.z == 0.0) return false;
         t = -p.z / d.z;
     }
+    float f, df;
+    if (!asphereResidual(s, p, d, t, f, df)) return false;
+    // An extended asphere's polynomial is a sum of large terms of both signs (a patent's A3..A20 reach some
+    // 100 mm each at the rim and cancel to the sag): in float z - sag is known to about 1e-5 mm only, so its
+    // Newton stops at 1e-4 mm (0.1 um along the ray) instead of chasing rounding, and backtracks (halves a
+    // step that does not reduce |f|, as the CPU tracer: across an odd asphere's cone tip, or outside the
+    // clear aperture) above that. Other aspheres keep their tolerance and plain Newton, bit for bit.
+    bool extended = s.extended.y > 0.0;
+    float floorMm = extended ? 1e-4 : 0.0;
     for (int i = 0; i < 24; ++i) {
-        vec3 q = p + t * d;
-        float r2 = dot(q.xy, q.xy);
-        float sag = sagOf(s, r2);
-        if (sag > 1e29) return false;
-        float f = q.z - sag;
-        float slopeOverR = sagSlopeOverR(s, r2);
-        float df = d.z - slopeOverR * dot(q.xy, d.xy);
-        if (df == 0.0 || isnan(df) || isinf(df)) return false;
         float step = f / df;
+        float fNext, dfNext;
+        if (!asphereResidual(s, p, d, t - step, fNext, dfNext)) return false;
+        for (int h = 0; extended && h < 12 && abs(fNext) > abs(f) && abs(f) > floorMm; ++h) {
+            step *= 0.5;
+            if (!asphereResidual(s, p, d, t - step, fNext, dfNext)) return false;
+        }
         t -= step;
-        if (abs(step) < 1e-6 * max(1.0, abs(t))) {
+        f = fNext;
+        df = dfNext;
+        if (abs(step) < max(1e-6 * max(1.0, abs(t)), floorMm)) {
             vec3 h = p + t * d;
             float k = sagSlopeOverR(s, dot(h.xy, h.xy));
             normal = normalize(vec3(-k * h.x, -k * h.y, 1.0));

@@ -64,5 +64,45 @@ TEST_F(FlareReference, NikonGhostsMatchTheReference) {
     EXPECT_LT(sum64, 0.95 * sum16) << "the L1 error must shrink from grid 16 to 64";
 }
 
+// The lenses with extended aspheres (odd A3..A20; even to A18 and a flat asphere): each of two bright ghosts
+// at grid 64 within 5% of the reference's energy.
+TEST_F(FlareReference, ExtendedAsphereLensesMatchTheReference) {
+    const struct {
+        const char* lens;
+        std::vector<std::string> ghosts;
+    } cases[] = {{"lenses/sigma-14-24mm-f2.8-dg-dn-art.lens", {"3,2", "7,3"}},
+                 {"lenses/zeiss-otus-ml-50mm-f1.4.lens", {"22,21", "26,25"}}};
+    for (const auto& c : cases) {
+        const optics::Lens lens = repoLens(c.lens);
+        std::vector<optics::Ghost> ghosts;
+        for (const std::string& g : c.ghosts) ghosts.push_back(ghost(lens, g));
+        const int wavelengths = 3, width = 48;
+        optics::ReferenceSettings r;
+        r.sunXDeg = 10.0;
+        r.sunDiameterDeg = 0.0;
+        r.raysPerPath = 200000;
+        r.width = width;
+        r.wavelengths = wavelengths;
+        r.ghosts = ghosts;
+        r.layerPerPath = true;
+        r.includeDirect = false;
+        const optics::ReferenceImage ref = optics::renderGhostReference(lens, r);
+        const double pixelArea = ref.pixelWidthMm * ref.pixelHeightMm;
+        flare::FlareRenderer renderer;
+        renderer.init(ctx, lens, sensorConfig(64, wavelengths, ghosts));
+        for (size_t i = 0; i < ghosts.size(); ++i) {
+            const flare::SensorImage gpu = flare::renderSensorImage(ctx, renderer, flare::lightFromSunAngles(10.0, 0.0),
+                                                                    ref.width, ref.height, int(i));
+            const double refPower = flare::imagePowerMm2(ref.pathRgba[i], pixelArea);
+            const double energyError = std::abs(flare::imagePowerMm2(gpu.rgba, pixelArea) / refPower - 1.0);
+            std::printf("%s ghost %s grid 64: energy error %.2f%%, L1 %.2f%%\n", c.lens, c.ghosts[i].c_str(),
+                        100.0 * energyError, 100.0 * flare::relativeL1(gpu.rgba, ref.pathRgba[i]));
+            EXPECT_GT(refPower, 0.0) << c.lens << " " << c.ghosts[i];
+            EXPECT_LT(energyError, 0.05) << c.lens << " " << c.ghosts[i];
+        }
+        renderer.destroy();
+    }
+}
+
 } // namespace
 } // namespace fl::test

@@ -16,11 +16,15 @@ namespace {
 
 class FlareTracerMatch : public GpuTest {
 protected:
-    void check(const std::string& lensPath, double sunXDeg, const std::vector<std::string>& labels) {
-        check(repoLens(lensPath), lensPath, sunXDeg, labels);
+    void check(const std::string& lensPath, double sunXDeg, const std::vector<std::string>& labels,
+               int outsideSlack = 0) {
+        check(repoLens(lensPath), lensPath, sunXDeg, labels, outsideSlack);
     }
+    // outsideSlack: further disagreements allowed among rays the CPU sees leave a clear aperture (cut from
+    // the image anyway), where steep rims and float put TIR and misses on a knife edge; with it those rays
+    // may also land up to 0.05 mm off (0.01 mm for every ray without).
     void check(const optics::Lens& lens, const std::string& lensPath, double sunXDeg,
-               const std::vector<std::string>& labels) {
+               const std::vector<std::string>& labels, int outsideSlack = 0) {
         std::vector<optics::Ghost> ghosts;
         for (const std::string& l : labels) ghosts.push_back(ghost(lens, l));
         flare::FlareRenderer renderer;
@@ -35,8 +39,8 @@ protected:
                 const flare::FlareRenderer::FineGrid grid = renderer.readFineGrid(int(g), w);
                 ASSERT_EQ(grid.vertices.size(), size_t(grid.n * grid.n)) << labels[g];
                 const optics::TraceContext tc = optics::makeTraceContext(renderer.lens(), lambdas[size_t(w)]);
-                int disagree = 0, compared = 0;
-                double worstMm = 0.0;
+                int disagree = 0, disagreeOutside = 0, compared = 0;
+                double worstMm = 0.0, worstRelative = 0.0, worstInsideMm = 0.0;
                 for (int j = 0; j < grid.n; ++j)
                     for (int i = 0; i < grid.n; ++i) {
                         const gpu::FlareVertex& v = grid.vertices[size_t(j * grid.n + i)];
@@ -45,18 +49,32 @@ protected:
                         const optics::TraceResult r = optics::tracePath(tc, path, optics::Ray{{x, y, entranceZ}, light});
                         const bool gpuAlive = v.sensor.w > 0.5f;
                         if (gpuAlive != r.ok()) {
-                            ++disagree;
+                            if (r.maxRelativeRadius > 1.0 && disagreeOutside < outsideSlack) {
+                                ++disagreeOutside;
+                                continue;
+                            }
+                            if (++disagree <= 3) // say which rays, for a failure's diagnosis
+                                std::printf("  ray (%d,%d) at %.4f,%.4f: GPU %s, CPU status %d at step %d, max reldist %.3f\n", i,
+                                            j, x, y, gpuAlive ? "arrives" : "lost", int(r.status), r.failedStep,
+                                            r.maxRelativeRadius);
                             continue;
                         }
                         if (!r.ok()) continue;
                         ++compared;
-                        worstMm = std::max(worstMm, glm::length(glm::dvec2(v.sensor.x, v.sensor.y) -
-                                                                glm::dvec2(r.ray.position.x, r.ray.position.y)));
+                        const double offsetMm = glm::length(glm::dvec2(v.sensor.x, v.sensor.y) -
+                                                            glm::dvec2(r.ray.position.x, r.ray.position.y));
+                        if (offsetMm > worstMm) worstMm = offsetMm, worstRelative = r.maxRelativeRadius;
+                        if (r.maxRelativeRadius <= 1.0) worstInsideMm = std::max(worstInsideMm, offsetMm);
                     }
-                std::printf("%s %g deg ghost %s w%d: %d of %d rays disagree on arriving, worst sensor offset %.2g mm\n",
-                            lensPath.c_str(), sunXDeg, labels[g].c_str(), w, disagree, grid.n * grid.n, worstMm);
+                std::printf("%s %g deg ghost %s w%d: %d (+%d outside an aperture) of %d rays disagree on arriving, "
+                            "worst sensor offset %.2g mm (a ray of max reldist %.3f)\n",
+                            lensPath.c_str(), sunXDeg, labels[g].c_str(), w, disagree, disagreeOutside, grid.n * grid.n,
+                            worstMm, worstRelative);
                 EXPECT_LE(disagree, grid.n / 8) << labels[g] << " w" << w; // at most a few rays on a boundary
-                EXPECT_LT(worstMm, 0.01) << labels[g] << " w" << w;
+                EXPECT_LT(worstInsideMm, 0.01) << labels[g] << " w" << w;
+                // Far outside the clear apertures an extended asphere's polynomial grows steep and float loses
+                // more there; those rays are cut from the image.
+                EXPECT_LT(worstMm, outsideSlack > 0 ? 0.05 : 0.01) << labels[g] << " w" << w;
                 EXPECT_GT(compared, grid.n * grid.n / 8) << labels[g] << " w" << w;
             }
         }
@@ -89,6 +107,14 @@ optics::Lens planarWithExtendedAspheres() {
 
 TEST_F(FlareTracerMatch, ExtendedAspheres) {
     check(planarWithExtendedAspheres(), "planar+extended", 15.0, {"8,3", "4,2", "3,1"});
+}
+// Lenses from patent tables with extended aspheres: odd powers A3..A20 on five surfaces (Sigma), even powers
+// to A18 and a flat asphere (Otus); ghosts through them and reflecting at them (26,25).
+TEST_F(FlareTracerMatch, SigmaOddAspheres) {
+    check("lenses/sigma-14-24mm-f2.8-dg-dn-art.lens", 10.0, {"3,2", "7,3", "6,5"});
+}
+TEST_F(FlareTracerMatch, OtusExtendedAspheres) {
+    check("lenses/zeiss-otus-ml-50mm-f1.4.lens", 10.0, {"22,21", "26,25", "26,24"}, 8);
 }
 TEST_F(FlareTracerMatch, DoubleGauss) { check("lenses/dgauss-50mm.lens", 5.0, {"9,5", "5,4"}); }
 
