@@ -51,6 +51,7 @@ TEST(CaptureScript, ReadsEveryField) {
     EXPECT_NE(s.scenePath.find("scene.gltf"), std::string::npos);
     EXPECT_NE(s.lensPath.find("lens.lens"), std::string::npos);
     EXPECT_EQ(s.lensConfig, 2);
+    EXPECT_EQ(s.lensCoatings, ""); // absent: the command line's
     EXPECT_EQ(s.width, 640);
     EXPECT_EQ(s.height, 360);
     EXPECT_EQ(s.frameCount, 10);
@@ -105,6 +106,7 @@ TEST(CaptureScript, BadInputNamesFileLineAndWhat) {
         {"\"target\": [0, 1, 0], \"fov_deg\": 40", "\"target\": [0, 1], \"fov_deg\": 40", 12, "3 numbers"},
         {"\"name\": \"shot_%04d\"", "\"name\": \"shot_%s_%04d\"", 10, "%04d"},
         {"\"frames\": 10,", "\"frames\": 10,,", 7, "expected a quoted key"},
+        {"\"lens_config\": 2,", "\"lens_config\": 2, \"lens_coatings\": \"double\",", 4, "lens_coatings"},
     };
     for (const Bad& b : cases) {
         std::string text = kFull;

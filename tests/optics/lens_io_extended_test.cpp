@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 namespace fl::optics {
@@ -137,6 +138,39 @@ TEST(LensIoExtended, NativeRefusesMisplacedKeys) {
             EXPECT_NE(what.find(c.words), std::string::npos) << what;
         }
     }
+}
+
+TEST(LensList, SortsByFocalLengthAndListsRefusals) {
+    namespace fs = std::filesystem;
+    const fs::path dir = fl::test::makeTempDir("lens-list");
+    fs::create_directories(dir / "nested");
+    fs::copy_file(test::testData("good-xosphere.zmx"), dir / "b.zmx", fs::copy_options::overwrite_existing);
+    fs::copy_file(test::testData("bad-xdat-truncated.zmx"), dir / "bad.zmx", fs::copy_options::overwrite_existing);
+    fs::copy_file(fl::test::repoPath("lenses/dgauss-50mm.lens"), dir / "nested" / "a.lens", fs::copy_options::overwrite_existing);
+    fs::copy_file(fl::test::repoPath("lenses/sigma-14-24mm-f2.8-dg-dn-art.lens"), dir / "c.lens",
+                  fs::copy_options::overwrite_existing);
+    std::ofstream(dir / "notes.txt") << "not a lens\n";
+    const fl::test::CliResult r = fl::test::runFlarelab({"lens", "list", "--json", dir.string()});
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    const nlohmann::json j = nlohmann::json::parse(r.output);
+    ASSERT_EQ(j.size(), 4u); // notes.txt is not a lens file
+    // Sorted by EFL: the Sigma (14.5), the double Gauss (50.4), the test singlet (about 96); the refusal last.
+    EXPECT_NE(j[0].at("file").get<std::string>().find("c.lens"), std::string::npos);
+    EXPECT_NEAR(j[0].at("efl_mm").get<double>(), 14.50, 0.01);
+    EXPECT_EQ(j[0].at("aspheric_surfaces").get<int>(), 5);
+    EXPECT_EQ(j[0].at("ghosts").get<int>(), 465);
+    EXPECT_NE(j[1].at("file").get<std::string>().find("a.lens"), std::string::npos);
+    EXPECT_NE(j[2].at("file").get<std::string>().find("b.zmx"), std::string::npos);
+    EXPECT_LT(j[1].at("efl_mm").get<double>(), j[2].at("efl_mm").get<double>());
+    const std::string error = j[3].at("error").get<std::string>();
+    EXPECT_NE(error.find((dir / "bad.zmx").string() + ":23: "), std::string::npos) << error;
+    // The table: one row per lens, the refusal with its file:line, the counts.
+    const fl::test::CliResult t = fl::test::runFlarelab({"lens", "list", dir.string()});
+    ASSERT_EQ(t.exitCode, 0) << t.output;
+    EXPECT_NE(t.output.find("4 lens files, 3 read, 1 refused"), std::string::npos) << t.output;
+    EXPECT_NE(t.output.find("bad.zmx:23: "), std::string::npos) << t.output;
+    // Not a folder: bad input.
+    EXPECT_EQ(fl::test::runFlarelab({"lens", "list", (dir / "b.zmx").string()}).exitCode, 1);
 }
 
 } // namespace

@@ -18,7 +18,8 @@ const char* kLibrary[] = {"nikon-28-75mm.lens", "angenieux.lens", "dgauss-50mm.l
                           "arri-zeiss-master-prime-100mm-t1.3.lens", "canon-ef-200mm-f2.8l-ii.lens",
                           "leica-apo-summicron-m-35mm-f2-asph.lens", "nikon-af-fisheye-10.5mm-f2.8g.lens",
                           "nikon-af-s-24-70mm-f2.8g.lens", "nikon-af-s-50mm-f1.4g.lens",
-                          "sony-sonnar-fe-55mm-f1.8-za.lens", "zeiss-planar-50mm-f1.4.lens"};
+                          "sony-sonnar-fe-55mm-f1.8-za.lens", "zeiss-planar-50mm-f1.4.lens",
+                          "sigma-14-24mm-f2.8-dg-dn-art.lens", "zeiss-otus-ml-50mm-f1.4.lens"};
 
 TEST(LensIo, NativeRoundTripIsExact) {
     for (const char* file : kLibrary) {
@@ -63,7 +64,9 @@ TEST(LensIo, LibraryMatchesItsOriginalFiles) {
                  {"dgauss-50mm.lens", "pbrt/dgauss.50mm.dat", 1},
                  {"sony-sonnar-fe-55mm-f1.8-za.lens", "zmx/sony-sonnar-fe-55mm-f1.8-za.zmx", 1},
                  {"leica-apo-summicron-m-35mm-f2-asph.lens", "zmx/leica-apo-summicron-m-35mm-f2-asph.zmx", 1},
-                 {"nikon-af-s-24-70mm-f2.8g-config3.lens", "zmx/nikon-af-s-24-70mm-f2.8g.zmx", 3}};
+                 {"nikon-af-s-24-70mm-f2.8g-config3.lens", "zmx/nikon-af-s-24-70mm-f2.8g.zmx", 3},
+                 {"sigma-14-24mm-f2.8-dg-dn-art.lens", "patents/sigma-14-24mm-f2.8-dg-dn-art-jp2020042221.zmx", 1},
+                 {"zeiss-otus-ml-50mm-f1.4.lens", "patents/zeiss-otus-ml-50mm-f1.4-jp2026105585.zmx", 1}};
     for (const auto& p : pairs) {
         SCOPED_TRACE(p.lens);
         const Lens native = test::libraryLens(p.lens);

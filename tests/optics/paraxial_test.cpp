@@ -96,6 +96,30 @@ TEST(Paraxial, LibraryLensesMatchPublishedFocalLengths) {
     }
 }
 
+// The lenses with extended aspheres against the numbers their patents state (0.1%).
+// JP 2020-042221 Example 1 (Sigma 14-24mm, wide end): f = 14.50, total length TL = 141.1415, which with the
+// table's gaps (119.6031 from the first vertex to the last) puts the image 21.5384 behind the last vertex.
+// (The table's Bf row says 21.4678, 0.07 mm less and not consistent with its own TL: our paraxial focus
+// agrees with TL, so TL is what the BFL is checked against.)
+// JP 2026-105585 Example 1 (Zeiss Otus ML 50mm): f = 50.15, Bf = 18.69 (TL 104.64 agrees with the gaps).
+TEST(Paraxial, ExtendedAsphereLensesMatchTheirPatents) {
+    const ParaxialResult sigma = analyseParaxial(test::libraryLens("sigma-14-24mm-f2.8-dg-dn-art.lens"));
+    EXPECT_NEAR(sigma.eflMm, 14.50, 1e-3 * 14.50);
+    EXPECT_NEAR(sigma.totalTrackMm, 119.6031, 1e-9); // the table's gaps, as transcribed
+    EXPECT_NEAR(sigma.bflMm, 141.1415 - sigma.totalTrackMm, 1e-3 * 21.5384);
+    const ParaxialResult otus = analyseParaxial(test::libraryLens("zeiss-otus-ml-50mm-f1.4.lens"));
+    EXPECT_NEAR(otus.eflMm, 50.15, 1e-3 * 50.15);
+    EXPECT_NEAR(otus.bflMm, 18.69, 1e-3 * 18.69);
+    EXPECT_NEAR(otus.totalTrackMm + 18.69, 104.64, 1e-9);
+    // The rho^2-free aspheres leave the paraxial values to the base radii: the same EFL with the polynomial
+    // terms removed (a check that the extended terms were not read as curvature).
+    Lens bare = test::libraryLens("zeiss-otus-ml-50mm-f1.4.lens");
+    for (Surface& s : bare.surfaces)
+        if (s.isAspheric()) s.kind = s.radiusMm == 0.0 ? SurfaceKind::Flat : SurfaceKind::Spherical, s.extendedTermsMm.clear(),
+                            s.normRadiusMm = 0.0, s.asphereCoefficients = {}, s.conic = 0.0;
+    EXPECT_NEAR(analyseParaxial(bare).eflMm, otus.eflMm, 1e-9);
+}
+
 TEST(Paraxial, ZemaxConfigurationsFromTheOriginalFile) {
     const std::string zmx = fl::test::repoPath("lenses/source/zmx/nikon-af-s-24-70mm-f2.8g.zmx");
     const double efl[] = {24.78, 51.99, 67.69};
