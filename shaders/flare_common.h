@@ -37,6 +37,31 @@ uint globalInvocation() {
 
 float apertureValue(vec2 stopCoord) { return flareApertureAt(apertureSdf, stopCoord); }
 
+// The extended asphere's sum A_i x^i (derivative false) or sum i A_i x^(i-1) (true), by Horner's rule from
+// the highest block down; blocks past the count hold zeros, and the loop has constant bounds so that every
+// index is a constant once unrolled (no dynamically indexed copy of the surface).
+float extendedPolynomial(FlareSurface s, float x, bool derivative) {
+    int blocks = (int(s.extended.y) + 3) / 4;
+    float sum = 0.0;
+    for (int b = FL_SURFACE_MAX_TERMS / 4 - 1; b >= 0; --b) {
+        if (b >= blocks) continue;
+        vec4 a = s.terms[b];
+        float i0 = float(4 * b + 1);
+        if (derivative) {
+            sum = sum * x + (i0 + 3.0) * a.w;
+            sum = sum * x + (i0 + 2.0) * a.z;
+            sum = sum * x + (i0 + 1.0) * a.y;
+            sum = sum * x + i0 * a.x;
+        } else {
+            sum = (sum + a.w) * x;
+            sum = (sum + a.z) * x;
+            sum = (sum + a.y) * x;
+            sum = (sum + a.x) * x;
+        }
+    }
+    return sum;
+}
+
 float sagOf(FlareSurface s, float r2) {
     float c = s.geometry.y;
     float k = kLensHasAspheres && s.kind.x == FL_SURFACE_ASPHERE ? s.geometry.z : 0.0;
@@ -47,11 +72,16 @@ float sagOf(FlareSurface s, float r2) {
         float p = r2;
         for (int i = 0; i < 4; ++i, p *= r2) z += s.asphere0[i] * p;
         for (int i = 0; i < 4; ++i, p *= r2) z += s.asphere1[i] * p;
+        if (s.extended.y > 0.0) {
+            float rho2 = r2 * s.extended.x * s.extended.x;
+            z += extendedPolynomial(s, s.extended.z == 1.0 ? sqrt(rho2) : rho2, false);
+        }
     }
     return z;
 }
 
-// d sag / d r, divided by r (finite at r = 0).
+// d sag / d r, divided by r (finite at r = 0, except for an odd asphere's rho^1 term, a cone: there r is
+// kept above 1e-12 R, so that the normal (-k x, -k y, 1) stays finite and tends to the cone's).
 float sagSlopeOverR(FlareSurface s, float r2) {
     float c = s.geometry.y;
     float k = kLensHasAspheres && s.kind.x == FL_SURFACE_ASPHERE ? s.geometry.z : 0.0;
@@ -61,6 +91,18 @@ float sagSlopeOverR(FlareSurface s, float r2) {
         float p = 1.0; // d/dr a_i r^(2i) / r = 2i a_i r^(2i-2)
         for (int i = 0; i < 4; ++i, p *= r2) slope += 2.0 * float(i + 1) * s.asphere0[i] * p;
         for (int i = 0; i < 4; ++i, p *= r2) slope += 2.0 * float(i + 5) * s.asphere1[i] * p;
+        if (s.extended.y > 0.0) {
+            float invR = s.extended.x;
+            float rho2 = r2 * invR * invR;
+            if (s.extended.z == 1.0) {
+                // d/dr sum A_i rho^i / r = (sum i A_i rho^(i-1)) / (R r)
+                float rho = max(sqrt(rho2), 1e-12);
+                slope += extendedPolynomial(s, rho, true) * invR * invR / rho;
+            } else {
+                // d/dr sum A_i rho^(2i) / r = 2 (sum i A_i rho^(2i-2)) / R^2
+                slope += 2.0 * extendedPolynomial(s, rho2, true) * invR * invR;
+            }
+        }
     }
     return slope;
 }
@@ -87,6 +129,16 @@ bool intersectSphere(float c, vec3 p, vec3 d, out float t) {
     return true;
 }
 
+// z(t) - sag(r(t)) of an asphere along the ray and its derivative; false outside the conic's domain.
+bool asphereResidual(FlareSurface s, vec3 p, vec3 d, float t, out float f, out float df) {
+    vec3 q = p + t * d;
+    float r2 = dot(q.xy, q.xy);
+    float sag = sagOf(s, r2);
+    f = q.z - sag;
+    df = d.z - sagSlopeOverR(s, r2) * dot(q.xy, d.xy);
+    return sag < 1e29 && df != 0.0 && !isnan(df) && !isinf(df);
+}
+
 bool intersectSurface(FlareSurface s, vec3 pWorld, vec3 d, out float t, out vec3 normal) {
     vec3 p = pWorld - vec3(0.0, 0.0, s.geometry.x);
     normal = vec3(0.0, 0.0, 1.0);
@@ -103,23 +155,33 @@ bool intersectSurface(FlareSurface s, vec3 pWorld, vec3 d, out float t, out vec3
         normal = normalize(vec3(-c * h.x, -c * h.y, 1.0 - c * h.z));
         return true;
     }
-    // Even asphere: Newton on z(t) - sag(r(t)) from the base sphere (bounded iterations, as the CPU tracer).
+    // Aspheres (even, extended, odd): Newton on z(t) - sag(r(t)) from the base sphere or, for a flat base, the
+    // vertex plane (bounded iterations, as the CPU tracer).
     if (!intersectSphere(c, p, d, t)) {
         if (d.z == 0.0) return false;
         t = -p.z / d.z;
     }
+    float f, df;
+    if (!asphereResidual(s, p, d, t, f, df)) return false;
+    // An extended asphere's polynomial is a sum of large terms of both signs (a patent's A3..A20 reach some
+    // 100 mm each at the rim and cancel to the sag): in float z - sag is known to about 1e-5 mm only, so its
+    // Newton stops at 1e-4 mm (0.1 um along the ray) instead of chasing rounding, and backtracks (halves a
+    // step that does not reduce |f|, as the CPU tracer: across an odd asphere's cone tip, or outside the
+    // clear aperture) above that. Other aspheres keep their tolerance and plain Newton, bit for bit.
+    bool extended = s.extended.y > 0.0;
+    float floorMm = extended ? 1e-4 : 0.0;
     for (int i = 0; i < 24; ++i) {
-        vec3 q = p + t * d;
-        float r2 = dot(q.xy, q.xy);
-        float sag = sagOf(s, r2);
-        if (sag > 1e29) return false;
-        float f = q.z - sag;
-        float slopeOverR = sagSlopeOverR(s, r2);
-        float df = d.z - slopeOverR * dot(q.xy, d.xy);
-        if (df == 0.0 || isnan(df) || isinf(df)) return false;
         float step = f / df;
+        float fNext, dfNext;
+        if (!asphereResidual(s, p, d, t - step, fNext, dfNext)) return false;
+        for (int h = 0; extended && h < 12 && abs(fNext) > abs(f) && abs(f) > floorMm; ++h) {
+            step *= 0.5;
+            if (!asphereResidual(s, p, d, t - step, fNext, dfNext)) return false;
+        }
         t -= step;
-        if (abs(step) < 1e-6 * max(1.0, abs(t))) {
+        f = fNext;
+        df = dfNext;
+        if (abs(step) < max(1e-6 * max(1.0, abs(t)), floorMm)) {
             vec3 h = p + t * d;
             float k = sagSlopeOverR(s, dot(h.xy, h.xy));
             normal = normalize(vec3(-k * h.x, -k * h.y, 1.0));
