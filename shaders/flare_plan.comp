@@ -15,7 +15,7 @@ layout(push_constant) uniform Push { FlarePush push; };
 // and the stop's SDF (stop radii); +inf for a ray that missed.
 float missBy(FlareVertex v) { return v.sensor.w > 0.5 ? max(v.sensor.z - 1.0, v.stopB.w) : 1e30; }
 
-// Mode 0 (pilot): over the coarse grids of the full entrance box, the box of the rays that pass (plus 1.5
+// Mode 0 (pilot): over the coarse grid of the middle wavelength over the full entrance box, the box of the rays that pass (plus 1.5
 // cells) or, when none passes, 1.5 cells around the ray that came nearest: a bundle narrower than a coarse
 // cell slips between the vertices, and the second coarse pass, over this box, finds it. An empty box when
 // no ray arrives at all.
@@ -25,8 +25,8 @@ void pilot(uint g) {
     vec2 cell = (full.zw - full.xy) / float(G - 1u);
     vec2 lo = vec2(1e30), hi = vec2(-1e30), nearest = vec2(0.0);
     float best = 1e30;
-    for (uint w = 0u; w < K; ++w) {
-        uint base = (g * K + w) * G * G;
+    { // the middle wavelength alone (flare_trace.comp traces only it in the pilot round)
+        uint base = (g * K + K / 2u) * G * G;
         for (uint j = 0u; j < G; ++j)
             for (uint i = 0u; i < G; ++i) {
                 FlareVertex v = vertices[base + j * G + i];

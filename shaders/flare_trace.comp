@@ -11,18 +11,31 @@ layout(push_constant) uniform Push { FlarePush push; };
 void main() {
     uint v = globalInvocation();
     uint ghost, w, n, first;
+    uint out_ = v; // where the vertex is written
     vec4 box;
     if (push.args.x != 1u) { // the coarse grids: 0 over the full entrance box, 2 over each ghost's pilot box
         n = frame.config.x;
         uint perItem = n * n;
         uint item = v / perItem;
-        if (item >= header.counts.y * header.counts.z) return;
-        ghost = item / header.counts.z;
-        w = item % header.counts.z;
-        first = item * perItem;
+        uint K = header.counts.z;
+        if (push.args.x == 0u) {
+            // The pilot traces the middle wavelength alone (one item a ghost), written where the coarse grids'
+            // layout (ghost, wavelength) keeps it: it only finds where the bundle passes, and dispersion moves
+            // that by a fraction of a coarse cell, which the pilot box's margin covers.
+            if (item >= header.counts.y) return;
+            ghost = item;
+            w = K / 2u;
+            first = item * perItem;
+            out_ = (ghost * K + w) * perItem + (v - first);
+        } else {
+            if (item >= header.counts.y * K) return;
+            ghost = item / K;
+            w = item % K;
+            first = item * perItem;
+        }
         box = push.args.x == 0u ? frame.fullBox : plans[ghost].box;
         if (!(box.x < box.z && box.y < box.w)) { // the pilot found nothing: no ray to trace
-            vertices[v] = FlareVertex(vec4(0.0), vec4(0.0), vec4(0.0));
+            vertices[out_] = FlareVertex(vec4(0.0), vec4(0.0), vec4(0.0));
             return;
         }
     } else {
@@ -43,5 +56,5 @@ void main() {
     uint i = local % n, j = local / n;
     vec2 f = vec2(float(i), float(j)) / float(n - 1u);
     vec2 entrance = mix(box.xy, box.zw, f);
-    vertices[v] = traceGhost(ghost, w, entrance);
+    vertices[out_] = traceGhost(ghost, w, entrance);
 }

@@ -351,13 +351,13 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
         return;
     }
 
-    // Pilot round over the full entrance box (timed alone: every ghost and wavelength on the coarse grid, the
-    // blog's whole trace workload at coarse grid 32), then the estimating round over each ghost's pilot box.
+    // Pilot round over the full entrance box (timed alone: every ghost on the coarse grid at the middle
+    // wavelength), then the estimating round, every wavelength, over each ghost's pilot box.
     // Both, and the allocation, only when the plan is made anew.
     const uint64_t g = uint64_t(config_.coarseGrid);
     timer.begin(cmd, "flare.pilot");
     if (!keepPlan && active) {
-        dispatchCompute(cmd, trace_, 0, groupsFor(uint64_t(ghostCount) * k * g * g), coarse_, false);
+        dispatchCompute(cmd, trace_, 0, groupsFor(uint64_t(ghostCount) * g * g), coarse_, false);
         barrier(cmd, cs, rw, cs, rw);
     }
     timer.end(cmd);
