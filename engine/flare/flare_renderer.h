@@ -1,8 +1,8 @@
 #pragma once
 // The GPU ghosts (Hullin et al. 2011) as one pass over an HDR colour target:
-//   coarse  - every ghost and wavelength on a small grid over the full entrance box (flare_trace.comp, mode 0),
+//   coarse  - every ghost at its middle wavelength on a small grid over the full entrance box (flare_trace.comp, mode 0),
 //             a pilot box per ghost from it (flare_plan.comp, mode 0), the small grid again over that box
-//             (flare_trace.comp, mode 2), so that bundles narrower than a coarse cell are found
+//             at every wavelength (flare_trace.comp, mode 2), so that bundles narrower than a coarse cell are found
 //   plan    - per ghost: energy, peak, deformation, entrance box (flare_plan.comp, mode 1); then culling, grid sizes,
 //             vertex allocation, indirect dispatch and draw arguments (flare_alloc.comp, one invocation)
 //   trace   - the compacted (ghost, wavelength) grids (flare_trace.comp, mode 1, vkCmdDispatchIndirect)
