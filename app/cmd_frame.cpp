@@ -64,7 +64,7 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o, bool withSize) {
     cmd->add_option("--ambient", o.ambient, "Image-based ambient light: auto (on when the scene has a sun or an "
                                             "environment is given), on or off")
         ->check(CLI::IsMember({"auto", "on", "off"}));
-    cmd->add_option("--falloff", o.falloff, "Point and spot distance falloff: physical 1/d^2 or the blog's clamped "
+    cmd->add_option("--falloff", o.falloff, "Point and spot distance falloff: physical 1/d^2 or a games-era clamped "
                                             "1/(d+e)^2")
         ->check(CLI::IsMember({"physical", "clamped"}));
     cmd->add_option("--falloff-epsilon", o.clampedEpsilonMeters, "e of the clamped falloff, in metres")

@@ -3,7 +3,7 @@
 # together, render with flarelab and with Blender Cycles, compare the direct passes, and fail where the
 # mean relative error is above 2% or the 95th percentile above 5% (IES lights included: the profile is
 # exported to Cycles' IES Texture node). Also renders the point and spot lights with the clamped falloff,
-# which must NOT match (the blog's falloff bug), and reports the beauty of all lights together against
+# which must NOT match (the clamped falloff's error), and reports the beauty of all lights together against
 # Cycles' full render (direct + indirect: "what the scene is missing") without judging it.
 # The ambient (image-based) term is compared with Cycles under a constant white world (AMBIENT_SCENES,
 # AMBIENT_NITS) and reported without judging: flarelab's split-sum ambient has approximations Cycles' node

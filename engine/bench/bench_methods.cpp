@@ -333,7 +333,7 @@ std::vector<BenchMethod> benchMethods(const MethodListOptions& o, size_t ghostCo
     const std::vector<double> culls = !o.culls.empty() ? o.culls : o.quick ? std::vector<double>{1e-2, 1e-3}
                                                                            : std::vector<double>{1e-2, 1e-3, 1e-4, 1e-5};
     std::vector<BenchMethod> out;
-    // The 2017 blog: every ghost on a 32x32 grid over the full entrance box, 3 wavelengths, no culling.
+    // Grenier's 2017 implementation ("Physically Based Lens Flare"): every ghost on a 32x32 grid over the full entrance box, 3 wavelengths, no culling.
     BenchMethod base;
     base.series = "2017 baseline";
     base.name = "baseline-g32-w3";
@@ -341,7 +341,7 @@ std::vector<BenchMethod> benchMethods(const MethodListOptions& o, size_t ghostCo
     base.config.wavelengths = 3;
     base.config.cullThreshold = 0.0;
     base.config.boxFromCoarse = false;
-    base.config.coarseGrid = 8; // needed by the renderer's plan pass only; the blog had none
+    base.config.coarseGrid = 8; // needed by the renderer's plan pass only; that implementation had none
     base.config.maxVertices = uint32_t(std::min<uint64_t>(ghostCount * 3 * 32 * 32, o.maxVertices));
     base.isBaseline = true;
     out.push_back(base);

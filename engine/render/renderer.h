@@ -46,7 +46,7 @@ struct FrameSettings {
     double exposure = 1.0;   // scale from luminance to display-referred values (1 / (1.2 * 2^EV100))
     Tonemapper tonemapper = Tonemapper::PbrNeutral;
     Falloff falloff = Falloff::Physical;
-    double clampedEpsilonMeters = 1.0; // the blog's 1 / (d + e)^2
+    double clampedEpsilonMeters = 1.0; // the games-era clamped 1 / (d + e)^2
     SceneLayer layer = SceneLayer::Beauty;
     bool multiscatter = true;
     bool ambient = true;

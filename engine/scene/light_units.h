@@ -19,7 +19,7 @@ inline double rangeAttenuation(double distance, double range) {
     return std::max(std::min(1.0 - r * r * r * r, 1.0), 0.0) / d2;
 }
 
-// The blog's games-era clamped falloff 1 / (d + e)^2, e = 1 / maxValue (`--falloff clamped`).
+// A games-era clamped falloff 1 / (d + e)^2, e = 1 / maxValue (`--falloff clamped`).
 inline double clampedAttenuation(double distance, double epsilon) {
     return 1.0 / ((distance + epsilon) * (distance + epsilon));
 }
