@@ -87,7 +87,8 @@ void FlareHook::init(const FrameOptions& o, render::Session& session, render::Fr
                     optics::analyseParaxial(renderer.lens()).entrancePupilDiameterMm);
         familyPass = flare_family::flareFamilyHdrPass(family, [this, &settings](const render::HdrPassInfo& info) {
             static const std::vector<scene::Light> none;
-            return flare_family::flareFamilyFrame(settings, lights ? *lights : none, info.extent, camera.frameWidthMm,
+            return flare_family::flareFamilyFrame(withSunVisibility(settings), lights ? *lights : none, info.extent,
+                                                  camera.frameWidthMm,
                                                   camera.frameHeightMm, camera.workingFNumber);
         });
     }
@@ -113,14 +114,21 @@ void FlareHook::init(const FrameOptions& o, render::Session& session, render::Fr
     attach(session);
 }
 
+render::FrameSettings FlareHook::withSunVisibility(const render::FrameSettings& settings) {
+    const VisibilityKey key{occluders, settings.camera.positionWorld, settings.sun.directionToSunWorld,
+                            settings.sun.angularDiameterDeg};
+    if (!(key == visibilityKey_)) {
+        sunVisibility = occluders ? render::sunVisibleFraction(*occluders, key.camera, key.sun, key.diameterDeg) : 1.0;
+        visibilityKey_ = key;
+    }
+    render::FrameSettings s = settings;
+    s.sun.visibleFraction = sunVisibility;
+    return s;
+}
+
 void FlareHook::recordGhosts(VkCommandBuffer cmd, const render::HdrPassInfo& info, gpu::GpuTimer& timer,
                              const render::FrameSettings& settings) {
-    flare::FlareFrameInput in = flare::flareFrameInput(camera, settings);
-    sunVisibility = occluders ? render::sunVisibleFraction(*occluders, settings.camera.positionWorld,
-                                                           settings.sun.directionToSunWorld,
-                                                           settings.sun.angularDiameterDeg)
-                              : 1.0;
-    in.sunScale *= sunVisibility;
+    flare::FlareFrameInput in = flare::flareFrameInput(camera, withSunVisibility(settings));
     in.view = view;
     in.soloGhost = solo;
     in.clearTarget = view != flare::FlareView::Beauty;
@@ -156,6 +164,8 @@ void FlareHook::printSummary(const render::FrameSettings& settings, bool perGhos
     std::printf("flare: %s, EFL %.2f mm, N %.2f, vfov %.2f deg, sun %.2f,%.2f deg, %d wavelength(s)\n",
                 renderer.lens().name.c_str(), camera.eflMm, camera.workingFNumber, camera.verticalFovDeg, sun.x, sun.y,
                 renderer.wavelengthCount());
+    std::printf("flare: sun disc %.4f visible (%d rays over its %.2f deg; ghosts, starburst and sprites scaled "
+                "alike)\n", sunVisibility, render::kSunVisibilityRays, settings.sun.angularDiameterDeg);
     std::printf("flare: %zu ghosts, %u traced and drawn, %u culled (cut %.3g, culled peaks sum %.3g), %u "
                 "vertices, %u grids lowered, %u fold vertices\n",
                 st.ghosts.size(), st.drawn, st.culled, st.cutLevel, st.culledPeakSum, st.vertices, st.lowered, st.folds);

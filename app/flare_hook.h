@@ -35,7 +35,7 @@ struct FlareHook {
     flare_family::FlareFamily family;
     bool ghosts = true, familyOn = false;
     render::HdrPass familyPass;
-    double sunVisibility = 1.0;      // of the last frame
+    double sunVisibility = 1.0;      // of the last frame: the visible fraction of the sun's disc
     render::HdrPass pass;
 
     // Throws UserError for bad options or files.
@@ -49,6 +49,15 @@ struct FlareHook {
     void destroy();
 
 private:
+    // The settings with the fraction of the sun's disc the scene leaves visible (render/sun_visibility.h),
+    // the one visibility of the ghosts, the starburst and the sprites; cast once per camera, sun and scene.
+    render::FrameSettings withSunVisibility(const render::FrameSettings& settings);
+    struct VisibilityKey {
+        const scene::Scene* scene = nullptr;
+        glm::vec3 camera{0.0f}, sun{0.0f};
+        double diameterDeg = -1.0;
+        bool operator==(const VisibilityKey&) const = default;
+    } visibilityKey_;
     void recordGhosts(VkCommandBuffer cmd, const render::HdrPassInfo& info, gpu::GpuTimer& timer,
                       const render::FrameSettings& settings);
     glm::dvec3 lastLight_{0.0};

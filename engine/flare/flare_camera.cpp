@@ -50,7 +50,7 @@ glm::dvec3 tiltLightDirection(const glm::dvec3& light, double deg) {
 FlareFrameInput flareFrameInput(const LensCamera& camera, const render::FrameSettings& s) {
     FlareFrameInput in;
     in.lightDirection = lightDirectionLens(s);
-    in.sunScale = glm::dvec3(s.sun.colorLinear) * (s.sun.illuminanceLux * s.exposure *
+    in.sunScale = glm::dvec3(s.sun.colorLinear) * (s.sun.illuminanceLux * s.sun.visibleFraction * s.exposure *
                                                   radiancePerIrradiance(camera.workingFNumber));
     in.frameWidthMm = camera.frameWidthMm;
     in.frameHeightMm = camera.frameHeightMm;

@@ -46,8 +46,11 @@ FlareFamilyFrame flareFamilyFrame(const render::FrameSettings& settings, const s
     if (settings.sun.illuminanceLux > 0.0) {
         FlareSource sun = projectSource(clipFromWorld, glm::dvec4(glm::dvec3(settings.sun.directionToSunWorld), 0.0),
                                         glm::dvec3(settings.sun.colorLinear) * settings.sun.illuminanceLux *
-                                            settings.exposure);
+                                            settings.sun.visibleFraction * settings.exposure);
         sun.isSun = true;
+        // The sun's visibility is the fraction of its disc (render/sun_visibility.h) already in its
+        // irradiance: the pixel probe, whose footprint changes with the frame size, is not asked.
+        sun.visibilityKnown = true;
         f.sources.push_back(sun);
     }
     for (size_t i = 0; i < lights.size(); ++i) {

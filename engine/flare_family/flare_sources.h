@@ -22,6 +22,7 @@ struct FlareSource {
     bool inFront = false;           // in front of the camera (w > 0); false: nothing can be drawn
     bool onScreen = false;          // inside the frame
     bool isSun = false;
+    bool visibilityKnown = false;   // the irradiance already holds the visible fraction: not probed
 };
 
 struct FlareFamilyFrame {

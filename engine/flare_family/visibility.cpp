@@ -56,7 +56,7 @@ void LightVisibility::record(VkCommandBuffer cmd, const render::HdrPassInfo& inf
         // Snap the probe's centre to a pixel corner so that an unoccluded probe covers exactly
         // kProbeSamples pixel centres.
         const glm::dvec2 snapped = glm::round((s.ndc + 1.0) / px) * px - 1.0;
-        const bool forced = s.inFront && !s.onScreen && frame.offscreenLights;
+        const bool forced = s.inFront && (s.visibilityKnown || (!s.onScreen && frame.offscreenLights));
         out[i].ndcDepth = glm::vec4(glm::vec2(snapped), float(std::min(1.0, s.depth * 1.001)), s.inFront ? 1.0f : 0.0f);
         out[i].irradiance = glm::vec4(glm::vec3(s.irradianceRgb), forced ? 1.0f : 0.0f);
     }

@@ -26,6 +26,9 @@ struct SunSky {
     double illuminanceLux = 100000.0;
     glm::vec3 colorLinear{1.0f, 0.96f, 0.9f};
     double angularDiameterDeg = 0.53;
+    // Fraction of the disc the camera sees past the scene (render/sun_visibility.h), set per frame by whoever
+    // knows the geometry; the sun's flare parts (ghosts, starburst, sprites) all scale by it.
+    double visibleFraction = 1.0;
     glm::vec3 zenithRadianceNits{2500.0f, 4500.0f, 9000.0f};
     glm::vec3 horizonRadianceNits{9000.0f, 10000.0f, 11000.0f};
 };

@@ -1,5 +1,6 @@
 #include "render/sun_visibility.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -42,7 +43,11 @@ double sunVisibleFraction(const scene::Scene& s, const glm::vec3& cameraWorld, c
         rays.push_back(glm::normalize(axis + r * (std::cos(phi) * u + std::sin(phi) * v)));
     }
     std::vector<bool> blocked(rays.size(), false);
+    size_t blockedCount = 0;
     const glm::dvec3 o(cameraWorld);
+    // A triangle can block a ray only if its bounding sphere reaches into the disc's cone (half angle
+    // atan(radius), with a small margin for the rounding of the sphere test).
+    const double coneHalfRad = std::atan(radius) + 1e-6;
     for (const scene::MeshInstance& inst : s.instances) {
         const glm::dmat4 m(inst.worldFromMesh);
         const scene::Mesh& mesh = s.meshes[inst.mesh];
@@ -54,9 +59,24 @@ double sunVisibleFraction(const scene::Scene& s, const glm::vec3& cameraWorld, c
                     const glm::vec3& pos = s.vertices[prim.firstVertex + s.indices[prim.firstIndex + k + j]].position;
                     tri[j] = glm::dvec3(m * glm::dvec4(glm::dvec3(pos), 1.0));
                 }
+                const glm::dvec3 centre = (tri[0] + tri[1] + tri[2]) / 3.0;
+                const double sphere = std::sqrt(std::max({glm::dot(tri[0] - centre, tri[0] - centre),
+                                                          glm::dot(tri[1] - centre, tri[1] - centre),
+                                                          glm::dot(tri[2] - centre, tri[2] - centre)}));
+                const glm::dvec3 toCentre = centre - o;
+                const double distance = glm::length(toCentre);
+                if (distance > sphere) {
+                    const double offAxisRad = std::acos(std::clamp(glm::dot(toCentre, axis) / distance, -1.0, 1.0));
+                    if (offAxisRad - std::asin(sphere / distance) > coneHalfRad)
+                        continue;
+                }
                 for (size_t r = 0; r < rays.size(); ++r)
-                    if (!blocked[r] && hits(o, rays[r], tri[0], tri[1], tri[2]))
+                    if (!blocked[r] && hits(o, rays[r], tri[0], tri[1], tri[2])) {
                         blocked[r] = true;
+                        ++blockedCount;
+                    }
+                if (blockedCount == rays.size())
+                    return 0.0;
             }
         }
     }
