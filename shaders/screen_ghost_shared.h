@@ -22,9 +22,18 @@ struct GpuFlareSprite {
     vec4 centerHalfSize; // xy: centre in NDC, zw: half size in NDC (signed: a negative size flips the texture)
     vec4 color;          // rgb: value at the sprite's peak, w: source index (visibility)
     vec4 params;         // x: kind (0 aperture ghost, 1 starburst, 2 halo, 3 disc ghost), y: edge width (texture units),
-                         // z: halo ring radius (uv), w: halo ring width (uv)
+                         // z: halo ring radius (uv), w: halo ring width (uv);
+                         // starburst: y: texture half angle / sprite half angle, z: sprite half angle (rad),
+                         // w: one pixel (rad)
+    vec4 farField;       // starburst: rgb: far-field coefficient per channel (sr^-1 rad^3 per unit of the
+                         // boundary table), w: angular smoothing half width (rad, the spiral filter's rotation)
 };
-FL_CHECK_SIZE(GpuFlareSprite, 48);
+FL_CHECK_SIZE(GpuFlareSprite, 64);
+
+// The starburst's texture (FFT) is blended into its analytic far field between these fractions of the
+// texture's half angle (starburst.h).
+#define FL_STARBURST_BLEND_START 0.15
+#define FL_STARBURST_BLEND_END 0.4
 
 #ifdef __cplusplus
 } // namespace fl::gpu

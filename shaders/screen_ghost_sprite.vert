@@ -10,6 +10,7 @@ layout(set = 0, binding = 2, std430) readonly buffer Visibility { uint samples[]
 layout(location = 0) out vec2 outCorner;
 layout(location = 1) flat out vec4 outColor;
 layout(location = 2) flat out vec4 outParams;
+layout(location = 3) flat out vec4 outFarField;
 void main() {
     GpuFlareSprite s = sprites[gl_InstanceIndex];
     int source = int(s.color.w);
@@ -20,6 +21,7 @@ void main() {
     outCorner = corner;
     outColor = vec4(s.color.rgb * visible, 0.0);
     outParams = s.params;
+    outFarField = s.farField;
     gl_Position = visible > 0.0 ? vec4(s.centerHalfSize.xy + corner * s.centerHalfSize.zw, 0.0, 1.0)
                                 : vec4(4.0, 4.0, 0.0, 1.0);
 }

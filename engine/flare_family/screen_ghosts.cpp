@@ -63,6 +63,7 @@ void ScreenGhostPass::appendSprites(const FlareSource& s, uint32_t index, const 
             sp.color = glm::vec4(glm::vec3(color), float(index));
             // kind 0: the iris's image (aperture texture); 3: a lens rim bounds the beam (a disc).
             sp.params = glm::vec4(g.stopLimited[k] ? 0.0f : 3.0f, float(edge), 0.0f, 0.0f);
+            sp.farField = glm::vec4(0.0f);
             if (out.size() < size_t(settings_.maxSprites)) out.push_back(sp);
         }
     }
@@ -75,6 +76,7 @@ void ScreenGhostPass::appendSprites(const FlareSource& s, uint32_t index, const 
         const glm::dvec3 tint = s.irradianceRgb / std::max(1e-30, maxChannel(s.irradianceRgb));
         sp.color = glm::vec4(glm::vec3(tint * peakMax * settings_.haloStrength), float(index));
         sp.params = glm::vec4(2.0f, 0.0f, float(settings_.haloRadius / r), float(settings_.haloWidth / r));
+        sp.farField = glm::vec4(0.0f);
         if (out.size() < size_t(settings_.maxSprites)) out.push_back(sp);
     }
 }

@@ -102,9 +102,6 @@ void StarburstPass::init(const gpu::Context& ctx, const StarburstSettings& setti
         !createSpritePipeline(ctx, draw_, error))
         throw std::runtime_error(error);
     sampler_ = createClampSampler(ctx);
-    const std::vector<uint8_t> zero(sizeof(float), 0);
-    dummyField_ = gpu::createTextureWithData(ctx, {{1, 1}, VK_FORMAT_R32_SFLOAT, VK_IMAGE_USAGE_SAMPLED_BIT},
-                                             {zero}, sizeof(float));
     for (auto& b : sprites_buf_)
         b = gpu::createBuffer(ctx, sizeof(gpu::GpuFlareSprite) * FL_VIS_MAX_SOURCES, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                               gpu::MemoryKind::HostVisible);
@@ -127,7 +124,7 @@ void StarburstPass::destroy() {
     for (auto& b : sprites_buf_) gpu::destroyBuffer(*ctx_, b);
     gpu::destroyImage(*ctx_, raw_);
     gpu::destroyImage(*ctx_, filtered_);
-    gpu::destroyImage(*ctx_, dummyField_);
+    gpu::destroyImage(*ctx_, boundary_);
     vkDestroySampler(ctx_->device, sampler_, nullptr);
     gpu::destroyPipeline(*ctx_, spectrum_);
     gpu::destroyPipeline(*ctx_, filter_);
@@ -154,6 +151,7 @@ void StarburstPass::build() {
             sumT2 += double(t) * t;
         }
     if (sumT2 <= 0.0) throwUserError("starburst: the aperture is closed");
+    buildBoundaryTable(na, offset, texel);
     const VkDeviceSize bytes = VkDeviceSize(n) * n * 2 * sizeof(float);
     fft_ = gpu::createBuffer(ctx, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
                                               VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::MemoryKind::HostVisible);
@@ -184,6 +182,14 @@ void StarburstPass::build() {
         table.emplace_back(glm::vec3(weights[k]), float(binRad));
     }
     halfAngleRad_ = 0.5 * n * maxBinRad;
+    // Far field lambda / (4 pi^2 A R) per channel, lambda the channel's weighted wavelength (the pattern's
+    // angles scale with sizeScale, its intensity as 1 / sizeScale^2: the coefficient by sizeScale).
+    glm::dvec3 lambdaM(0.0);
+    for (size_t k = 0; k < lambdas.size(); ++k) lambdaM += weights[k] * (lambdas[k] * 1e-9);
+    const double pupilRadiusM = 0.5 * pupilMm_ * 1e-3;
+    const double areaRadii2 = sumT2 * texel * texel;
+    farCoefficient_ = settings_.sizeScale * lambdaM /
+                      (4.0 * std::numbers::pi * std::numbers::pi * areaRadii2 * pupilRadiusM);
     const double texelRad = 2.0 * halfAngleRad_ / m;
     gpu::Buffer lambdaBuffer = gpu::createDeviceBufferWithData(ctx, table.data(), table.size() * sizeof(glm::vec4),
                                                                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
@@ -240,6 +246,107 @@ void StarburstPass::build() {
     ringValue_ = count ? sum / count : 0.0;
 }
 
+namespace {
+// The cumulative table at any phi (whole turns add the total), as the sprite shader reads it.
+double boundaryBelow(const std::vector<float>& cumulative, double phi) {
+    const int b = int(cumulative.size()) - 1;
+    if (b < 1) return 0.0;
+    const double twoPi = 2.0 * std::numbers::pi;
+    const double turns = std::floor(phi / twoPi);
+    const double u = (phi - turns * twoPi) / twoPi * b;
+    const int i = std::min(int(u), b - 1);
+    const double t = u - i;
+    return (1.0 - t) * cumulative[size_t(i)] + t * cumulative[size_t(i) + 1] + turns * cumulative[size_t(b)];
+}
+} // namespace
+
+// The boundary's length per normal direction, counted at phi and phi + pi (the far field in direction phi
+// comes from both: |F(k)| = |F(-k)|). A procedural aperture (star-shaped about its centre) is walked exactly:
+// its edge found by bisection of the field along 8192 rays from the centre, each segment of the polyline adding
+// its length at its outward normal. An aperture image has only its grid: there each texel's |grad t| dA is
+// boundary length and -grad t its normal (a staircase edge leans its normals toward the grid's axes, so the
+// spikes of an image's straight edges are less exact).
+void StarburstPass::buildBoundaryTable(int na, int offset, double texelRadii) {
+    const int n = settings_.fftSize, bins = kBoundaryBins;
+    const double twoPi = 2.0 * std::numbers::pi, binRad = twoPi / bins;
+    std::vector<double> density(size_t(bins), 0.0);
+    auto t = [&](int i, int j) { return double(transmission_[size_t(j + offset) * n + size_t(i + offset)]); };
+    auto add = [&](double phi, double length) {
+        double u = phi / binRad - 0.5;
+        u -= std::floor(u / bins) * bins;
+        const int i0 = int(u) % bins;
+        const double f = u - std::floor(u);
+        density[size_t(i0)] += (1.0 - f) * length;
+        density[size_t((i0 + 1) % bins)] += f * length;
+    };
+    if (settings_.aperture.imagePath.empty()) {
+        const int rays = 8192;
+        std::vector<glm::dvec2> boundary(static_cast<size_t>(rays));
+        for (int k = 0; k < rays; ++k) {
+            const double psi = twoPi * k / rays;
+            const glm::dvec2 dir(std::cos(psi), std::sin(psi));
+            double inside = 0.0, outside = flare::kApertureDomain * 1.5;
+            for (int it = 0; it < 48; ++it) {
+                const double mid = 0.5 * (inside + outside);
+                (flare::apertureFieldAt(settings_.aperture, mid * dir.x, mid * dir.y) < 0.0 ? inside : outside) = mid;
+            }
+            boundary[size_t(k)] = 0.5 * (inside + outside) * dir;
+        }
+        for (int k = 0; k < rays; ++k) {
+            const glm::dvec2 d = boundary[size_t((k + 1) % rays)] - boundary[size_t(k)];
+            const double length = glm::length(d);
+            if (length <= 0.0) continue;
+            const double phi = std::atan2(-d.x, d.y); // counter-clockwise walk: outward normal (d.y, -d.x)
+            add(phi, length);
+            add(phi + std::numbers::pi, length);
+        }
+    }
+    for (int j = 1; j + 1 < na && !settings_.aperture.imagePath.empty(); ++j)
+        for (int i = 1; i + 1 < na; ++i) {
+            const double gx = 0.5 * (t(i + 1, j) - t(i - 1, j)), gy = 0.5 * (t(i, j + 1) - t(i, j - 1));
+            const double g = std::hypot(gx, gy);
+            if (g <= 0.0) continue;
+            const double length = g * texelRadii; // |grad t| (per radius: g / texel) times the texel's area
+            const double phi = std::atan2(-gy, -gx);
+            add(phi, length);
+            add(phi + std::numbers::pi, length);
+        }
+    boundaryCumulative_.assign(size_t(bins) + 1, 0.0f);
+    double sum = 0.0;
+    for (int i = 0; i < bins; ++i) {
+        sum += density[size_t(i)];
+        boundaryCumulative_[size_t(i) + 1] = float(sum);
+    }
+    // The peak of c averaged over the spiral's rotation (at least two bins): the brightest spike's level.
+    const double a = std::max(settings_.spiralTaps > 1 ? settings_.spiralRotationDeg * std::numbers::pi / 180.0 : 0.0,
+                              2.0 * binRad);
+    boundaryPeak_ = 0.0;
+    for (int i = 0; i < bins; ++i) {
+        const double phi = (i + 0.5) * binRad;
+        boundaryPeak_ = std::max(boundaryPeak_, (boundaryBelow(boundaryCumulative_, phi + a) -
+                                                 boundaryBelow(boundaryCumulative_, phi - a)) / (2.0 * a));
+    }
+    // The texture: C and its integral CC (trapezoids of the piecewise linear C), as the shader's
+    // boundaryCumulative reads them.
+    std::vector<float> texels(2 * (size_t(bins) + 1));
+    double cc = 0.0;
+    for (int i = 0; i <= bins; ++i) {
+        if (i > 0) cc += 0.5 * (double(boundaryCumulative_[size_t(i) - 1]) + boundaryCumulative_[size_t(i)]) * binRad;
+        texels[2 * size_t(i)] = boundaryCumulative_[size_t(i)];
+        texels[2 * size_t(i) + 1] = float(cc);
+    }
+    std::vector<uint8_t> bytes(texels.size() * sizeof(float));
+    std::memcpy(bytes.data(), texels.data(), bytes.size());
+    boundary_ = gpu::createTextureWithData(*ctx_, {{uint32_t(bins + 1), 1}, VK_FORMAT_R32G32_SFLOAT, VK_IMAGE_USAGE_SAMPLED_BIT},
+                                           {bytes}, 2 * sizeof(float));
+}
+
+double StarburstPass::spriteHalfAngleRad(const glm::dvec3& color) const {
+    const double peak = maxChannel(color * farCoefficient_) * boundaryPeak_;
+    // 10 % past the threshold's angle: the sprite's outermost pixels, not only its edge, lie below it.
+    return 1.1 * std::cbrt(std::max(0.0, peak) / settings_.threshold);
+}
+
 std::vector<float> StarburstPass::readPowerSpectrum() const {
     const int n = settings_.fftSize;
     std::vector<float> p(size_t(n) * n);
@@ -264,19 +371,26 @@ void StarburstPass::record(VkCommandBuffer cmd, const render::HdrPassInfo& info,
     slot_ = (slot_ + 1) % uint32_t(sprites_buf_.size());
     auto* out = static_cast<gpu::GpuFlareSprite*>(sprites_buf_[slot_].mapped);
     sprites_ = 0;
-    const double t = std::tan(halfAngleRad_);
+    const double textureTan = std::tan(halfAngleRad_);
+    const double pixelRad = 2.0 * frame.tanHalfFovX / std::max(1u, info.extent.width);
+    // A sprite never needs to reach much past the frame from wherever its source lies.
+    const double maxTan = 4.0 * std::max(frame.tanHalfFovX, frame.tanHalfFovY);
+    const float smoothingRad =
+        settings_.spiralTaps > 1 ? float(settings_.spiralRotationDeg * std::numbers::pi / 180.0) : 0.0f;
     for (uint32_t i = 0; i < visibility.sourceCount(); ++i) {
         const FlareSource& s = frame.sources[i];
         if (!s.inFront || (!s.onScreen && !frame.offscreenLights)) continue;
         const glm::dvec3 color = s.irradianceRgb * settings_.intensity;
         if (maxChannel(color) * ringValue_ < settings_.threshold) continue;
         gpu::GpuFlareSprite& sp = out[sprites_++];
+        const double t = std::min(std::tan(std::min(spriteHalfAngleRad(color), 1.4)), maxTan);
         // Texture row 0 at -halfAngle in y (lens y up): NDC y points down, so the sprite's y is negated.
         sp.centerHalfSize = glm::vec4(glm::vec2(s.ndc), float(t / frame.tanHalfFovX), float(-t / frame.tanHalfFovY));
         sp.color = glm::vec4(glm::vec3(color), float(i));
-        sp.params = glm::vec4(1.0f, 0.0f, 0.0f, 0.0f);
+        sp.params = glm::vec4(1.0f, float(textureTan / t), float(t), float(pixelRad));
+        sp.farField = glm::vec4(glm::vec3(farCoefficient_), smoothingRad);
     }
-    drawSprites(*ctx_, cmd, info, draw_, sprites_buf_[slot_], sprites_, visibility, dummyField_.view, filtered_.view,
+    drawSprites(*ctx_, cmd, info, draw_, sprites_buf_[slot_], sprites_, visibility, boundary_.view, filtered_.view,
                 sampler_);
     timer.end(cmd);
 }

@@ -12,6 +12,18 @@
 // Pixels and angles: the texture spans +-halfAngleRad() around the source; a frame of horizontal half field
 // tanHalfFovX maps it to a sprite of half width tan(halfAngle) / tanHalfFovX in NDC.
 //
+// No edge: the sprite is as large as the source's brightness needs. Beyond a fraction of the texture
+// (FL_STARBURST_BLEND_START..END of its half angle, smoothly blended) the pattern is the asymptotic far
+// field of the aperture's boundary (docs/FACTS.md, "Far field of an aperture edge"):
+//     I(theta, phi) = lambda c(phi) / (4 pi^2 A R theta^3)   [sr^-1 of a unit irradiance]
+// with A the open area and R the pupil radius (A in units of R^2), c(phi) the boundary length (units of R)
+// per radian of normal direction whose outward normal is +-(cos phi, sin phi): a straight blade edge of
+// length L is a spike c = L delta(phi - phi_edge), whose power across it falls as L lambda / (4 pi^2 A R
+// theta^2). c comes from the aperture itself (a procedural one walked exactly along its edge, an image from
+// its grid's gradient), averaged over the spiral filter's rotation convolved with the pixel's angular width;
+// lambda per channel is the weighted mean wavelength. The sprite ends where the brightest direction falls to
+// `threshold` (plus 10 %), capped at 4 x the frame's half field.
+//
 // Installing it (the lead):
 //   StarburstPass sb; sb.init(ctx, settings, entrancePupilDiameterMm); vis.init(ctx);
 //   renderer.setHdrPasses({..., [&](cmd, info, timer) { vis.record(cmd, info, frame); sb.record(cmd, info,
@@ -56,6 +68,16 @@ public:
                 const LightVisibility& visibility, gpu::GpuTimer& timer);
 
     double halfAngleRad() const { return halfAngleRad_; } // the texture spans [-h, h]^2 around the source
+    // The far field's coefficient lambda / (4 pi^2 A R) per channel (sr^-1 rad^3 per unit of c), the
+    // cumulative boundary table (kBoundaryBins + 1 values over phi = 0..2 pi) and its peak, averaged over
+    // the spiral's rotation (what sizes the sprite).
+    static constexpr int kBoundaryBins = 2048;
+    glm::dvec3 farFieldCoefficient() const { return farCoefficient_; }
+    const std::vector<float>& boundaryTable() const { return boundaryCumulative_; }
+    double boundaryPeak() const { return boundaryPeak_; }
+    // Half angle of the sprite of a source of this colour (pre-exposed irradiance * intensity): where the far
+    // field's brightest direction falls to the threshold, at least the blend's end.
+    double spriteHalfAngleRad(const glm::dvec3& color) const;
     // The pattern's value (sr^-1) on the ring at a quarter of halfAngleRad (threshold reference).
     double ringValue() const { return ringValue_; }
     uint32_t spritesDrawn() const { return sprites_; }
@@ -72,12 +94,17 @@ public:
 
 private:
     void build();
+    void buildBoundaryTable(int na, int offset, double texelRadii);
     const gpu::Context* ctx_ = nullptr;
     StarburstSettings settings_;
     double pupilMm_ = 0.0, halfAngleRad_ = 0.0, ringValue_ = 0.0, fftMs_ = 0.0, spectrumFilterMs_ = 0.0;
+    glm::dvec3 farCoefficient_{0.0};
+    std::vector<float> boundaryCumulative_;
+    double boundaryPeak_ = 0.0;
+    gpu::Image boundary_;
     std::vector<float> transmission_;
     gpu::Buffer fft_;
-    gpu::Image raw_, filtered_, dummyField_;
+    gpu::Image raw_, filtered_;
     VkSampler sampler_ = VK_NULL_HANDLE;
     gpu::Pipeline spectrum_, filter_, draw_;
     std::array<gpu::Buffer, 2> sprites_buf_;
