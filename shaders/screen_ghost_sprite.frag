@@ -16,15 +16,13 @@ layout(location = 0) out vec4 outColor;
 // The starburst's boundary table (bound as apertureField, RG32F): B + 1 texels at phi = 2 pi i / B, r: the
 // cumulative boundary length C(phi), g: its integral CC(phi); the last texel holds C(2 pi), CC(2 pi). Any phi:
 // whole turns m add m C(2 pi) to C and m CC(2 pi) + C(2 pi) (pi m (m - 1) + m phi0) to CC.
-vec2 boundaryCumulative(float phi) {
+vec2 boundaryCumulative(float phi, int b, vec2 total) {
     const float twoPi = 6.28318530718;
-    int b = textureSize(apertureField, 0).x - 1;
     float turns = floor(phi / twoPi);
     float phi0 = phi - turns * twoPi;
     float u = phi0 / twoPi * float(b);
     int i = min(int(u), b - 1);
     vec2 v = mix(texelFetch(apertureField, ivec2(i, 0), 0).rg, texelFetch(apertureField, ivec2(i + 1, 0), 0).rg, u - float(i));
-    vec2 total = texelFetch(apertureField, ivec2(b, 0), 0).rg;
     return vec2(v.x + turns * total.x,
                 v.y + turns * total.y + total.x * (3.14159265359 * turns * (turns - 1.0) + turns * phi0));
 }
@@ -33,10 +31,12 @@ vec2 boundaryCumulative(float phi) {
 // (a box of half width p): sampled at pixel centres, a kernel convolved with the pixel's own box sums to its
 // integral, so a spike keeps its energy whatever its width or its alignment with the pixel grid.
 float boundaryDensity(float phi, float r, float p) {
+    int b = textureSize(apertureField, 0).x - 1;
+    vec2 total = texelFetch(apertureField, ivec2(b, 0), 0).rg;
     if (r < 1e-6)
-        return (boundaryCumulative(phi + p).x - boundaryCumulative(phi - p).x) / (2.0 * p);
-    return (boundaryCumulative(phi + r + p).y - boundaryCumulative(phi + r - p).y -
-            boundaryCumulative(phi - r + p).y + boundaryCumulative(phi - r - p).y) / (4.0 * r * p);
+        return (boundaryCumulative(phi + p, b, total).x - boundaryCumulative(phi - p, b, total).x) / (2.0 * p);
+    return (boundaryCumulative(phi + r + p, b, total).y - boundaryCumulative(phi + r - p, b, total).y -
+            boundaryCumulative(phi - r + p, b, total).y + boundaryCumulative(phi - r - p, b, total).y) / (4.0 * r * p);
 }
 
 vec3 starburstValue() {
