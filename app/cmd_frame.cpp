@@ -117,7 +117,8 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o, bool withSize) {
     cmd->add_flag("--flare-layers", f.layers, "EXR: also write the flare, reldist, area, aperture and grid views");
     cmd->add_flag("--flare-stats", f.stats, "Print the plan of every ghost (grid, energy, peak, culled)");
     cmd->add_option("--flare", f.parts, "Flare parts, comma separated: ghosts (ray-traced, the sun), starburst, "
-                                        "screen (cheap ghosts of the other lights), anamorphic; or auto");
+                                        "screen (cheap ghosts of the other lights), anamorphic, diffraction (the whole "
+                                        "frame convolved with the aperture's PSF); or auto");
     cmd->add_option("--coating-offset-nm", f.coatingOffsetNm, "Added to the thickness of every coating layer (nm)")
         ->check(finiteNumber())
         ->check(CLI::Range(-500.0, 500.0));

@@ -39,8 +39,10 @@ void FlareHook::init(const FrameOptions& o, render::Session& session, render::Fr
                 familySettings.screenGhosts = true;
             else if (part == "anamorphic")
                 familySettings.anamorphic = true;
+            else if (part == "diffraction")
+                familySettings.diffraction = true;
             else
-                throwUserError("--flare: unknown part '" + part + "' (ghosts, starburst, screen, anamorphic)");
+                throwUserError("--flare: unknown part '" + part + "' (ghosts, starburst, screen, anamorphic, diffraction)");
             if (end == std::string::npos)
                 break;
             start = end + 1;
@@ -79,7 +81,8 @@ void FlareHook::init(const FrameOptions& o, render::Session& session, render::Fr
     if (progressive && quality != flare::FlareQuality::Draft && f.grid == 0)
         draft.init(session.context(), lens, flare::withFlareQuality(config, flare::FlareQuality::Draft));
     composite.init(session.context(), f.resolutionDivisor);
-    familyOn = familySettings.starburst || familySettings.screenGhosts || familySettings.anamorphic;
+    familyOn = familySettings.starburst || familySettings.screenGhosts || familySettings.anamorphic ||
+               familySettings.diffraction;
     if (familyOn) {
         familySettings.starburstSettings.aperture = config.aperture;
         family.init(session.context(), renderer.lens(), familySettings,

@@ -34,7 +34,10 @@ list(APPEND FLARELAB_SHADERS
     screen_ghost_sprite.frag
     anamorphic_prefilter.comp
     anamorphic_blur.comp
-    anamorphic_composite.frag)
+    anamorphic_composite.frag
+    diffraction_pack.comp
+    diffraction_multiply.comp
+    diffraction_unpack.comp)
 
 set(spirv_outputs)
 foreach(shader ${FLARELAB_SHADERS})

@@ -5,6 +5,7 @@ target_sources(flarelab_engine PRIVATE
     visibility.cpp
     fft_vkfft.cpp
     starburst.cpp
+    diffraction.cpp
     paraxial_ghosts.cpp
     screen_ghosts.cpp
     anamorphic.cpp

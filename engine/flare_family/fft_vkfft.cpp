@@ -67,3 +67,81 @@ void fftForward2D(const gpu::Context& ctx, const gpu::Buffer& buffer, uint32_t n
 }
 
 } // namespace fl::flare_family
+
+namespace fl::flare_family {
+
+// VkFFT keeps pointers to the handles it was given: they live here, as long as the application.
+struct FftPlan2D::Impl {
+    const gpu::Context* ctx = nullptr;
+    VkPhysicalDevice physical = VK_NULL_HANDLE;
+    VkDevice device = VK_NULL_HANDLE;
+    VkQueue queue = VK_NULL_HANDLE;
+    VkCommandPool pool = VK_NULL_HANDLE;
+    VkFence fence = VK_NULL_HANDLE;
+    VkBuffer buffer = VK_NULL_HANDLE;
+    uint64_t bytes = 0;
+    VkFFTApplication app{};
+};
+
+FftPlan2D::FftPlan2D() = default;
+FftPlan2D::~FftPlan2D() { destroy(); }
+bool FftPlan2D::created() const { return impl_ != nullptr; }
+
+void FftPlan2D::create(const gpu::Context& ctx, const gpu::Buffer& anyBuffer, uint32_t nx, uint32_t ny) {
+    destroy();
+    auto impl = std::make_unique<Impl>();
+    impl->ctx = &ctx;
+    impl->physical = ctx.physicalDevice;
+    impl->device = ctx.device;
+    impl->queue = ctx.queue;
+    impl->pool = ctx.transientPool;
+    impl->buffer = anyBuffer.buffer;
+    impl->bytes = uint64_t(nx) * ny * 2 * sizeof(float);
+    VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+    VK_CHECK(vkCreateFence(ctx.device, &fi, nullptr, &impl->fence));
+    VkFFTConfiguration config{};
+    config.FFTdim = 2;
+    config.size[0] = nx;
+    config.size[1] = ny;
+    config.normalize = 1; // the inverse divides by nx ny
+    config.physicalDevice = &impl->physical;
+    config.device = &impl->device;
+    config.queue = &impl->queue;
+    config.commandPool = &impl->pool;
+    config.fence = &impl->fence;
+    config.buffer = &impl->buffer;
+    config.bufferSize = &impl->bytes;
+    const VkFFTResult r = initializeVkFFT(&impl->app, config);
+    if (r != VKFFT_SUCCESS) {
+        vkDestroyFence(ctx.device, impl->fence, nullptr);
+        throw std::runtime_error("VkFFT plan " + std::to_string(nx) + "x" + std::to_string(ny) +
+                                 " failed: VkFFTResult " + std::to_string(int(r)));
+    }
+    impl_ = std::move(impl);
+}
+
+void FftPlan2D::destroy() {
+    if (!impl_) return;
+    deleteVkFFT(&impl_->app);
+    vkDestroyFence(impl_->device, impl_->fence, nullptr);
+    impl_.reset();
+}
+
+void FftPlan2D::record(VkCommandBuffer cmd, const gpu::Buffer& buffer, bool inverse) const {
+    VkMemoryBarrier barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+    barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+    barrier.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1,
+                         &barrier, 0, nullptr, 0, nullptr);
+    VkCommandBuffer c = cmd;
+    VkBuffer b = buffer.buffer;
+    VkFFTLaunchParams launch{};
+    launch.commandBuffer = &c;
+    launch.buffer = &b;
+    const VkFFTResult r = VkFFTAppend(&impl_->app, inverse ? 1 : -1, &launch);
+    if (r != VKFFT_SUCCESS) throw std::runtime_error("VkFFT transform failed: VkFFTResult " + std::to_string(int(r)));
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1,
+                         &barrier, 0, nullptr, 0, nullptr);
+}
+
+} // namespace fl::flare_family

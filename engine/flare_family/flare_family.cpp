@@ -19,23 +19,29 @@ void FlareFamily::init(const gpu::Context& ctx, const optics::Lens& lens, const 
         s.starburst = s.solo == FamilyPart::Starburst;
         s.screenGhosts = s.solo == FamilyPart::Screen;
         s.anamorphic = s.solo == FamilyPart::Anamorphic;
+        s.diffraction = false;
     }
+    if (s.diffraction) s.starburst = true;
     settings = s;
     if (s.starburst || s.screenGhosts) visibility.init(ctx);
     if (s.starburst) starburst.init(ctx, s.starburstSettings, pupilMm);
     if (s.screenGhosts) screen.init(ctx, lens, s.screenSettings);
     if (s.anamorphic) anamorphic.init(ctx, s.anamorphicSettings);
+    if (s.diffraction) diffraction.init(ctx);
+    starburst.drawSourcesInFrame(!s.diffraction);
 }
 
 void FlareFamily::destroy() {
     visibility.destroy();
     starburst.destroy();
+    diffraction.destroy();
     screen.destroy();
     anamorphic.destroy();
 }
 
 void FlareFamily::record(VkCommandBuffer cmd, const render::HdrPassInfo& info, const FlareFamilyFrame& frame,
                          gpu::GpuTimer& timer) {
+    if (settings.diffraction) diffraction.record(cmd, info, frame, starburst, timer);
     if (settings.starburst || settings.screenGhosts) {
         timer.begin(cmd, "flare visibility");
         visibility.record(cmd, info, frame);

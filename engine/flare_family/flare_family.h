@@ -11,6 +11,7 @@
 // the anamorphic view still reads the scene's highlights, then clears the frame before adding the streak.
 
 #include "flare_family/anamorphic.h"
+#include "flare_family/diffraction.h"
 #include "flare_family/screen_ghosts.h"
 #include "flare_family/starburst.h"
 
@@ -24,6 +25,11 @@ bool parseFamilyView(const std::string& text, FamilyPart& part);
 
 struct FlareFamilySettings {
     bool starburst = true, screenGhosts = true, anamorphic = false;
+    // The whole frame convolved with the aperture's PSF (diffraction.h), first, before the other parts. It
+    // replaces the sprite of every source the frame holds as pixels (the sun's disc); the lights that have no
+    // pixels (point, spot, directional) keep their starburst sprite, drawn after it, so each source gets its
+    // pattern once. On implies the starburst pass (its PSF), whether `starburst` is on or not.
+    bool diffraction = false;
     FamilyPart solo = FamilyPart::All; // not All: only this part is drawn (switched on), over black
     StarburstSettings starburstSettings;
     ScreenGhostSettings screenSettings;
@@ -34,6 +40,7 @@ struct FlareFamily {
     FlareFamilySettings settings;
     LightVisibility visibility;
     StarburstPass starburst;
+    DiffractionPass diffraction;
     ScreenGhostPass screen;
     AnamorphicPass anamorphic;
 

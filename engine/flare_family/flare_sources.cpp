@@ -42,6 +42,7 @@ FlareFamilyFrame flareFamilyFrame(const render::FrameSettings& settings, const s
     f.frameWidthMm = frameWidthMm;
     f.frameHeightMm = frameHeightMm;
     f.workingFNumber = n;
+    f.sunDiscInFrame = settings.sky && settings.sun.illuminanceLux > 0.0;
     const glm::dvec3 eye(settings.camera.positionWorld);
     if (settings.sun.illuminanceLux > 0.0) {
         FlareSource sun = projectSource(clipFromWorld, glm::dvec4(glm::dvec3(settings.sun.directionToSunWorld), 0.0),

@@ -31,6 +31,7 @@ struct FlareFamilyFrame {
     double frameWidthMm = 36.0, frameHeightMm = 24.0; // the sensor area the frame covers
     double workingFNumber = 4.0;
     bool offscreenLights = false;     // lights outside the frame still flare (visibility then assumed)
+    bool sunDiscInFrame = false;      // the sky draws the sun's disc (its pixels carry the sun's energy)
 };
 
 inline constexpr int kMaxFlareSources = 64;

@@ -380,6 +380,7 @@ void StarburstPass::record(VkCommandBuffer cmd, const render::HdrPassInfo& info,
     for (uint32_t i = 0; i < visibility.sourceCount(); ++i) {
         const FlareSource& s = frame.sources[i];
         if (!s.inFront || (!s.onScreen && !frame.offscreenLights)) continue;
+        if (!drawSourcesInFrame_ && s.isSun && frame.sunDiscInFrame) continue;
         const glm::dvec3 color = s.irradianceRgb * settings_.intensity;
         if (maxChannel(color) * ringValue_ < settings_.threshold) continue;
         gpu::GpuFlareSprite& sp = out[sprites_++];

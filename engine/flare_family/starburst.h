@@ -81,6 +81,9 @@ public:
     // The pattern's value (sr^-1) on the ring at a quarter of halfAngleRad (threshold reference).
     double ringValue() const { return ringValue_; }
     uint32_t spritesDrawn() const { return sprites_; }
+    // Off: no sprite for a source whose pixels the frame holds (the sun's disc, frame.sunDiscInFrame), which
+    // the whole-frame diffraction (diffraction.h) already spreads; the sprite would count it twice.
+    void drawSourcesInFrame(bool on) { drawSourcesInFrame_ = on; }
     // Wall time of the last aperture change's work: the FFT (VkFFT plan and transform) and the spectrum and
     // filter dispatches, each submitted and waited for.
     double fftMs() const { return fftMs_; }
@@ -90,6 +93,7 @@ public:
     const std::vector<float>& transmission() const { return transmission_; }
     std::vector<float> readTexture(bool filtered) const; // RGBA, m x m, row 0 at -halfAngle (y)
     int fftSize() const { return settings_.fftSize; }
+    const StarburstSettings& settings() const { return settings_; }
     int textureSize() const { return settings_.textureSize; }
 
 private:
@@ -109,6 +113,7 @@ private:
     gpu::Pipeline spectrum_, filter_, draw_;
     std::array<gpu::Buffer, 2> sprites_buf_;
     uint32_t slot_ = 0, sprites_ = 0;
+    bool drawSourcesInFrame_ = true;
 };
 
 // A rendering of additive sprites into the HDR target, shared by the starburst and the screen ghosts.

@@ -6,7 +6,8 @@ add_executable(flarelab_flare_family_tests
     screen_ghosts_test.cpp
     anamorphic_test.cpp
     family_views_test.cpp
-    starburst_far_field_test.cpp)
+    starburst_far_field_test.cpp
+    diffraction_test.cpp)
 target_link_libraries(flarelab_flare_family_tests PRIVATE flarelab_engine flarelab_test_support GTest::gtest_main)
 add_dependencies(flarelab_flare_family_tests flarelab_shaders)
 gtest_discover_tests(flarelab_flare_family_tests PROPERTIES LABELS gpu ENVIRONMENT "FLARELAB_VALIDATE=1"

@@ -1,0 +1,23 @@
+// The whole-frame diffraction pass (engine/flare_family/diffraction.h), shared by C++ and GLSL.
+#ifndef FLARELAB_DIFFRACTION_SHARED_H
+#define FLARELAB_DIFFRACTION_SHARED_H
+#include "shared.h"
+#ifdef __cplusplus
+namespace fl::gpu {
+#endif
+
+// The kernel's core, (2 R + 1)^2 pixels around the source, is applied by direct convolution in float: it
+// holds nearly all of a point's energy (the Airy core is far below a pixel), and a float FFT's error
+// (~1e-7 of the largest value) would otherwise swamp the faint tails. The FFT carries the rest.
+#define FL_DIFFRACTION_CORE_RADIUS 2
+#define FL_DIFFRACTION_CORE_TAPS ((2 * FL_DIFFRACTION_CORE_RADIUS + 1) * (2 * FL_DIFFRACTION_CORE_RADIUS + 1))
+
+struct GpuDiffractionPush {
+    uvec4 size; // xy: the frame (pixels), zw: the padded FFT grid
+};
+FL_CHECK_SIZE(GpuDiffractionPush, 16);
+
+#ifdef __cplusplus
+} // namespace fl::gpu
+#endif
+#endif

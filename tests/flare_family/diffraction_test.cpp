@@ -1,0 +1,168 @@
+// Diffraction of the whole frame: energy is conserved (everything the frame held is in the frame or in the
+// padded grid past it), the kernel holds the PSF's unit integral, and one bright pixel spreads as the
+// starburst sprite of a light of the same irradiance at that pixel draws it (a different code path: the
+// sprite's fragment shader).
+#include "family_harness.h"
+#include "flare_family/diffraction.h"
+#include "support/gpu_test.h"
+
+#include <glm/gtc/packing.hpp>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+
+namespace fl::test {
+namespace {
+
+class Diffraction : public GpuTest {};
+
+// `rgba` (w x h, RGBA) through the pass as the renderer's HDR target (RGBA16F); returns the result.
+std::vector<float> convolve(const gpu::Context& ctx, flare_family::DiffractionPass& pass,
+                            const flare_family::StarburstPass& sb, const flare_family::FlareFamilyFrame& frame,
+                            const std::vector<float>& rgba, VkExtent2D extent) {
+    gpu::Image image = gpu::createImage2D(ctx, extent, VK_FORMAT_R16G16B16A16_SFLOAT,
+                                          VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
+                                              VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
+    gpu::Buffer staging = gpu::createBuffer(ctx, rgba.size() * 2, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                                            gpu::MemoryKind::HostVisible);
+    auto* halves = static_cast<uint16_t*>(staging.mapped);
+    for (size_t i = 0; i < rgba.size(); ++i) halves[i] = glm::packHalf1x16(rgba[i]);
+    const render::HdrPassInfo info{image.image, image.view, VK_NULL_HANDLE, extent, VK_NULL_HANDLE, nullptr};
+    gpu::submitNow(ctx, [&](VkCommandBuffer cmd) {
+        gpu::transitionImage(cmd, image.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+        VkBufferImageCopy copy{};
+        copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        copy.imageExtent = {extent.width, extent.height, 1};
+        vkCmdCopyBufferToImage(cmd, staging.buffer, image.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
+        gpu::transitionImage(cmd, image.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                             VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+    });
+    // The kernel is built outside the frame's command buffer, as the first frame of the viewer does.
+    gpu::submitNow(ctx, [&](VkCommandBuffer cmd) {
+        pass.recordConvolution(cmd, info, frame, sb);
+        gpu::transitionImage(cmd, image.image, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                             VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    });
+    const std::vector<uint8_t> bytes =
+        gpu::readbackImage(ctx, image.image, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, extent, 8);
+    std::vector<float> out(rgba.size());
+    for (size_t i = 0; i < out.size(); ++i) {
+        uint16_t h;
+        std::memcpy(&h, bytes.data() + 2 * i, 2);
+        out[i] = glm::unpackHalf1x16(h);
+    }
+    gpu::destroyBuffer(ctx, staging);
+    gpu::destroyImage(ctx, image);
+    return out;
+}
+
+flare_family::StarburstSettings small() {
+    flare_family::StarburstSettings s;
+    s.aperture.blades = 6;
+    s.fftSize = 256;
+    s.textureSize = 512;
+    s.wavelengths = 4;
+    return s;
+}
+
+TEST_F(Diffraction, EnergyIsConservedAndTheKernelHoldsThePsf) {
+    flare_family::StarburstPass sb;
+    sb.init(ctx, small(), 10.0);
+    flare_family::DiffractionPass pass;
+    pass.init(ctx);
+    const VkExtent2D extent{160, 90};
+    flare_family::FlareFamilyFrame frame;
+    frame.tanHalfFovX = 0.4;
+    frame.tanHalfFovY = 0.4 * 90.0 / 160.0;
+    // A dim random background and a few highlights (away from the border: the core stays in the frame).
+    std::vector<float> rgba(size_t(extent.width) * extent.height * 4, 0.0f);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(0.0f, 0.05f);
+    for (size_t i = 0; i < rgba.size(); ++i) rgba[i] = i % 4 == 3 ? 1.0f : 0.0f;
+    for (uint32_t y = 3; y + 3 < extent.height; ++y)
+        for (uint32_t x = 3; x + 3 < extent.width; ++x)
+            for (int c = 0; c < 3; ++c) rgba[(size_t(y) * extent.width + x) * 4 + size_t(c)] = u(rng);
+    for (auto [x, y, v] : {std::tuple{40, 30, 3000.0f}, {120, 60, 800.0f}, {80, 45, 20000.0f}})
+        for (int c = 0; c < 3; ++c) rgba[(size_t(y) * extent.width + size_t(x)) * 4 + size_t(c)] = v * (1.0f + 0.2f * c);
+    const std::vector<float> out = convolve(ctx, pass, sb, frame, rgba, extent);
+    // The PSF integrates to 1 per channel (Parseval, starburst_test.cpp); the grid spans +-1 frame each way.
+    for (int c = 0; c < 3; ++c) {
+        EXPECT_GT(pass.kernelIntegral()[c], 0.97) << "channel " << c;
+        EXPECT_LT(pass.kernelIntegral()[c], 1.05) << "channel " << c;
+    }
+    const VkExtent2D grid = pass.grid();
+    EXPECT_GE(grid.width, 2 * extent.width);
+    EXPECT_GE(grid.height, 2 * extent.height);
+    for (int c = 0; c < 3; ++c) {
+        double in = 0.0, frameOut = 0.0, past = 0.0;
+        for (size_t i = 0; i < size_t(extent.width) * extent.height; ++i) {
+            in += rgba[i * 4 + size_t(c)];
+            frameOut += out[i * 4 + size_t(c)];
+            ASSERT_TRUE(std::isfinite(out[i * 4 + size_t(c)]));
+        }
+        const std::vector<float> tails = pass.readTails(c);
+        for (uint32_t y = 0; y < grid.height; ++y)
+            for (uint32_t x = 0; x < grid.width; ++x)
+                if (x >= extent.width || y >= extent.height) past += tails[size_t(y) * grid.width + x];
+        EXPECT_GT(past, 0.0) << "some light leaves the frame";
+        EXPECT_NEAR((frameOut + past) / in, 1.0, 3e-3) << "channel " << c;
+    }
+    pass.destroy();
+    sb.destroy();
+}
+
+// A point light straight ahead of a 255 x 255 frame images on the centre of pixel (127, 127).
+TEST_F(Diffraction, OneBrightPixelGivesTheStarburstSpritesPattern) {
+    const uint32_t n = 255;
+    const std::string scene = sceneWithLights("diffraction_sprite", {{0.0, 1.0, -5.0}}, 12.5);
+    flare_family::FlareFamilySettings fs = nothing();
+    fs.starburst = true;
+    fs.solo = flare_family::FamilyPart::Starburst;
+    const FamilyRender sprite = renderFamily(scene, n, n, lookAlongMinusZ, fs);
+    ASSERT_EQ(sprite.validationMessages, 0u);
+    ASSERT_EQ(sprite.starbursts, 1u);
+    const flare_family::FlareSource& src = sprite.frame.sources.at(0);
+    const double px = (src.ndc.x + 1.0) * 0.5 * n - 0.5, py = (src.ndc.y + 1.0) * 0.5 * n - 0.5;
+    ASSERT_NEAR(px, 127.0, 1e-3);
+    ASSERT_NEAR(py, 127.0, 1e-3);
+
+    flare_family::StarburstPass sb;
+    sb.init(ctx, fs.starburstSettings, 20.0); // the harness's pupil
+    flare_family::DiffractionPass pass;
+    pass.init(ctx);
+    const flare_family::FlareFamilyFrame& frame = sprite.frame;
+    const double pxTanX = 2.0 * frame.tanHalfFovX / n, pxTanY = 2.0 * frame.tanHalfFovY / n;
+    // The pixel of irradiance E holds the value E / (its solid angle).
+    std::vector<float> rgba(size_t(n) * n * 4, 0.0f);
+    for (int c = 0; c < 3; ++c)
+        rgba[(size_t(127) * n + 127) * 4 + size_t(c)] = float(src.irradianceRgb[c] / (pxTanX * pxTanY));
+    const std::vector<float> out = convolve(ctx, pass, sb, frame, rgba, {n, n});
+    // Compared past the texture's reach plus a pixel: inside it the sprite point-samples a core far narrower
+    // than a pixel, which the kernel integrates over the pixel instead.
+    // And inside the sprite's square: the sprite ends where its brightest spike falls below the threshold
+    // (1e-3 of display white), the kernel does not.
+    const double reach = std::tan(sb.halfAngleRad()) / pxTanX + 1.0;
+    const double half = std::tan(sb.spriteHalfAngleRad(src.irradianceRgb)) / pxTanX - 1.0;
+    ASSERT_GT(half, 3.0 * reach);
+    for (int c = 0; c < 3; ++c) {
+        double diff = 0.0, ref = 0.0;
+        for (uint32_t y = 0; y < n; ++y)
+            for (uint32_t x = 0; x < n; ++x) {
+                if (std::hypot(double(x) - 127.0, double(y) - 127.0) <= reach) continue;
+                if (std::max(std::abs(double(x) - 127.0), std::abs(double(y) - 127.0)) > half) continue;
+                const size_t i = (size_t(y) * n + x) * 4 + size_t(c);
+                diff += std::abs(double(out[i]) - sprite.hdr[i]);
+                ref += sprite.hdr[i];
+            }
+        ASSERT_GT(ref, 0.0);
+        EXPECT_LT(diff / ref, 0.05) << "channel " << c << ": L1 " << diff / ref;
+        std::printf("channel %d: L1 %.4f from %.1f to %.1f px, kernel integral %.4f\n", c, diff / ref, reach, half, pass.kernelIntegral()[c]);
+    }
+    pass.destroy();
+    sb.destroy();
+}
+
+} // namespace
+} // namespace fl::test
