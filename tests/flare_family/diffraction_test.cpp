@@ -5,12 +5,14 @@
 #include "family_harness.h"
 #include "flare_family/diffraction.h"
 #include "support/gpu_test.h"
+#include "support/run_cli.h"
 
 #include <glm/gtc/packing.hpp>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <random>
 
 namespace fl::test {
@@ -162,6 +164,22 @@ TEST_F(Diffraction, OneBrightPixelGivesTheStarburstSpritesPattern) {
     }
     pass.destroy();
     sb.destroy();
+}
+
+// Bad values name the option and exit 1, with nothing written: an unknown part, and a frame whose padded grids
+// do not fit the device's maxStorageBufferRange (lavapipe: 128 MiB; 8192 x 4320 complex floats are 270 MiB).
+TEST(DiffractionCli, BadValuesNameTheOption) {
+    const std::string out = makeTempDir("diffraction_cli") + "/x.png";
+    const std::string night = repoPath("scenes/outdoor_night.gltf"), lens = repoPath("lenses/nikon-28-75mm.lens");
+    const CliResult unknown = runFlarelab({"render", night, "--lens", lens, "--flare", "starburst,diffractio", "--out", out});
+    EXPECT_EQ(unknown.exitCode, 1) << unknown.output;
+    EXPECT_NE(unknown.output.find("--flare: unknown part 'diffractio'"), std::string::npos) << unknown.output;
+    const CliResult big = runFlarelab({"render", night, "--lens", lens, "--flare", "diffraction", "--width", "4096",
+                                       "--height", "2160", "--out", out});
+    EXPECT_EQ(big.exitCode, 1) << big.output;
+    EXPECT_NE(big.output.find("--flare diffraction"), std::string::npos) << big.output;
+    EXPECT_NE(big.output.find("maxStorageBufferRange"), std::string::npos) << big.output;
+    EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 } // namespace
