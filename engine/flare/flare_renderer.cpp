@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
@@ -82,8 +83,44 @@ void FlareRenderer::init(const gpu::Context& ctx, const optics::Lens& lens, cons
     // One storage-buffer binding holds all fine vertices: stay within maxStorageBufferRange.
     const uint64_t bindable = ctx.properties.limits.maxStorageBufferRange / sizeof(gpu::FlareVertex);
     capacity_ = uint32_t(std::min<uint64_t>({worst, config.maxVertices, bindable}));
+    checkDeviceLimits(ctx, ghosts.size(), size_t(wavelengths));
     createBuffers();
     createPipelines();
+}
+
+// Every buffer is bound whole (one descriptor each), so each must fit the device's maxStorageBufferRange, and
+// all of them its device-local memory (the largest such heap; other users of the device are not counted).
+// The vertex pool shrinks to fit (capacity_, the plan lowers grids to it) and the splat sums give way to the
+// triangle raster (ensureSplatCapacity); the coarse grids of every ghost and wavelength cannot shrink, so
+// too many are refused here, before anything is allocated.
+void FlareRenderer::checkDeviceLimits(const gpu::Context& ctx, size_t ghosts, size_t wavelengths) {
+    constexpr double kMiB = 1024.0 * 1024.0;
+    storageLimit_ = ctx.properties.limits.maxStorageBufferRange;
+    VkDeviceSize heap = 0;
+    for (uint32_t i = 0; i < ctx.memoryProperties.memoryHeapCount; ++i)
+        if (ctx.memoryProperties.memoryHeaps[i].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT)
+            heap = std::max(heap, ctx.memoryProperties.memoryHeaps[i].size);
+    const uint64_t g = uint64_t(config_.coarseGrid);
+    const uint64_t perWavelength = uint64_t(ghosts) * g * g * sizeof(gpu::FlareVertex);
+    const uint64_t coarse = perWavelength * wavelengths;
+    const uint64_t others = coarse + uint64_t(capacity_) * (sizeof(gpu::FlareVertex) + sizeof(gpu::FlareAreaOut)) +
+                            uint64_t(ghosts) * wavelengths * sizeof(gpu::FlareItem) +
+                            uint64_t(ghosts) * (sizeof(gpu::FlareGhostPlan) + 5 * sizeof(uint32_t));
+    char text[512];
+    if (coarse > storageLimit_ || others > heap) {
+        ctx_ = nullptr; // nothing was made: not initialised
+        const bool range = coarse > storageLimit_;
+        std::snprintf(text, sizeof(text),
+                      "the flare's coarse pass needs %.0f MiB for %zu ghosts x %zu wavelengths on a %d x %d grid "
+                      "(%.0f MiB with the other flare buffers), more than this device %s (%.0f MiB): at most %llu "
+                      "wavelengths here (--wavelengths)",
+                      coarse / kMiB, ghosts, wavelengths, config_.coarseGrid, config_.coarseGrid, others / kMiB,
+                      range ? "binds in one storage buffer (maxStorageBufferRange)" : "has in device-local memory",
+                      (range ? storageLimit_ : heap) / kMiB,
+                      (unsigned long long)((range ? storageLimit_ : heap) / std::max<uint64_t>(perWavelength, 1)));
+        throwUserError(text);
+    }
+    memoryLeft_ = heap - others;
 }
 
 void FlareRenderer::createBuffers() {
@@ -190,6 +227,25 @@ VkDeviceSize FlareRenderer::ensureSplatCapacity(VkExtent2D extent) {
         pixels += VkDeviceSize(FL_FLARE_LEVEL_SIZE(extent.width, l)) * FL_FLARE_LEVEL_SIZE(extent.height, l);
     const VkDeviceSize need =
         std::max<VkDeviceSize>(pixels * FL_FLARE_SPLAT_WORDS * upload_.wavelengthsNm.size() * sizeof(uint32_t), 64);
+    if (!config_.splat || need > storageLimit_ || need > memoryLeft_) {
+        // No sums (0): the beauty goes through the triangle raster, the same image (FlareConfig::splat). The
+        // compute passes still bind a buffer at the splat binding: a small one unless one is there already.
+        if (config_.splat && !splatTooLargeSaid_) {
+            const bool range = need > storageLimit_;
+            std::fprintf(stderr,
+                         "flarelab: warning: the flare's splat sums for %u x %u pixels and %zu wavelengths need %.0f "
+                         "MiB, more than this device %s (%.0f MiB): the ghosts are drawn by the triangle raster "
+                         "instead (--ghost-raster triangles; at many wavelengths it gives up to ~10%% less ghost "
+                         "light than the splat, docs/HARDENING.md)\n",
+                         extent.width, extent.height, upload_.wavelengthsNm.size(), need / (1024.0 * 1024.0),
+                         range ? "binds in one storage buffer (maxStorageBufferRange)" : "has left in device-local memory",
+                         (range ? storageLimit_ : memoryLeft_) / (1024.0 * 1024.0));
+            splatTooLargeSaid_ = true;
+        }
+        if (!splat_.buffer)
+            splat_ = gpu::createBuffer(*ctx_, 64, kStorage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::MemoryKind::DeviceLocal);
+        return 0;
+    }
     if (splat_.buffer && splat_.size >= need) return need;
     // A frame recorded earlier (in flight, or earlier in the same command buffer) may still use the old one:
     // it is kept until destroy(). Only a larger target (a window grown) gets here again.
@@ -291,7 +347,7 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
     if (in.view == FlareView::Grid) view = FL_FLARE_VIEW_GRID;
     const bool lit = view != FL_FLARE_VIEW_BEAUTY || in.sunScale != glm::dvec3(0.0);
     const bool active = light.z > 0.02 && std::isfinite(light.x) && std::isfinite(light.y) && lit;
-    const bool splat = config_.splat && view == FL_FLARE_VIEW_BEAUTY;
+    const bool splat = splatBytes > 0 && view == FL_FLARE_VIEW_BEAUTY; // 0: no sums (ensureSplatCapacity)
     ++frames_;
     lastActive_ = active;
 

@@ -121,6 +121,7 @@ public:
     int wavelengthCount() const { return int(upload_.wavelengthsNm.size()); }
 
 private:
+    void checkDeviceLimits(const gpu::Context& ctx, size_t ghosts, size_t wavelengths);
     void createBuffers();
     void createPipelines();
     void barrier(VkCommandBuffer cmd, VkPipelineStageFlags2 src, VkAccessFlags2 srcAccess, VkPipelineStageFlags2 dst,
@@ -128,7 +129,7 @@ private:
     void dispatchCompute(VkCommandBuffer cmd, const gpu::Pipeline& p, uint32_t mode, uint32_t groups,
                          const gpu::Buffer& vertexBuffer, bool indirect);
     std::vector<uint8_t> readBuffer(const gpu::Buffer& buffer) const;
-    VkDeviceSize ensureSplatCapacity(VkExtent2D extent); // bytes of the sums for this extent
+    VkDeviceSize ensureSplatCapacity(VkExtent2D extent); // bytes of the sums for this extent (0: none, raster)
     void recordResolve(VkCommandBuffer cmd, VkImageView target, VkExtent2D extent, bool clear, gpu::GpuTimer& timer);
     void recordPasses(VkCommandBuffer cmd, VkImageView target, VkExtent2D extent, const FlareFrameInput& input,
                       gpu::GpuTimer& timer);
@@ -159,6 +160,10 @@ private:
     gpu::Buffer header_, frame_, surfaces_, iors_, reflectance_, ghosts_, items_, counters_, coarse_, vertices_,
         plans_, areas_, draws_;
     gpu::Buffer splat_;                  // the splat pass's sums for the target size of the last frames
+    // Device limits (init): what one storage buffer may bind, and the device-local memory the other flare
+    // buffers leave; sums past either are not made (the triangle raster draws the beauty, said once).
+    VkDeviceSize storageLimit_ = 0, memoryLeft_ = 0;
+    bool splatTooLargeSaid_ = false;
     std::vector<gpu::Buffer> retired_;   // smaller splat buffers an earlier recorded frame may still use
     gpu::Image aperture_;
     VkSampler sampler_ = VK_NULL_HANDLE;

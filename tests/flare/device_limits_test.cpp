@@ -1,0 +1,46 @@
+// The flare's buffers against the device's limits: every buffer is bound whole, so one past
+// maxStorageBufferRange would be undefined behaviour (validation: VUID-VkWriteDescriptorSet-descriptorType-00333).
+// The coarse grids of every ghost and wavelength cannot shrink: too many are refused before anything is
+// allocated, with the largest wavelength count that fits. (The splat sums give way to the triangle raster:
+// tests/gpu/device_limits_cli_test.cpp.)
+#include "core/error.h"
+#include "flare_test_util.h"
+#include "optics/ghosts.h"
+#include "support/gpu_test.h"
+
+namespace fl::test {
+namespace {
+
+class FlareDeviceLimits : public GpuTest {};
+
+TEST_F(FlareDeviceLimits, CoarseGridsPastTheStorageRangeAreRefusedBeforeAllocating) {
+    const optics::Lens lens = repoLens("lenses/nikon-28-75mm.lens");
+    flare::FlareConfig config = sensorConfig(8, 16);
+    config.coarseGrid = 32; // the default presets'
+    const uint64_t ghosts = optics::enumerateGhosts(lens).size();
+    const uint64_t perWavelength = ghosts * 32 * 32 * 48; // FlareVertex: 48 bytes (flare_shared.h)
+    const uint64_t range = ctx.properties.limits.maxStorageBufferRange;
+    ASSERT_GT(perWavelength * 16, range) << "this device binds it all: nothing to refuse";
+    flare::FlareRenderer renderer;
+    try {
+        renderer.init(ctx, lens, config);
+        renderer.destroy();
+        FAIL() << "accepted";
+    } catch (const UserError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("maxStorageBufferRange"), std::string::npos) << what;
+        EXPECT_NE(what.find(std::to_string(ghosts) + " ghosts x 16 wavelengths on a 32 x 32 grid"), std::string::npos)
+            << what;
+        EXPECT_NE(what.find("at most " + std::to_string(range / perWavelength) + " wavelengths"), std::string::npos)
+            << what;
+    }
+    EXPECT_FALSE(renderer.initialised());
+    // The count it names fits.
+    config.wavelengths = int(std::max<uint64_t>(1, range / perWavelength));
+    renderer.init(ctx, lens, config);
+    EXPECT_TRUE(renderer.initialised());
+    renderer.destroy();
+}
+
+} // namespace
+} // namespace fl::test
