@@ -119,6 +119,32 @@ TEST(Exr, AttributeLargerThanTheFileIsRefusedBeforeOpenExrReadsIt) {
         EXPECT_EQ(std::string(e.what()), dir + "/long.exr: not a readable EXR file: an attribute name or type of 40 "
                                                "characters (at most 31)");
     }
+    // OpenEXR reads a channel list by its content (up to its empty name), not by the stated size: a list
+    // that runs past that size, or ends before it, would make OpenEXR's parse leave the walk (a fuzzing
+    // finding: then a string of gigabytes again). So do fixed-size values of another size (box2i: 16 bytes).
+    auto withAttribute = [&](const std::string& file, const std::string& nameAndType, uint8_t size,
+                             const std::string& value) {
+        std::string exr("\x76\x2f\x31\x01\x02\x00\x00\x00", 8);
+        exr += nameAndType + std::string(1, char(size)) + std::string(3, '\0') + value + std::string(1, '\0');
+        std::ofstream(dir + "/" + file, std::ios::binary) << exr;
+        try {
+            readExr(dir + "/" + file);
+            return std::string("accepted");
+        } catch (const UserError& e) {
+            return std::string(e.what()).substr(dir.size() + 1);
+        }
+    };
+    const std::string channelR = std::string("R\0", 2) + std::string("\x02\0\0\0\0\0\0\0\x01\0\0\0\x01\0\0\0", 16);
+    const std::string chlist("channels\0chlist\0", 16);
+    EXPECT_EQ(withAttribute("past.exr", chlist, 10, channelR + std::string(1, '\0') + std::string(20, 'x')),
+              "past.exr: not a readable EXR file: attribute channels (chlist) states 10 bytes, its content runs "
+              "past them");
+    EXPECT_EQ(withAttribute("short.exr", chlist, 25, channelR + std::string(7, '\0')),
+              "short.exr: not a readable EXR file: attribute channels (chlist) states 25 bytes, its content ends "
+              "after 19");
+    EXPECT_EQ(withAttribute("box.exr", std::string("dataWindow\0box2i\0", 17), 20, std::string(20, '\0')),
+              "box.exr: not a readable EXR file: attribute dataWindow (box2i) states 20 bytes, its content ends "
+              "after 16");
     // Files the program writes still read (the header walk accepts them).
     const std::vector<float> rgba(4 * 4 * 4, 0.5f);
     writeExr(dir + "/ok.exr", 4, 4, {{"", rgba.data()}}, {{"flarelab.note", "x"}});
