@@ -133,8 +133,8 @@ void runScriptCapture(const std::string& scriptPath, const FrameOptions& base, c
     const int first = range.first, last = range.last;
     std::error_code ec;
     fs::create_directories(base.out, ec);
-    if (!fs::is_directory(base.out))
-        throwUserError(base.out, 0, "--out: cannot create this folder");
+    if (!fs::is_directory(base.out, ec))
+        throwUserError(base.out, 0, "--out: cannot create this folder" + (ec ? " (" + ec.message() + ")" : std::string()));
 
     // A run killed while writing leaves its temporary file (".NAME.tmpPID.ext", engine/capture/atomic_file.cpp)
     // and never a truncated one under the final name: remove such leftovers of this run's frames only, since
@@ -142,7 +142,10 @@ void runScriptCapture(const std::string& scriptPath, const FrameOptions& base, c
     std::set<std::string> leftoverPrefixes;
     for (int i = first; i <= last; ++i)
         leftoverPrefixes.insert("." + fs::path(evaluateFrame(script, i).outputStem).filename().string() + ".tmp");
-    for (const fs::directory_entry& e : fs::directory_iterator(base.out)) {
+    // A folder that cannot be listed (no read permission) is the user's to fix, before any frame is drawn.
+    fs::directory_iterator entries(base.out, ec);
+    if (ec) throwUserError(base.out, 0, "--out: cannot read this folder (" + ec.message() + ")");
+    for (const fs::directory_entry& e : entries) {
         const std::string name = e.path().filename().string();
         const size_t tmp = name.find(".tmp");
         if (name.size() > 1 && name[0] == '.' && tmp != std::string::npos &&
@@ -177,8 +180,8 @@ void runScriptCapture(const std::string& scriptPath, const FrameOptions& base, c
     for (int i = first; i <= last; ++i) {
         const ScriptFrame f = evaluateFrame(script, i);
         const std::string stem = (fs::path(base.out) / f.outputStem).string();
-        const bool havePng = !script.writePng || fs::exists(stem + ".png");
-        const bool haveExr = !script.writeExr || fs::exists(stem + ".exr");
+        const bool havePng = !script.writePng || fs::exists(stem + ".png", ec);
+        const bool haveExr = !script.writeExr || fs::exists(stem + ".exr", ec);
         if (run.resume && havePng && haveExr) {
             ++skipped;
             continue;
@@ -268,7 +271,8 @@ void runScriptCapture(const std::string& scriptPath, const FrameOptions& base, c
         std::vector<std::string> pngs;
         for (int i = 0; i < script.frameCount; ++i)
             pngs.push_back((fs::path(base.out) / evaluateFrame(script, i).outputStem).string() + ".png");
-        if (std::all_of(pngs.begin(), pngs.end(), [](const std::string& p) { return fs::exists(p); })) {
+        auto there = [](const std::string& p) { std::error_code e; return fs::exists(p, e); };
+        if (std::all_of(pngs.begin(), pngs.end(), there)) {
             std::string sheet = (fs::path(base.out) / "contact_sheet.png").string();
             writeContactSheet(pngs, sheet);
             std::printf("wrote %s\n", sheet.c_str());

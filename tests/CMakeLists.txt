@@ -1,6 +1,7 @@
 # Test binaries, one per engine library, each labelled for `ctest -L`:
 #   unit  - GPU-free tests (optics, scene parsing, capture files, command line)
 #   gpu   - tests that render on Vulkan, run with the Khronos validation layer on; any message fails them
+#   faults - captures killed, a full disk, folders without permissions (faults/; also gpu)
 #   farm  - captures through scripts/slurm_capture.sh on a one-node Slurm cluster the tests start (farm/)
 # CLI tests run build/bin/flarelab as a user would (tests/support/run_cli.h).
 include(GoogleTest)
@@ -40,3 +41,4 @@ add_subdirectory(overlay)
 add_subdirectory(scene)
 add_subdirectory(validation)
 add_subdirectory(farm)
+add_subdirectory(faults)
