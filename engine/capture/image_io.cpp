@@ -243,11 +243,12 @@ ExrImage readExr(const std::string& path) {
             std::vector<float>& rgba = image.rgba[layer];
             rgba.assign(count * 4, 0.0f);
             for (int c = 0; c < 4; ++c) {
-                char* base = reinterpret_cast<char*>(rgba.data() + c) -
-                             (size_t(dw.min.x) + size_t(dw.min.y) * image.width) * 4 * sizeof(float);
-                frame.insert(channelName(layer, c), Imf::Slice(Imf::FLOAT, base, 4 * sizeof(float),
-                                                               4 * sizeof(float) * image.width, 1, 1,
-                                                               c == 3 ? 1.0 : 0.0));
+                // Slice::Make places the data window's origin at the first pixel in integer arithmetic: the
+                // pointer arithmetic written out here overflowed for a window far from (0, 0) (undefined
+                // behaviour, an env_exr fuzzing finding).
+                frame.insert(channelName(layer, c),
+                             Imf::Slice::Make(Imf::FLOAT, rgba.data() + c, dw, 4 * sizeof(float),
+                                              4 * sizeof(float) * image.width, 1, 1, c == 3 ? 1.0 : 0.0));
             }
         }
         file.setFrameBuffer(frame);

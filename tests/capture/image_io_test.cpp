@@ -145,6 +145,14 @@ TEST(Exr, AttributeLargerThanTheFileIsRefusedBeforeOpenExrReadsIt) {
     EXPECT_EQ(withAttribute("box.exr", std::string("dataWindow\0box2i\0", 17), 20, std::string(20, '\0')),
               "box.exr: not a readable EXR file: attribute dataWindow (box2i) states 20 bytes, its content ends "
               "after 16");
+    // A data window far from the origin (a fuzzing finding): the frame buffer's origin was computed with
+    // pointer arithmetic that overflowed (undefined behaviour, reported by UBSan in scripts/sanitize.sh).
+    const std::string farWindow =
+        test::repoPath("tests/fuzz/corpus/env_exr/crash-b0199d43aaf541fc82ec985feb815be31ff9b8b9");
+    try {
+        readExr(farWindow);
+    } catch (const UserError&) {
+    }
     // Files the program writes still read (the header walk accepts them).
     const std::vector<float> rgba(4 * 4 * 4, 0.5f);
     writeExr(dir + "/ok.exr", 4, 4, {{"", rgba.data()}}, {{"flarelab.note", "x"}});
