@@ -196,6 +196,12 @@ void checkExrHeaderSizes(const std::string& path) {
             if (size > bytes.size() - pos)
                 fail("attribute " + name + " states " + std::to_string(int32_t(size)) + " bytes, the file holds " +
                      std::to_string(bytes.size() - pos) + " more");
+            // The data window before OpenEXR sizes its line buffers from it (a 640-byte file with a window
+            // 2.5 million pixels wide made it allocate 650 MB: an env_exr fuzzing finding).
+            if (name == "dataWindow" && type == "box2i" && size == 16) {
+                auto at = [&](size_t i) { return int64_t(int32_t(readU32(bytes, pos + 4 * i))); };
+                limits::checkImageSize(path, at(2) - at(0) + 1, at(3) - at(1) + 1);
+            }
             const size_t content = exrContentSize(bytes, pos, size, type);
             if (content != size)
                 fail("attribute " + name + " (" + type + ") states " + std::to_string(size) + " bytes, its content " +

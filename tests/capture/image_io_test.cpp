@@ -145,6 +145,13 @@ TEST(Exr, AttributeLargerThanTheFileIsRefusedBeforeOpenExrReadsIt) {
     EXPECT_EQ(withAttribute("box.exr", std::string("dataWindow\0box2i\0", 17), 20, std::string(20, '\0')),
               "box.exr: not a readable EXR file: attribute dataWindow (box2i) states 20 bytes, its content ends "
               "after 16");
+    // A data window past the image maxima, refused before OpenEXR sizes its line buffers from it (a
+    // 640-byte file 2.5 million pixels wide made it allocate 650 MB: a fuzzing finding).
+    std::string window(16, '\0');
+    for (const auto& [offset, value] : {std::pair<int, uint32_t>{8, 2555919u}, {12, 15u}})
+        for (int b = 0; b < 4; ++b) window[size_t(offset + b)] = char((value >> (8 * b)) & 0xff);
+    EXPECT_EQ(withAttribute("wide.exr", std::string("dataWindow\0box2i\0", 17), 16, window),
+              "wide.exr: image width is 2555920, more than the maximum 16384 (see the README, file formats)");
     // A data window far from the origin (a fuzzing finding): the frame buffer's origin was computed with
     // pointer arithmetic that overflowed (undefined behaviour, reported by UBSan in scripts/sanitize.sh).
     const std::string farWindow =
