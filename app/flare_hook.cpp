@@ -4,6 +4,7 @@
 #include "core/text_file.h"
 #include "flare/flare_quality.h"
 #include "frame_session.h"
+#include "optics/coating.h"
 #include "optics/ghosts.h"
 #include "optics/lens_io.h"
 #include "optics/paraxial.h"
@@ -21,9 +22,7 @@ void FlareHook::init(const FrameOptions& o, render::Session& session, render::Fr
         return;
     optics::Lens lens = optics::readLens(f.lens, {f.config});
     lens.coatingThicknessOffsetNm = f.coatingOffsetNm;
-    if (f.coatings == "off")
-        for (optics::Surface& surface : lens.surfaces)
-            surface.coating = {};
+    optics::applyCoatingPolicy(lens, optics::parseCoatingPolicy(f.coatings));
     flare_family::FlareFamilySettings familySettings;
     familySettings.anamorphic = flare_family::defaultAnamorphic(lens);
     if (f.parts != "auto") {
