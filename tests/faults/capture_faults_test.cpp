@@ -134,8 +134,10 @@ TEST(CaptureFaults, TwentyKillsInARowResumeToTheSameFiles) {
     const double spanS = runS * 2.5 / frames + 0.5;
     std::mt19937 random(20261218); // fixed: a failure reproduces
     std::uniform_real_distribution<double> killAtS(0.0, spanS);
+    // Runs until 20 were killed: a run that ends before its kill point (once every frame is there, a resume
+    // has little to do) does not count.
     int killed = 0, finished = 0;
-    for (int k = 0; k < 20; ++k) {
+    for (int k = 0; killed < 20 && k < 80; ++k) {
         std::vector<std::string> args = {"capture", script, "--out", dir + "/cut"};
         if (k > 0) args.push_back("--resume");
         Child c = startCapture(args, dir + "/log.txt");
@@ -147,9 +149,9 @@ TEST(CaptureFaults, TwentyKillsInARowResumeToTheSameFiles) {
         else ADD_FAILURE() << "run " << k << " exited " << status << ": " << readLog(c);
         checkFinalFiles(dir + "/cut", dir + "/full");
     }
-    std::printf("20 runs: %d killed, %d finished before their kill (kill points 0..%.2f s, full run %.2f s)\n",
-                killed, finished, spanS, runS);
-    EXPECT_GE(killed, 15) << "the kill points missed the runs";
+    std::printf("%d runs: %d killed, %d finished before their kill (kill points 0..%.2f s, full run %.2f s)\n",
+                killed + finished, killed, finished, spanS, runS);
+    EXPECT_EQ(killed, 20) << "the kill points missed the runs";
     CliResult last = runFlarelab({"capture", script, "--out", dir + "/cut", "--resume"});
     ASSERT_EQ(last.exitCode, 0) << last.output;
     EXPECT_EQ(listing(dir + "/cut"), listing(dir + "/full")); // no leftover, nothing twice

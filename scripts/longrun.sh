@@ -1,0 +1,159 @@
+#!/usr/bin/env bash
+# Long runs (docs/HARDENING.md, "Long runs"): resident memory over many frames, and Vulkan objects left at exit.
+#   capture  the demo script (scripts/captures/demo.json) at 320 x 180 for CAPTURE_FRAMES frames (1,000), the
+#            flare on, the sun sweeping over the whole run; VmRSS read each time another 100 frames are on disk
+#   view     the viewer under Xvfb for VIEW_FRAMES frames (2,000) of the outdoor scene, one key a frame cycling
+#            the debug views, ghosts, overlay, tone mapper, cross-section, exposure, sun, aperture and the lens
+#            (L, every 100 frames); P every 100 frames writes a screenshot, at which VmRSS is read
+#   objects  both again, shorter (TRACK_FRAMES), with the Khronos validation layer: its object tracker
+#            reports every Vulkan object not destroyed at vkDestroyDevice / vkDestroyInstance; the layer logs
+#            to a file too (vk_layer_settings.txt), so that reports after the program's messenger is gone count
+# Memory runs are without validation (the layer's own bookkeeping would be measured). Prints one table per
+# run (frame, VmRSS MiB) and the growth after frame 100; exit 1 when a bound is missed (5 MiB, no object left).
+# usage: scripts/longrun.sh [OUT]     (after scripts/build.sh; niced; CAPTURE_FRAMES=, VIEW_FRAMES=,
+#        TRACK_FRAMES=, PARTS="capture view objects" to choose)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+repo=$PWD
+exe=$repo/build/bin/flarelab
+out=${1:-$(mktemp -d /tmp/flarelab-longrun.XXXXXX)}
+capture_frames=${CAPTURE_FRAMES:-1000}
+view_frames=${VIEW_FRAMES:-2000}
+track_frames=${TRACK_FRAMES:-200}
+parts=${PARTS:-capture view objects}
+bound_kib=$((5 * 1024))
+mkdir -p "$out"
+failed=0
+
+rss_kib() { awk '/^VmRSS:/ {print $2}' "/proc/$1/status" 2>/dev/null || echo 0; }
+
+# report NAME FILE: FILE holds "frame rss_kib" lines; growth after the first 100 frames against the bound.
+report() {
+    local name=$1 file=$2
+    echo "$name: frame, VmRSS (MiB)"
+    awk '{printf "  %6d  %8.1f\n", $1, $2 / 1024}' "$file"
+    local first last max
+    first=$(awk '$1 >= 100 {print $2; exit}' "$file")
+    last=$(tail -1 "$file" | awk '{print $2}')
+    max=$(awk '$1 >= 100 && $2 > m {m = $2} END {print m + 0}' "$file")
+    if [[ -z $first ]]; then
+        echo "$name: fewer than 100 frames sampled"
+        failed=1
+        return
+    fi
+    echo "$name: after frame 100: $((first / 1024)) MiB; last $((last / 1024)) MiB; highest $((max / 1024)) MiB;" \
+         "growth $(( (max - first) )) KiB (bound $bound_kib KiB)"
+    (( max - first <= bound_kib )) || { echo "$name: GROWTH BEYOND THE BOUND"; failed=1; }
+}
+
+demo_script() { # demo_script FRAMES PATH: the demo at 320 x 180, FRAMES frames, the sun's sweep spread over them
+    python3 - "$1" "$2" "$repo" <<'EOF'
+import json, sys
+frames, path, repo = int(sys.argv[1]), sys.argv[2], sys.argv[3]
+s = json.load(open(repo + "/scripts/captures/demo.json"))
+s["scene"] = repo + "/scenes/outdoor.gltf"
+s["lens"] = repo + "/lenses/nikon-28-75mm.lens"
+s["width"], s["height"], s["frames"] = 320, 180, frames
+s["fps"] = frames / 2.0  # the keys span 2 s: the sun moves every frame, so every frame is traced anew
+s["shots"] = [{"from": 0, "to": frames - 1, "view": "beauty", "overlay": True}]
+json.dump(s, open(path, "w"), indent=1)
+EOF
+}
+
+view_keys() { # view_keys FRAMES: one key a frame
+    python3 - "$1" <<'EOF'
+import sys
+cycle = ["V", "N", "O", "T", "Right", "C", "Plus", "V", "N", "Shift+N", "O", "Minus", "Left", "C", "K", "H", "H",
+         "V", "Period", "Comma"]
+keys = []
+for i in range(int(sys.argv[1])):
+    if i % 100 == 98: keys.append("P")     # screenshot: the sample point (frame i + 1 = 100, 200, ...)
+    elif i % 100 == 49: keys.append("L")   # the next lens of lenses/
+    else: keys.append(cycle[i % len(cycle)])
+print(",".join(keys))
+EOF
+}
+
+run_capture() { # run_capture FRAMES DIR [ENV...]: prints the samples file
+    local frames=$1 dir=$2
+    shift 2
+    mkdir -p "$dir/frames"
+    demo_script "$frames" "$dir/demo320.json"
+    env "$@" nice -n 19 "$exe" capture "$dir/demo320.json" --out "$dir/frames" > "$dir/capture.log" 2>&1 &
+    local pid=$! next=100 rss=0
+    : > "$dir/rss.txt"
+    while kill -0 "$pid" 2>/dev/null; do
+        rss=$(rss_kib "$pid")
+        local n
+        n=$(find "$dir/frames" -maxdepth 1 -name 'demo_*.png' | wc -l)
+        if (( n >= next )); then
+            echo "$n $rss" >> "$dir/rss.txt"
+            next=$((next + 100))
+        fi
+        sleep 0.2
+    done
+    wait "$pid" || { echo "capture failed: see $dir/capture.log"; tail -5 "$dir/capture.log"; failed=1; }
+}
+
+run_view() { # run_view FRAMES DIR [ENV...]
+    local frames=$1 dir=$2
+    shift 2
+    mkdir -p "$dir"
+    local keys
+    keys=$(view_keys "$frames")
+    (cd "$dir" && env "$@" nice -n 19 xvfb-run -a -s "-screen 0 640x480x24" sh -c 'echo $$ > view.pid; exec "$0" "$@"' \
+        "$exe" view "$repo/scenes/outdoor.gltf" --lens "$repo/lenses/nikon-28-75mm.lens" --sun-deg 6,3 \
+        --frames "$frames" --width 320 --height 180 --no-vsync --keys "$keys" > view.log 2>&1) &
+    local job=$! pid="" seen=0
+    for _ in $(seq 100); do [[ -s $dir/view.pid ]] && break; sleep 0.1; done
+    pid=$(cat "$dir/view.pid")
+    : > "$dir/rss.txt"
+    while kill -0 "$job" 2>/dev/null; do
+        local rss n
+        rss=$(rss_kib "$pid")
+        n=$(grep -c "wrote flarelab-screenshot" "$dir/view.log" || true)
+        if (( n > seen )); then
+            echo "$((n * 100)) $rss" >> "$dir/rss.txt"
+            seen=$n
+        fi
+        sleep 0.2
+    done
+    wait "$job" || { echo "viewer failed: see $dir/view.log"; tail -5 "$dir/view.log"; failed=1; }
+}
+
+# The validation layer's own log (its object tracker's reports at vkDestroyDevice and vkDestroyInstance).
+layer_settings() {
+    cat > "$1/vk_layer_settings.txt" <<EOF
+khronos_validation.debug_action = VK_DBG_LAYER_ACTION_LOG_MSG
+khronos_validation.log_filename = $1/layer.log
+khronos_validation.report_flags = error,warn
+EOF
+}
+
+start=$(date +%s)
+if [[ $parts == *capture* ]]; then
+    run_capture "$capture_frames" "$out/capture"
+    report "capture ($capture_frames frames, 320x180, flare on)" "$out/capture/rss.txt"
+    grep -h "captured" "$out/capture/capture.log" || true
+fi
+if [[ $parts == *view* ]]; then
+    run_view "$view_frames" "$out/view"
+    report "viewer ($view_frames frames under Xvfb, keys cycling)" "$out/view/rss.txt"
+fi
+if [[ $parts == *objects* ]]; then
+    for kind in capture view; do
+        dir=$out/objects-$kind
+        mkdir -p "$dir"
+        layer_settings "$dir"
+        env=(FLARELAB_VALIDATE=1 VK_LAYER_SETTINGS_PATH="$dir/vk_layer_settings.txt")
+        if [[ $kind == capture ]]; then run_capture "$track_frames" "$dir" "${env[@]}"; log=$dir/capture.log
+        else run_view "$track_frames" "$dir" "${env[@]}"; log=$dir/view.log; fi
+        left=$(cat "$log" "$dir/layer.log" 2>/dev/null | grep -ci "has not been destroyed\|not destroyed" || true)
+        messages=$(cat "$log" "$dir/layer.log" 2>/dev/null | grep -ci "validation\|VUID" || true)
+        echo "objects ($kind, $track_frames frames, validation on): $left object(s) left at exit, $messages" \
+             "validation line(s) (program log and layer log)"
+        (( left == 0 && messages == 0 )) || failed=1
+    done
+fi
+echo "longrun: done in $(( $(date +%s) - start )) s, results in $out"
+exit $failed
