@@ -15,7 +15,9 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <linux/capability.h>
 #include <sys/mount.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -78,7 +80,10 @@ struct Child {
 };
 struct ChildSetup {
     rlim_t fileSizeLimit = RLIM_INFINITY; // RLIMIT_FSIZE: writes past it fail with EFBIG
-    bool dropRoot = false;                // run as nobody (65534), so that permissions apply to root too
+    // Root keeps its uid but loses the capabilities that override file permissions (CAP_DAC_OVERRIDE,
+    // CAP_DAC_READ_SEARCH, from the bounding set, so exec does not give them back), so that permissions apply
+    // to it too. (Not nobody: a clone in a private folder, as mktemp -d makes, is out of nobody's reach.)
+    bool dropRoot = false;
 };
 
 Child startCapture(const std::vector<std::string>& args, const std::string& log, const ChildSetup& setup = {}) {
@@ -94,9 +99,10 @@ Child startCapture(const std::vector<std::string>& args, const std::string& log,
             rlimit limit{setup.fileSizeLimit, setup.fileSizeLimit};
             setrlimit(RLIMIT_FSIZE, &limit);
         }
-        if (setup.dropRoot) {
-            setenv("MESA_SHADER_CACHE_DISABLE", "true", 1); // root's cache folder is not nobody's
-            if (setgid(65534) != 0 || setuid(65534) != 0) _exit(126);
+        if (setup.dropRoot && (prctl(PR_CAPBSET_DROP, CAP_DAC_OVERRIDE, 0, 0, 0) != 0 ||
+                               prctl(PR_CAPBSET_DROP, CAP_DAC_READ_SEARCH, 0, 0, 0) != 0)) {
+            std::fprintf(stderr, "cannot drop the file-permission capabilities: %s\n", std::strerror(errno));
+            _exit(126);
         }
         std::vector<char*> argv = {const_cast<char*>(FLARELAB_EXE)};
         for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
@@ -193,12 +199,11 @@ TEST(CaptureFaults, FullDiskGivesAClearErrorAndNoHalfWrittenFile) {
 }
 
 // A folder without read permission (cannot be listed) and one without write permission. Root reads and
-// writes any folder, so the run then drops to nobody.
+// writes any folder, so the run then loses the capabilities that let it.
 TEST(CaptureFaults, UnreadableOrUnwritableOutputFolder) {
     const std::string dir = makeTempDir("capperm");
     const std::string script = writeScript(dir, 1);
     const bool root = geteuid() == 0;
-    fs::permissions(dir, fs::perms::all); // nobody writes its logs and reads the script here
     fs::create_directories(dir + "/unreadable");
     fs::permissions(dir + "/unreadable", fs::perms::owner_write | fs::perms::owner_exec | fs::perms::others_write |
                                              fs::perms::others_exec);
