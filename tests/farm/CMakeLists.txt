@@ -2,7 +2,7 @@
 # reference capture as the setup of the `farm` fixture, and stops the cluster (slurm-down.sh) as its cleanup,
 # also when a test failed. slurm-up.sh watches ctest: if ctest is killed before the cleanup runs, the cluster
 # stops within a second, and the next slurm-up.sh ends whatever a killed run left by its pid files. The tests
-# hold one lock so that they never overlap, and skip only where Slurm is not installed.
+# hold one lock so that they never overlap, and fail where Slurm is not installed (scripts/setup.sh installs it).
 set(FARM_DIR ${CMAKE_BINARY_DIR}/farm)
 
 add_test(NAME farm.cluster_up COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm-up.sh ${FARM_DIR}/cluster --watch-parent)

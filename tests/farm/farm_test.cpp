@@ -45,12 +45,12 @@ std::vector<std::string> slurmEnv() {
 
 CliResult slurm(const std::vector<std::string>& argv) { return runProcess(argv, slurmEnv()); }
 
-// Slurm being installed is the one reason to skip (scripts/setup.sh installs it); a cluster that did not come
-// up fails the fixture instead.
+// scripts/setup.sh installs Slurm: a machine without it fails these tests (a skipped test would pass unseen),
+// and so does a cluster that did not come up.
 #define REQUIRE_CLUSTER()                                                                                    \
     do {                                                                                                     \
-        if (runProcess({"sbatch", "--version"}).exitCode == 127)                                             \
-            GTEST_SKIP() << "Slurm is not installed (sbatch not found); scripts/setup.sh installs slurm-wlm"; \
+        ASSERT_NE(runProcess({"sbatch", "--version"}).exitCode, 127)                                         \
+            << "Slurm is not installed (sbatch not found); scripts/setup.sh installs slurm-wlm";             \
         ASSERT_TRUE(fs::exists(clusterDir() + "/slurm.conf")) << "the farm fixture (slurm-up.sh) did not run";  \
         ASSERT_TRUE(fs::exists(referenceDir() + "/demo_0011.png")) << "the farm reference capture did not run"; \
     } while (0)

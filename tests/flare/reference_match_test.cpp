@@ -11,24 +11,30 @@ namespace {
 
 class FlareReference : public GpuTest {};
 
+// The reference of some ghosts alone, a layer per ghost, a point sun sunXDeg off the axis.
+optics::ReferenceImage ghostReference(const optics::Lens& lens, const std::vector<optics::Ghost>& ghosts,
+                                      double sunXDeg, long raysPerPath, int width, int wavelengths, uint64_t seed) {
+    optics::ReferenceSettings r;
+    r.sunXDeg = sunXDeg;
+    r.sunDiameterDeg = 0.0;
+    r.raysPerPath = raysPerPath;
+    r.width = width;
+    r.wavelengths = wavelengths;
+    r.ghosts = ghosts;
+    r.layerPerPath = true;
+    r.includeDirect = false;
+    r.seed = seed;
+    return optics::renderGhostReference(lens, r);
+}
+
 TEST_F(FlareReference, NikonGhostsMatchTheReference) {
     const optics::Lens lens = repoLens("lenses/nikon-28-75mm.lens");
     // Two of the brightest ghosts and one that crosses the stop three times (b < stop < a).
     const std::vector<optics::Ghost> ghosts = {ghost(lens, "6,5"), ghost(lens, "3,1"), ghost(lens, "19,14")};
     ASSERT_TRUE(optics::crossesStopThrice(lens, ghosts[2]));
     const int wavelengths = 4, width = 48;
-    optics::ReferenceSettings r;
-    r.sunXDeg = 5.0;
-    r.sunDiameterDeg = 0.0;
-    r.raysPerPath = 300000;
-    r.width = width;
-    r.wavelengths = wavelengths;
-    r.ghosts = ghosts;
-    r.layerPerPath = true;
-    r.includeDirect = false;
-    const optics::ReferenceImage ref = optics::renderGhostReference(lens, r);
-    r.seed = 2;
-    const optics::ReferenceImage ref2 = optics::renderGhostReference(lens, r);
+    const optics::ReferenceImage ref = ghostReference(lens, ghosts, 5.0, 300000, width, wavelengths, 1);
+    const optics::ReferenceImage ref2 = ghostReference(lens, ghosts, 5.0, 300000, width, wavelengths, 2);
     const glm::dvec3 light = flare::lightFromSunAngles(5.0, 0.0);
     const double pixelArea = ref.pixelWidthMm * ref.pixelHeightMm;
 
@@ -77,16 +83,7 @@ TEST_F(FlareReference, ExtendedAsphereLensesMatchTheReference) {
         std::vector<optics::Ghost> ghosts;
         for (const std::string& g : c.ghosts) ghosts.push_back(ghost(lens, g));
         const int wavelengths = 3, width = 48;
-        optics::ReferenceSettings r;
-        r.sunXDeg = 10.0;
-        r.sunDiameterDeg = 0.0;
-        r.raysPerPath = 200000;
-        r.width = width;
-        r.wavelengths = wavelengths;
-        r.ghosts = ghosts;
-        r.layerPerPath = true;
-        r.includeDirect = false;
-        const optics::ReferenceImage ref = optics::renderGhostReference(lens, r);
+        const optics::ReferenceImage ref = ghostReference(lens, ghosts, 10.0, 200000, width, wavelengths, 1);
         const double pixelArea = ref.pixelWidthMm * ref.pixelHeightMm;
         flare::FlareRenderer renderer;
         renderer.init(ctx, lens, sensorConfig(64, wavelengths, ghosts));
