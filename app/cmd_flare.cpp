@@ -81,6 +81,8 @@ void runCompare(const CompareArgs& a) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::printf("lens %s, sun %g,%g deg, grid %d, %d wavelengths, reference %ld rays/ghost, %dpx wide (%.1f s)\n",
                 lens.name.c_str(), s.sunXDeg, s.sunYDeg, s.grid, s.wavelengths, s.rays, s.width, seconds);
+    std::printf("sun disc %g deg: reference %s, GPU %s\n", s.sunDiameterDeg, s.sunDiameterDeg > 0.0 ? "disc" : "point",
+                s.sunDiameterDeg > 0.0 && s.gpuSunDisc ? "disc" : "point");
     std::printf("%8s %14s %14s %10s %10s %10s %10s\n", "ghost", "reference_mm2", "gpu_mm2", "ref_stderr",
                 "energy_err", "l1", "ref_noise");
     double worstEnergy = 0.0, worstL1 = 0.0;
@@ -224,9 +226,11 @@ void registerFlareCommands(CLI::App& app) {
     cmp->add_option("--width", compare.settings.width, "Comparison image width")->check(CLI::Range(8, 4096));
     cmp->add_option("--wavelengths", compare.settings.wavelengths, "Wavelengths (both sides)")
         ->check(CLI::Range(1, FL_FLARE_MAX_WAVELENGTHS));
-    cmp->add_option("--sun-diameter-deg", compare.settings.sunDiameterDeg, "The reference's sun disc (0: a point "
-                                                                            "sun, as the GPU)")
+    cmp->add_option("--sun-diameter-deg", compare.settings.sunDiameterDeg, "The sun's disc, for the reference and "
+                                                                            "the GPU (0: a point sun)")
         ->check(CLI::Range(0.0, 5.0));
+    cmp->add_flag("!--gpu-point-sun", compare.settings.gpuSunDisc, "The GPU draws a point sun whatever the "
+                                                                    "reference's disc");
     cmp->add_option("--blades", compare.blades, "Aperture blades (0: circular)")->check(CLI::Range(0, 64));
     cmp->add_option("--seed", compare.settings.seed, "Reference seed");
     cmp->add_option("--threads", compare.settings.threads, "Reference threads")->check(CLI::Range(0, 256));

@@ -111,6 +111,9 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o, bool withSize) {
     cmd->add_option("--ghost-raster", f.ghostRaster, "How the ghosts' beauty is drawn: splat (compute, exact "
                                                      "coverage) or triangles (the rasteriser, the same image)")
         ->check(CLI::IsMember({"splat", "triangles"}));
+    cmd->add_option("--ghost-sun-disc", f.ghostSunDisc, "Ghosts of the sun's disc (on: each ghost's image blurred by "
+                                                       "the disc as that ghost images it) or of a point sun (off)")
+        ->check(CLI::IsMember({"on", "off"}));
     cmd->add_option("--flare-quality", f.quality, "Ghost quality preset: draft, default or quality (docs/FLARE.md; "
                                                   "--wavelengths and --grid override its own)")
         ->check(CLI::IsMember({"draft", "default", "quality"}));

@@ -53,6 +53,7 @@ void FlareHook::init(const FrameOptions& o, render::Session& session, render::Fr
     config.fixedGrid = f.grid > 0 ? f.grid : (f.adaptiveGrid == "off" ? 64 : 0);
     config.cullThreshold = f.cullThreshold;
     config.splat = f.ghostRaster == "splat";
+    sunDisc = f.ghostSunDisc == "on";
     config.fNumber = f.fNumber;
     config.aperture.blades = f.apertureBlades;
     config.aperture.rotationDeg = f.apertureRotationDeg;
@@ -133,6 +134,7 @@ void FlareHook::recordGhosts(VkCommandBuffer cmd, const render::HdrPassInfo& inf
     flare::FlareFrameInput in = flare::flareFrameInput(camera, withSunVisibility(settings));
     in.view = view;
     in.soloGhost = solo;
+    if (!sunDisc) in.sunDiameterDeg = 0.0;
     in.clearTarget = view != flare::FlareView::Beauty;
     // Progressive: the draft while the sun turns in lens space and for kStillSeconds after.
     const auto now = std::chrono::steady_clock::now();

@@ -29,6 +29,7 @@ struct FlareHook {
     flare::FlareView view = flare::FlareView::Beauty;
     int solo = -1;
     bool enabled = false;
+    bool sunDisc = true; // ghosts of the sun's disc (--ghost-sun-disc); false: of a point sun
     bool progressive = false;        // set before init (the viewer)
     const scene::Scene* occluders = nullptr; // the scene's geometry hides the sun (nullptr: never hidden)
     const std::vector<scene::Light>* lights = nullptr; // the scene's lights, for the cheap flares

@@ -25,6 +25,7 @@ struct FlareOptions {
     double fNumber = 0.0;
     double cullThreshold = 1e-3;    // display units; 0: off
     std::string ghostRaster = "splat"; // --ghost-raster splat|triangles: how the ghosts' beauty is drawn
+    std::string ghostSunDisc = "on"; // --ghost-sun-disc on|off: ghosts of the sun's disc, or of a point sun
     bool layers = false;            // --flare-layers: EXR layers flare, reldist, area, aperture, grid
     bool stats = false;             // --flare-stats: per-ghost plan table
     std::string quality = "default"; // --flare-quality draft|default|quality (flare/flare_quality.h)

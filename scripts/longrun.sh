@@ -4,7 +4,9 @@
 #            flare on, the sun sweeping over the whole run; VmRSS read each time another 100 frames are on disk
 #   view     the viewer under Xvfb for VIEW_FRAMES frames (2,000) of the outdoor scene, one key a frame cycling
 #            the debug views, ghosts, overlay, tone mapper, cross-section, exposure, sun, aperture and the lens
-#            (L, every 100 frames); P every 100 frames writes a screenshot, at which VmRSS is read
+#            (every 100 frames L, the next lens, then Shift+L, back: each lens's renderer made and destroyed ten
+#            times, and the memory of two lenses compared, where walking all of them would measure the largest
+#            lens's buffers as growth); P every 100 frames writes a screenshot, at which VmRSS is read
 #   objects  both again, shorter (TRACK_FRAMES), with the Khronos validation layer: its object tracker
 #            reports every Vulkan object not destroyed at vkDestroyDevice / vkDestroyInstance; the layer logs
 #            to a file too (vk_layer_settings.txt), so that reports after the program's messenger is gone count
@@ -68,7 +70,7 @@ cycle = ["V", "N", "O", "T", "Right", "C", "Plus", "V", "N", "Shift+N", "O", "Mi
 keys = []
 for i in range(int(sys.argv[1])):
     if i % 100 == 98: keys.append("P")     # screenshot: the sample point (frame i + 1 = 100, 200, ...)
-    elif i % 100 == 49: keys.append("L")   # the next lens of lenses/
+    elif i % 100 == 49: keys.append("L" if i % 200 == 49 else "Shift+L")  # the next lens of lenses/, then back
     else: keys.append(cycle[i % len(cycle)])
 print(",".join(keys))
 EOF

@@ -54,7 +54,7 @@ void main() {
         if (plans[g].misc.z != 0u) lowered++;
         uint drawVertices = keep ? 6u * (n - 1u) * (n - 1u) : 0u;
         plans[g].grid = uvec4(n, vertexCount, keep ? 1u : 0u, 0u);
-        plans[g].misc.xy = uvec2(drawVertices, 0u);
+        plans[g].misc.x = drawVertices;
         // VkDrawIndirectCommand (non-indexed: the raster pass pulls each triangle's corners), 5-uint stride.
         draws[g * 5u + 0u] = drawVertices;
         draws[g * 5u + 1u] = keep ? K : 0u;

@@ -250,11 +250,31 @@ void traceStep(inout TraceState st, uint w, uint si, bool reflectHere) {
     st.d = o;
 }
 
-// Traces the ghost's path 0..a (reflect at a), a-1..b (reflect at b), b+1..last, then to the sensor.
-FlareVertex traceGhost(uint ghost, uint w, vec2 entrance) {
+// The coarse grids' layout: per ghost its K wavelengths, then FL_FLARE_COARSE_TURNED slots of the middle
+// wavelength with the light turned (flareTurnedLight), each G x G vertices.
+uint coarseBase(uint ghost, uint slot) {
+    return (ghost * (header.counts.z + FL_FLARE_COARSE_TURNED) + slot) * frame.config.x * frame.config.x;
+}
+// How far the light is turned for the sun's disc (radians): the disc's radius, at least 0.2 degrees so that the
+// coarse grid's centroids move by more than their rounding.
+float flareTurnAngle() { return max(frame.target.w, 0.0035); }
+// The light turned by flareTurnAngle about one of two axes perpendicular to it (axis 0, 1): the two directions
+// whose centroids give the ghost's image of the disc.
+vec3 flareTurnBasis(vec3 l, uint axis) {
+    vec3 t1 = normalize(abs(l.y) < 0.9 ? cross(vec3(0.0, 1.0, 0.0), l) : cross(vec3(1.0, 0.0, 0.0), l));
+    return axis == 0u ? t1 : cross(l, t1);
+}
+vec3 flareTurnedLight(uint axis) {
+    vec3 l = frame.lightDirection.xyz;
+    return normalize(l + tan(flareTurnAngle()) * flareTurnBasis(l, axis));
+}
+
+// Traces the ghost's path 0..a (reflect at a), a-1..b (reflect at b), b+1..last, then to the sensor, the light
+// travelling along `light`.
+FlareVertex traceGhost(uint ghost, uint w, vec2 entrance, vec3 light) {
     TraceState st;
     st.p = vec3(entrance, header.sensor.w);
-    st.d = frame.lightDirection.xyz;
+    st.d = light;
     st.reldist = 0.0;
     st.throughput = 1.0;
     st.apertureWorst = -1e3;

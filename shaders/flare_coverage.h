@@ -26,9 +26,12 @@ uint flareLevelBase(uvec2 target, uint k, uint level) {
     return words;
 }
 
-// The aperture SDF (engine/flare/aperture.h) at stop coordinates (position / stop radius).
+// The aperture SDF (engine/flare/aperture.h) at stop coordinates (position / stop radius). Beyond the texture's
+// domain it grows by the distance to the domain (the SDF is 1-Lipschitz): a clamped lookup alone would stop at
+// the border's value, and a wide edge ramp (the sun's disc) would take light from far outside the stop.
 float flareApertureAt(sampler2D sdf, vec2 stopCoord) {
-    return textureLod(sdf, stopCoord / (2.0 * FL_FLARE_APERTURE_DOMAIN) + 0.5, 0.0).r;
+    vec2 inside = clamp(stopCoord, vec2(-FL_FLARE_APERTURE_DOMAIN), vec2(FL_FLARE_APERTURE_DOMAIN));
+    return textureLod(sdf, inside / (2.0 * FL_FLARE_APERTURE_DOMAIN) + 0.5, 0.0).r + length(stopCoord - inside);
 }
 // The worst SDF over a ray's stop crossings: stopA.xy the first, stopA.zw and stopC the second and third
 // (for a ghost crossing once all three are the first: `thrice` false reads it once).
@@ -109,6 +112,12 @@ vec2 flareGradient(vec2 a, vec2 b, vec2 c, float a2, vec3 values) {
 // (capped at kFlareMaxEdgeRamp), so a hard edge is antialiased over about a pixel.
 float flareLensCut(float reldist, float rampWidth) { return clamp(0.5 - (reldist - 1.0) / rampWidth, 0.0, 1.0); }
 float flareStopCut(float sdf, float rampWidth) { return clamp(0.5 - sdf / rampWidth, 0.0, 1.0); }
+// The fraction of a disc on the inner side of a straight edge, the edge at t disc radii from its centre
+// (t > 0: the centre inside): the profile the sun's disc gives a sharp edge of a ghost.
+float flareDiscEdge(float t) {
+    t = clamp(t, -1.0, 1.0);
+    return clamp(0.5 + (t * sqrt(max(0.0, 1.0 - t * t)) + asin(t)) / 3.14159265, 0.0, 1.0);
+}
 float flareRampWidth(float softness, vec2 gradient) {
     return max(softness, min(abs(gradient.x) + abs(gradient.y), kFlareMaxEdgeRamp));
 }

@@ -26,7 +26,7 @@ void pilot(uint g) {
     vec2 lo = vec2(1e30), hi = vec2(-1e30), nearest = vec2(0.0);
     float best = 1e30;
     { // the middle wavelength alone (flare_trace.comp traces only it in the pilot round)
-        uint base = (g * K + K / 2u) * G * G;
+        uint base = coarseBase(g, K / 2u);
         for (uint j = 0u; j < G; ++j)
             for (uint i = 0u; i < G; ++i) {
                 FlareVertex v = vertices[base + j * G + i];
@@ -49,6 +49,43 @@ void pilot(uint g) {
     plans[g].box = box;
 }
 
+// The sun's disc as ghost g images it (FlareGhostPlan.disc): the disc of directions (radius FlareFrame.target.w)
+// mapped to the sensor by how the ghost's light moves as the light turns: the throughput-weighted centroids of
+// the passing coarse vertices at the middle wavelength and at the two turned lights (coarseBase), in target
+// pixels; the near-axis shift (FlareGhost.image) where a centroid is missing. Returns the ellipse's covariance
+// (xx, xy, yy) and its longer half-axis; 0 for a point sun.
+vec4 discEllipse(uint g) {
+    float alpha = frame.target.w;
+    if (!(alpha > 0.0)) return vec4(0.0);
+    uint G = frame.config.x, K = header.counts.z;
+    vec2 c[3];
+    float weight[3];
+    for (uint k = 0u; k < 3u; ++k) {
+        uint base = coarseBase(g, k == 0u ? K / 2u : K + k - 1u);
+        c[k] = vec2(0.0);
+        weight[k] = 0.0;
+        for (uint i = 0u; i < G * G; ++i) {
+            FlareVertex v = vertices[base + i];
+            if (!vertexPasses(v)) continue;
+            c[k] += v.sensor.xy * v.stopB.z;
+            weight[k] += v.stopB.z;
+        }
+    }
+    mat2 j = mat2(ghosts[g].image.x); // sensor mm per radian of direction
+    if (weight[0] > 0.0 && weight[1] > 0.0 && weight[2] > 0.0) {
+        vec2 c0 = c[0] / weight[0];
+        j = mat2((c[1] / weight[1] - c0) / flareTurnAngle(), (c[2] / weight[2] - c0) / flareTurnAngle());
+    }
+    mat2 toPx = mat2(frame.ndcFromSensorMm.x * 0.5 * frame.target.x, 0.0, 0.0, frame.ndcFromSensorMm.y * 0.5 * frame.target.y);
+    mat2 p = toPx * j * alpha;
+    mat2 cov = p * transpose(p);
+    float half_ = 0.5 * (cov[0][0] + cov[1][1]);
+    float det = cov[0][0] * cov[1][1] - cov[0][1] * cov[0][1];
+    float longer = sqrt(max(0.0, half_ + sqrt(max(0.0, half_ * half_ - det))));
+    vec4 e = vec4(cov[0][0], cov[0][1], cov[1][1], longer);
+    return any(isinf(e)) || any(isnan(e)) ? vec4(0.0) : e;
+}
+
 // Mode 1: the estimates, over the coarse grids of each ghost's pilot box.
 void estimate(uint g) {
     uint G = frame.config.x, K = header.counts.z;
@@ -59,9 +96,12 @@ void estimate(uint g) {
     vec2 lo = vec2(1e30), hi = vec2(-1e30), sensorLo = vec2(1e30), sensorHi = vec2(-1e30);
     float energy = 0.0, peakDisplay = 0.0, peakRatio = 0.0;
     float sum = 0.0, sumSq = 0.0, count = 0.0;
+    vec4 disc = traced ? discEllipse(g) : vec4(0.0);
+    // The ellipse's area on the sensor (mm^2), at least a target pixel.
+    float discAreaMm2 = max(3.14159265 * sqrt(max(0.0, disc.x * disc.z - disc.y * disc.y)), 1.0) * frame.target.z;
     for (uint w = 0u; w < K && traced; ++w) {
-        uint base = (g * K + w) * G * G;
-        float peakW = 0.0;
+        uint base = coarseBase(g, w);
+        float peakW = 0.0, energyW = 0.0;
         for (uint j = 0u; j < G; ++j)
             for (uint i = 0u; i < G; ++i) {
                 FlareVertex v = vertices[base + j * G + i];
@@ -81,7 +121,7 @@ void estimate(uint g) {
                                 float(vertexPasses(v11));
                 if (passing == 0.0) continue;
                 float t = 0.25 * (v.stopB.z + v10.stopB.z + v01.stopB.z + v11.stopB.z);
-                energy += entranceArea * t * passing * 0.25 / float(K);
+                energyW += entranceArea * t * passing * 0.25;
                 // Quads only partly inside still carry the local irradiance: they count for the peak, so a
                 // bundle narrower than a coarse cell is not underestimated. The peak is of the irradiance over
                 // at least one target pixel (a focused ghost puts its flux into one pixel, not a point).
@@ -92,6 +132,10 @@ void estimate(uint g) {
                 sumSq += scale * scale;
                 count += 1.0;
             }
+        energy += energyW / float(K);
+        // Blurred by the disc, no pixel holds more than the ghost's energy over the disc's area: the point
+        // image's peak bounded by that (still an upper bound, so the culling keeps its promise).
+        if (disc.w > 0.0) peakW = min(peakW, energyW / discAreaMm2);
         vec3 colour = abs(header.rgbWeight[w].rgb * frame.sunScale.rgb);
         peakDisplay += peakW * max(colour.r, max(colour.g, colour.b));
         peakRatio = max(peakRatio, peakW);
@@ -99,20 +143,35 @@ void estimate(uint g) {
     float mean = count > 0.0 ? sum / count : 0.0;
     float variation = count > 1.0 ? sqrt(max(0.0, sumSq / count - mean * mean)) / max(mean, 1e-30) : 0.0;
 
-    vec4 box = frame.fullBox;
-    if (frame.cull.z > 0.5 && lo.x <= hi.x) {
-        box.xy = max(box.xy, lo - 1.5 * cell);
-        box.zw = min(box.zw, hi + 1.5 * cell);
-    }
-    // The splat level: the coarsest at which the ghost still spans frame.cull.w pixels (0: level 0 for all).
-    uint level = 0u;
     float spanPx = 0.0; // the ghost's size in target pixels
     if (sensorLo.x <= sensorHi.x) {
         vec2 extent = (sensorHi - sensorLo) / sqrt(frame.target.z);
         spanPx = max(extent.x, extent.y);
     }
+    float discPx = disc.w; // the ellipse's longer half-axis (target pixels)
+    float discMm = discPx * sqrt(frame.target.z);
+    // The disc splatted whole per triangle where it is as large as half the ghost (its shape then hardly shows);
+    // else the cut edges take the disc's profile, which reaches discMm beyond the edges on the sensor.
+    bool discWhole = discPx >= FL_FLARE_DISC_MIN_PX && discPx >= FL_FLARE_DISC_WHOLE_SPAN * spanPx;
+    vec4 box = frame.fullBox;
+    if (frame.cull.z > 0.5 && lo.x <= hi.x) {
+        vec2 margin = 1.5 * cell;
+        if (discPx >= FL_FLARE_DISC_MIN_PX && !discWhole) {
+            // Rays out to the disc's reach beyond the edges: the sensor margin back in entrance units (the
+            // larger of the two axes' scales, with a quarter more), at most half the box again on each side.
+            vec2 entranceExtent = hi - lo, sensorExtent = max(sensorHi - sensorLo, vec2(1e-6));
+            float perMm = max(entranceExtent.x / sensorExtent.x, entranceExtent.y / sensorExtent.y);
+            margin += min(vec2(1.25 * discMm * perMm), 0.5 * entranceExtent);
+        }
+        box.xy = max(box.xy, lo - margin);
+        box.zw = min(box.zw, hi + margin);
+    }
+    // The splat level: the coarsest at which the ghost, blurred by the disc, still spans frame.cull.w pixels
+    // (0: level 0 for all).
+    uint level = 0u;
+    float blurredSpanPx = spanPx + (discPx >= FL_FLARE_DISC_MIN_PX ? 2.0 * discPx : 0.0);
     if (frame.cull.w > 0.0)
-        while (level + 1u < FL_FLARE_SPLAT_LEVELS && spanPx / float(2u << level) >= frame.cull.w) level++;
+        while (level + 1u < FL_FLARE_SPLAT_LEVELS && blurredSpanPx / float(2u << level) >= frame.cull.w) level++;
     uint n = frame.config.y;
     if (n == 0u) {
         n = variation < 0.03 ? 8u : variation < 0.1 ? 16u : variation < 0.3 ? 32u : variation < 0.8 ? 64u : 128u;
@@ -120,16 +179,24 @@ void estimate(uint g) {
         // No finer than the ghost's size in the pixels of its splat level needs: about two grid cells per
         // pixel across it at level 0, one on the coarser levels (the splat integrates each triangle over its
         // pixels exactly, so finer cells only cost vertices).
-        if (spanPx > 0.0) {
-            float need = (level > 0u ? 1.0 : 2.0) * spanPx / float(1u << level);
+        if (spanPx > 0.0 && !discWhole) {
+            // Cells need not be finer than half the ellipse's shorter half-axis either: it blurs finer detail away.
+            float levelPx = float(1u << level);
+            float trace2 = 0.5 * (disc.x + disc.z);
+            float shorter = sqrt(max(0.0, trace2 - sqrt(max(0.0, trace2 * trace2 - (disc.x * disc.z - disc.y * disc.y)))));
+            float need = spanPx / levelPx / max(level > 0u ? 1.0 : 0.5, 0.5 * shorter / levelPx);
             uint cap = need <= 8.0 ? 8u : need <= 16.0 ? 16u : need <= 32.0 ? 32u : need <= 64.0 ? 64u : 128u;
             n = min(n, cap);
         }
     }
+    // Where the disc hides the ghost's shape a 16 x 16 grid carries its energy (also under a fixed grid: each
+    // triangle then lands as a whole disc, and more of them would only cost time).
+    if (discWhole) n = min(n, 16u);
     plans[g].grid = uvec4(n, 0u, 0u, 0u);
     plans[g].box = box;
     plans[g].stats = vec4(energy, peakRatio, variation, peakDisplay);
-    plans[g].misc = uvec4(0u, 0u, 0u, level);
+    plans[g].misc = uvec4(0u, discWhole ? 1u : 0u, 0u, level);
+    plans[g].disc = discPx >= FL_FLARE_DISC_MIN_PX ? vec4(disc.xyz, spanPx) : vec4(0.0);
 }
 
 void main() {

@@ -34,6 +34,23 @@ using uvec4 = glm::uvec4;
 // level bilinearly into the target. Level l is ceil(W / 2^l) x ceil(H / 2^l) pixels; the levels follow each
 // other in the buffer, each holding its K wavelength planes.
 #define FL_FLARE_SPLAT_LEVELS 4u
+// The sun's disc in the splat (docs/FLARE.md): a ghost images the disc as an ellipse, the disc of directions
+// mapped by how the ghost's light moves on the sensor as the light's direction turns (its centroid traced at
+// two turned directions in the coarse pass: FL_FLARE_COARSE_TURNED extra slots a ghost, the middle wavelength;
+// FlareGhostPlan.disc). Where the ellipse's longer half-axis reaches half the ghost's size on the sensor
+// (FL_FLARE_DISC_WHOLE_SPAN) every triangle lands as the ellipse; else the triangles land as they are and the
+// cut edges take the ellipse's profile across them (the fraction of it on one side of a line), and triangles
+// shorter than FL_FLARE_DISC_SMALL_EDGE of its shorter half-axis, or on an edge whose ramp would span more than
+// FL_FLARE_DISC_WIDE_RAMP (relative radius or stop radii), still land as the ellipse. Below
+// FL_FLARE_DISC_MIN_PX pixels of its level the disc is a point.
+#define FL_FLARE_COARSE_TURNED 2u
+#define FL_FLARE_DISC_WHOLE_SPAN 0.5
+#define FL_FLARE_DISC_SMALL_EDGE 0.25
+#define FL_FLARE_DISC_MIN_PX 0.25
+#define FL_FLARE_DISC_WIDE_RAMP 0.1
+// The longest half-axis the splat draws, in pixels of the ghost's level (a longer ellipse is shrunk to it, so a
+// triangle's work stays bounded; the plan's levels reach 8 target pixels a pixel, so 384 target pixels).
+#define FL_FLARE_DISC_MAX_PX 48.0
 #define FL_FLARE_LEVEL_SIZE(n, l) (((n) + (1u << (l)) - 1u) >> (l))
 
 #define FL_SURFACE_SPHERICAL 0
@@ -74,8 +91,11 @@ FL_CHECK_SIZE(FlareLensHeader, 16 * 5 + 16 * 4 + 16 * 16);
 
 struct FlareGhost {
     uvec4 ids;               // x: a, y: b (indices into the surfaces), z: 1 when it crosses the stop thrice
+    vec4 image;              // x: how far its image moves on the sensor per radian of the light's direction (mm)
+                             // near the axis, optics::ghostImageShiftMmPerRad: the sun's disc where the coarse
+                             // pass finds no centroid at a turned direction
 };
-FL_CHECK_SIZE(FlareGhost, 16);
+FL_CHECK_SIZE(FlareGhost, 32);
 
 // Per frame, written with vkCmdUpdateBuffer at the start of the flare pass.
 struct FlareFrame {
@@ -89,7 +109,8 @@ struct FlareFrame {
                              // w: the smallest span in pixels of a ghost at a coarser splat level (0: off)
     uvec4 select;            // x: solo ghost index (0xffffffff: all), y: max adaptive grid, z: active (0: skip),
                              // w: min adaptive grid (a ghost few pixels wide may still get less)
-    vec4 target;             // x, y: target size (pixels), z: sensor area of one target pixel (mm^2)
+    vec4 target;             // x, y: target size (pixels), z: sensor area of one target pixel (mm^2), w: angular
+                             // radius of the sun's disc (radians; 0: a point)
 };
 FL_CHECK_SIZE(FlareFrame, 8 * 16);
 
@@ -123,10 +144,15 @@ struct FlareGhostPlan {
     vec4 box;                // entrance box of the fine grid
     vec4 stats;              // x: energy estimate (mm^2, all wavelengths), y: peak irradiance ratio,
                              // z: area-scale variation (coefficient of variation), w: peak in display units
-    uvec4 misc;              // x: vertices drawn per wavelength (6 (n - 1)^2), z: 1 when the grid was lowered to fit,
+    uvec4 misc;              // x: vertices drawn per wavelength (6 (n - 1)^2), y: 1 when the sun's disc is splatted
+                             // whole per triangle (FL_FLARE_DISC_*), z: 1 when the grid was lowered to fit,
                              // w: splat level (FL_FLARE_SPLAT_LEVELS)
+    vec4 disc;               // the sun's disc as the ghost images it, in target pixels (level 0): the ellipse's
+                             // covariance x: xx, y: xy, z: yy (half-axes the square roots of its eigenvalues),
+                             // w: the ghost's size (target pixels; the scale of its stop image); all 0 for a
+                             // point sun
 };
-FL_CHECK_SIZE(FlareGhostPlan, 64);
+FL_CHECK_SIZE(FlareGhostPlan, 80);
 
 struct FlareCounters {
     uvec4 counts;            // x: items, y: vertices, z: ghosts drawn, w: ghosts culled

@@ -19,6 +19,16 @@ uint gLevel;   // the ghost's splat level (FL_FLARE_SPLAT_LEVELS): pixels 2^leve
 ivec2 gSize;   // that level's size in its pixels
 uint gPlane;   // first word of this invocation's wavelength plane at that level
 bool gThrice;  // the ghost crosses the stop three times (else the three stop coordinates are one)
+// The sun's disc as the ghost images it, in pixels of its level (FlareGhostPlan.disc): the ellipse's covariance
+// (with a quarter pixel added in quadrature, so a flat one still has an inverse), its inverse, its half-axes.
+bool gDisc;       // false: a point sun
+bool gDiscWhole;  // every triangle lands as the ellipse (FlareGhostPlan.misc.y)
+// The triangles on the ghost's edges land as the ellipse: its edge ramp would span more than
+// FL_FLARE_DISC_WIDE_RAMP stop radii, and the values beyond the edge would be extrapolated that far.
+bool gDiscWide;
+mat2 gDiscCov, gDiscInv;
+float gDiscLonger, gDiscShorter;
+float gStopPerPx; // stop radii per pixel of the level across the ghost (its stop image's scale; 0: unknown)
 
 vec2 toPixels(vec2 sensorMm) {
     return (sensorMm * frame.ndcFromSensorMm.xy * 0.5 + 0.5) * frame.target.xy / float(1u << gLevel);
@@ -37,6 +47,65 @@ void deposit(ivec2 px, float g) {
     if (hiAdd != 0u) atomicAdd(splat[word + 1u], hiAdd);
 }
 
+// The weight of the pixel centred d pixels from the ellipse's centre: 1 inside, 0 beyond, ramping over 2 soft
+// pixels across its edge (its radius along d, R = |d| / rho, against |d|).
+float discWeight(vec2 d, float soft) {
+    float rho = sqrt(max(0.0, dot(d, gDiscInv * d)));
+    float len = length(d);
+    if (rho <= 0.0) return 1.0;
+    return clamp(((1.0 - rho) * (len / rho) + soft) / (2.0 * soft), 0.0, 1.0);
+}
+
+// Adds flux spread over the ellipse centred at c, its edge ramping over 2 soft pixels: the triangle's light as
+// the sun's disc images it when the triangle is small beside the ellipse. The weights are normalised over the
+// whole ellipse, so light falling beyond the target is lost as it is on the sensor.
+void depositDisc(vec2 c, float flux, float soft) {
+    vec2 reach = sqrt(vec2(gDiscCov[0][0], gDiscCov[1][1])) + soft;
+    ivec2 a = ivec2(floor(c - reach)), b = ivec2(floor(c + reach));
+    float total = 0.0;
+    for (int y = a.y; y <= b.y; ++y)
+        for (int x = a.x; x <= b.x; ++x) total += discWeight(vec2(x, y) + 0.5 - c, soft);
+    if (!(total > 0.0)) return;
+    float perWeight = flux / total;
+    ivec2 lo = max(a, ivec2(0)), hi = min(b, gSize - 1);
+    for (int y = lo.y; y <= hi.y; ++y)
+        for (int x = lo.x; x <= hi.x; ++x) {
+            float w = discWeight(vec2(x, y) + 0.5 - c, soft);
+            if (w > 0.0) deposit(ivec2(x, y), perWeight * w);
+        }
+}
+
+// The cuts of the triangle path: the pixel ramp, or with the sun's disc (disc > 0, half-width in value units)
+// its edge profile.
+float lensCut(float rel, float ramp, float disc) {
+    return disc > 0.0 ? flareDiscEdge((1.0 - rel) / disc) : flareLensCut(rel, ramp);
+}
+float stopCut(float sdf, float ramp, float disc) { return disc > 0.0 ? flareDiscEdge(-sdf / disc) : flareStopCut(sdf, ramp); }
+
+// The sun's disc for a triangle small beside it, or on an edge of a ghost whose edges land as the disc: the
+// triangle's flux, cut at its centroid, spread over the ellipse. discR, discS > 0: the cuts take the disc's edge
+// profile of those half-widths, as the triangles of the ghost's edges around it do (FL_FLARE_DISC_WIDE_RAMP);
+// else ramps as wide as the values change across the triangle (about the share of it inside).
+void splatAsDisc(vec2 p[3], vec4 stop[3], vec2 stopC[3], vec3 relCorner, vec3 thrCorner, vec3 sdfCorner, float a2,
+                 float areaPx, float longest2, float flux, float discR, float discS) {
+    float edgePx = sqrt(longest2);
+    vec2 c = (p[0] + p[1] + p[2]) / 3.0;
+    vec4 s = (stop[0] + stop[1] + stop[2]) / 3.0;
+    vec2 sc = (stopC[0] + stopC[1] + stopC[2]) / 3.0;
+    float spanR = 0.0, spanS = 0.0;
+    if (areaPx >= kFlareTinyAreaPx) {
+        spanR = length(flareGradient(p[0], p[1], p[2], a2, relCorner)) * edgePx;
+        spanS = length(flareGradient(p[0], p[1], p[2], a2, sdfCorner)) * edgePx;
+    }
+    float softR = frame.ndcFromSensorMm.z, softS = frame.ndcFromSensorMm.w;
+    float rel = (relCorner.x + relCorner.y + relCorner.z) / 3.0;
+    float sdf = flareStopSdf(apertureSdf, s, sc, gThrice);
+    float w = (thrCorner.x + thrCorner.y + thrCorner.z) / 3.0 *
+              (discR > 0.0 ? flareDiscEdge((1.0 - rel) / discR) : flareLensCut(rel, max(softR, spanR))) *
+              (discS > 0.0 ? flareDiscEdge(-sdf / discS) : flareStopCut(sdf, max(softS, spanS)));
+    if (w > 0.0) depositDisc(c, flux * w, max(0.5, 0.5 * edgePx));
+}
+
 void splatTriangle(uint ids[3], float flux) {
     vec2 p[3], stopC[3];   // target pixels; third stop crossing
     vec4 stop[3];          // first and second stop crossings
@@ -52,13 +121,23 @@ void splatTriangle(uint ids[3], float flux) {
     }
     ivec2 size = gSize;
     vec2 lo = min(p[0], min(p[1], p[2])), hi = max(p[0], max(p[1], p[2]));
-    if (hi.x < 0.0 || hi.y < 0.0 || lo.x >= float(size.x) || lo.y >= float(size.y)) return; // off the target
+    float pad = gDisc ? gDiscLonger + max(hi.x - lo.x, hi.y - lo.y) : 0.0; // the disc's reach
+    if (hi.x + pad < 0.0 || hi.y + pad < 0.0 || lo.x - pad >= float(size.x) || lo.y - pad >= float(size.y)) return; // off the target
     float a2 = flareCross2(p[1] - p[0], p[2] - p[0]);
     float areaPx = 0.5 * abs(a2);
     vec2 e0 = p[1] - p[0], e1 = p[2] - p[1], e2 = p[0] - p[2];
     float longest2 = max(dot(e0, e0), max(dot(e1, e1), dot(e2, e2)));
     float softR = frame.ndcFromSensorMm.z, softS = frame.ndcFromSensorMm.w;
-    if (longest2 < kFlarePointEdgePx * kFlarePointEdgePx || areaPx < kFlareTinyAreaPx) {
+    if (gDiscWhole) {
+        splatAsDisc(p, stop, stopC, relCorner, thrCorner, sdfCorner, a2, areaPx, longest2, flux, 0.0, 0.0);
+        return;
+    }
+    if (gDisc && areaPx < kFlareTinyAreaPx) { // a point, its gradients all rounding: the disc's stop profile
+        float discS = gDiscWide ? 0.0 : gDiscLonger * gStopPerPx;
+        splatAsDisc(p, stop, stopC, relCorner, thrCorner, sdfCorner, a2, areaPx, longest2, flux, 0.0, discS);
+        return;
+    }
+    if (!gDisc && (longest2 < kFlarePointEdgePx * kFlarePointEdgePx || areaPx < kFlareTinyAreaPx)) {
         // A point: its whole flux, cut at its centroid with the softest ramps, to the centroid's pixel.
         vec2 c = (p[0] + p[1] + p[2]) / 3.0;
         ivec2 px = ivec2(floor(c));
@@ -71,15 +150,31 @@ void splatTriangle(uint ids[3], float flux) {
         if (w > 0.0) deposit(px, flux * w);
         return;
     }
-    float wr = flareRampWidth(softR, flareGradient(p[0], p[1], p[2], a2, relCorner));
-    float ws = flareRampWidth(softS, flareGradient(p[0], p[1], p[2], a2, sdfCorner));
+    vec2 gradR = flareGradient(p[0], p[1], p[2], a2, relCorner), gradS = flareGradient(p[0], p[1], p[2], a2, sdfCorner);
+    float wr = flareRampWidth(softR, gradR);
+    float ws = flareRampWidth(softS, gradS);
+    // With the sun's disc, on a ghost whose edges take the disc's profile (not gDiscWide), the cut edges ramp
+    // over half-widths (value units) of the ellipse along the values' gradients (its support, sqrt(n . C n)
+    // times the gradient), at least half the pixel ramp. The stop's is scaled by the ghost's stop image as a
+    // whole, not the triangle's own gradient: a ramp as wide in stop radii on both sides of the edge moves as
+    // much light out as in, where a bundle compressed beyond the edge would take in more. The relative
+    // radius's is capped at FL_FLARE_DISC_WIDE_RAMP.
+    float discR = 0.0, discS = 0.0;
+    if (gDisc && !gDiscWide) {
+        float g = length(gradR);
+        vec2 n = g > 0.0 ? gradR / g : vec2(1.0, 0.0);
+        discR = min(max(sqrt(max(0.0, dot(n, gDiscCov * n))) * g, 0.5 * wr), FL_FLARE_DISC_WIDE_RAMP);
+        g = length(gradS);
+        n = g > 0.0 ? gradS / g : vec2(1.0, 0.0);
+        discS = max(sqrt(max(0.0, dot(n, gDiscCov * n))) * gStopPerPx, 0.5 * ws);
+    }
     // The cuts over the whole triangle. The relative radius is interpolated linearly: its corners bound it.
     // The stop SDF (1-Lipschitz in stop coordinates, which are linear over the triangle) is within the
     // triangle's widest stop-coordinate extent of its worst corner value.
     float relLo = min(relCorner.x, min(relCorner.y, relCorner.z));
     float relHi = max(relCorner.x, max(relCorner.y, relCorner.z));
-    if (flareLensCut(relLo, wr) <= 0.0) return;
-    bool lensWhole = flareLensCut(relHi, wr) >= 1.0;
+    if (lensCut(relLo, wr, discR) <= 0.0) return;
+    bool lensWhole = lensCut(relHi, wr, discR) >= 1.0;
     float sdfLo = 1e30, sdfHi = -1e30, reach = 0.0;
     for (int k = 0; k < 3; ++k) {
         float v = sdfCorner[k]; // the tracer's flareStopSdf at the corner (FlareVertex.stopB.w)
@@ -91,9 +186,16 @@ void splatTriangle(uint ids[3], float flux) {
     }
     // One texel of bilinear filtering on top of the Lipschitz bound (the texture is not exactly the SDF).
     reach += 2.0 * FL_FLARE_APERTURE_DOMAIN / float(textureSize(apertureSdf, 0).x);
-    if (flareStopCut(sdfLo - reach, ws) <= 0.0) return;
-    bool stopWhole = flareStopCut(sdfHi + reach, ws) >= 1.0;
+    if (stopCut(sdfLo - reach, ws, discS) <= 0.0) return;
+    bool stopWhole = stopCut(sdfHi + reach, ws, discS) >= 1.0;
     bool cutFree = lensWhole && stopWhole;
+    // Small triangles land as the disc (their flux cut as their neighbours' on an edge), and so do those on the
+    // edges of a ghost whose edge ramps would be too wide (gDiscWide).
+    if (gDisc && (longest2 < pow(FL_FLARE_DISC_SMALL_EDGE * gDiscShorter, 2.0) || (gDiscWide && !cutFree))) {
+        splatAsDisc(p, stop, stopC, relCorner, thrCorner, sdfCorner, a2, areaPx, longest2, flux,
+                    cutFree ? 0.0 : discR, cutFree ? 0.0 : discS);
+        return;
+    }
     float perPx = flux / areaPx;
     int y0 = max(int(floor(lo.y)), 0), y1 = min(int(floor(hi.y)), size.y - 1);
     for (int y = y0; y <= y1; ++y) {
@@ -134,8 +236,8 @@ void splatTriangle(uint ids[3], float flux) {
             if (!cutFree) {
                 vec4 s = l.x * stop[0] + l.y * stop[1] + l.z * stop[2];
                 vec2 sc = l.x * stopC[0] + l.y * stopC[1] + l.z * stopC[2];
-                if (!lensWhole) w *= flareLensCut(dot(l, relCorner), wr);
-                if (!stopWhole) w *= flareStopCut(flareStopSdf(apertureSdf, s, sc, gThrice), ws);
+                if (!lensWhole) w *= lensCut(dot(l, relCorner), wr, discR);
+                if (!stopWhole) w *= stopCut(flareStopSdf(apertureSdf, s, sc, gThrice), ws, discS);
             }
             if (w > 0.0) deposit(ivec2(x, y), perPx * covered * w);
         }
@@ -159,6 +261,26 @@ void main() {
     gPlane = flareLevelBase(uvec2(frame.target.xy), header.counts.z, gLevel) +
              it.ids.y * uint(gSize.x) * uint(gSize.y) * FL_FLARE_SPLAT_WORDS;
     gThrice = ghosts[it.ids.x].ids.z != 0u;
+    vec4 disc = plans[it.ids.x].disc / vec4(vec3(float(1u << (2u * gLevel))), float(1u << gLevel));
+    gDisc = disc.x + disc.z > 0.0;
+    gStopPerPx = disc.w > 0.0 ? 2.0 / disc.w : 0.0;
+    if (gDisc) {
+        gDiscCov = mat2(disc.x + 0.0625, disc.y, disc.y, disc.z + 0.0625);
+        float half_ = 0.5 * (gDiscCov[0][0] + gDiscCov[1][1]);
+        float root = sqrt(max(0.0, half_ * half_ - determinant(gDiscCov)));
+        gDiscLonger = sqrt(half_ + root);
+        gDiscShorter = sqrt(max(0.0, half_ - root));
+        if (gDiscLonger > FL_FLARE_DISC_MAX_PX) { // bounded work per triangle: the ellipse shrunk to fit
+            float k = FL_FLARE_DISC_MAX_PX / gDiscLonger;
+            gDiscCov *= k * k;
+            gDiscLonger *= k;
+            gDiscShorter *= k;
+        }
+        gDiscInv = inverse(gDiscCov);
+        gDisc = gDiscLonger >= FL_FLARE_DISC_MIN_PX;
+    }
+    gDiscWhole = gDisc && plans[it.ids.x].misc.y != 0u;
+    gDiscWide = gDisc && !(gStopPerPx > 0.0 && gDiscLonger * gStopPerPx <= FL_FLARE_DISC_WIDE_RAMP);
     vec2 cell = (it.box.zw - it.box.xy) / float(n - 1u);
     // Entrance area * cos of one triangle over the sensor area of one pixel of the level.
     float flux = 0.5 * abs(cell.x * cell.y) * frame.lightDirection.w / (frame.target.z * float(1u << (2u * gLevel)));

@@ -1,7 +1,9 @@
 #version 460
-// Trace pass: one invocation per grid vertex. Mode 0 (coarse): every (ghost, wavelength) on a G x G grid
-// over the full entrance box. Mode 1 (fine): the compacted items of the plan pass, each on its own box and
-// grid, found by binary search on their first vertex.
+// Trace pass: one invocation per grid vertex. Mode 0 (pilot): every ghost at its middle wavelength on a G x G
+// grid over the full entrance box. Mode 2 (coarse): every (ghost, wavelength) on a G x G grid over the ghost's
+// pilot box, and with the sun's disc (FlareFrame.target.w > 0) the middle wavelength again with the light turned
+// two ways (coarseBase). Mode 1 (fine): the compacted items of the plan pass, each on its own box and grid,
+// found by binary search on their first vertex.
 #extension GL_GOOGLE_include_directive : require
 #include "flare_common.h"
 
@@ -13,6 +15,7 @@ void main() {
     uint ghost, w, n, first;
     uint out_ = v; // where the vertex is written
     vec4 box;
+    vec3 light = frame.lightDirection.xyz;
     if (push.args.x != 1u) { // the coarse grids: 0 over the full entrance box, 2 over each ghost's pilot box
         n = frame.config.x;
         uint perItem = n * n;
@@ -26,12 +29,16 @@ void main() {
             ghost = item;
             w = K / 2u;
             first = item * perItem;
-            out_ = (ghost * K + w) * perItem + (v - first);
+            out_ = coarseBase(ghost, w) + (v - first);
         } else {
-            if (item >= header.counts.y * K) return;
-            ghost = item / K;
-            w = item % K;
+            uint slots = K + (frame.target.w > 0.0 ? FL_FLARE_COARSE_TURNED : 0u);
+            if (item >= header.counts.y * slots) return;
+            ghost = item / slots;
+            uint slot = item % slots;
+            w = slot < K ? slot : K / 2u;
+            if (slot >= K) light = flareTurnedLight(slot - K);
             first = item * perItem;
+            out_ = coarseBase(ghost, slot) + (v - first);
         }
         box = push.args.x == 0u ? frame.fullBox : plans[ghost].box;
         if (!(box.x < box.z && box.y < box.w)) { // the pilot found nothing: no ray to trace
@@ -56,5 +63,5 @@ void main() {
     uint i = local % n, j = local / n;
     vec2 f = vec2(float(i), float(j)) / float(n - 1u);
     vec2 entrance = mix(box.xy, box.zw, f);
-    vertices[out_] = traceGhost(ghost, w, entrance);
+    vertices[out_] = traceGhost(ghost, w, entrance, light);
 }

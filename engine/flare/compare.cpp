@@ -107,7 +107,8 @@ std::vector<GhostComparison> compareWithReference(const gpu::Context& ctx, const
     const glm::dvec3 light = lightFromSunAngles(s.sunXDeg, s.sunYDeg);
     std::vector<GhostComparison> out;
     for (size_t i = 0; i < ghosts.size(); ++i) {
-        const SensorImage gpuImage = renderSensorImage(ctx, renderer, light, reference.width, reference.height, int(i));
+        const SensorImage gpuImage = renderSensorImage(ctx, renderer, light, reference.width, reference.height, int(i),
+                                                       glm::dvec3(1.0), s.gpuSunDisc ? s.sunDiameterDeg : 0.0);
         const double pixelArea = reference.pixelWidthMm * reference.pixelHeightMm;
         GhostComparison c;
         c.ghost = ghosts[i];

@@ -13,7 +13,8 @@ namespace fl::flare {
 
 struct CompareSettings {
     double sunXDeg = 0.0, sunYDeg = 0.0;
-    double sunDiameterDeg = 0.0;  // the GPU traces a point sun; the reference may blur by the disc
+    double sunDiameterDeg = 0.0;  // the sun's disc, for the reference and (gpuSunDisc) the GPU
+    bool gpuSunDisc = true;       // false: the GPU draws a point sun whatever the reference's disc
     int grid = 64;                // the GPU's fixed grid
     bool boxFromCoarse = true;    // the GPU's fine grid over the coarse pass's box (else the full entrance box)
     long rays = 400000;           // reference rays per ghost (two halves of different seeds)

@@ -54,6 +54,7 @@ FlareFrameInput flareFrameInput(const LensCamera& camera, const render::FrameSet
                                                   radiancePerIrradiance(camera.workingFNumber));
     in.frameWidthMm = camera.frameWidthMm;
     in.frameHeightMm = camera.frameHeightMm;
+    in.sunDiameterDeg = s.sun.angularDiameterDeg;
     return in;
 }
 

@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "optics/coating.h"
+#include "optics/ghost_magnification.h"
 #include "optics/paraxial.h"
 #include "optics/reference.h"
 #include "optics/spectrum.h"
@@ -126,7 +127,8 @@ LensUpload buildLensUpload(const optics::Lens& lens, const std::vector<optics::G
         }
     up.ghostList = ghosts;
     for (const optics::Ghost& g : ghosts)
-        up.ghosts.push_back({glm::uvec4(uint32_t(g.a), uint32_t(g.b), optics::crossesStopThrice(lens, g) ? 1u : 0u, 0u)});
+        up.ghosts.push_back({glm::uvec4(uint32_t(g.a), uint32_t(g.b), optics::crossesStopThrice(lens, g) ? 1u : 0u, 0u),
+                             glm::vec4(float(optics::ghostImageShiftMmPerRad(lens, &g)), 0.0f, 0.0f, 0.0f)});
 
     gpu::FlareLensHeader& h = up.header;
     const int stop = lens.stopIndex();

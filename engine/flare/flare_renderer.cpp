@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <numbers>
 #include <stdexcept>
 
 namespace fl::flare {
@@ -102,7 +103,8 @@ void FlareRenderer::checkDeviceLimits(const gpu::Context& ctx, size_t ghosts, si
             heap = std::max(heap, ctx.memoryProperties.memoryHeaps[i].size);
     const uint64_t g = uint64_t(config_.coarseGrid);
     const uint64_t perWavelength = uint64_t(ghosts) * g * g * sizeof(gpu::FlareVertex);
-    const uint64_t coarse = perWavelength * wavelengths;
+    // Each ghost's coarse grids: its wavelengths and the two turned lights of the sun's disc (FL_FLARE_COARSE_TURNED).
+    const uint64_t coarse = perWavelength * (wavelengths + FL_FLARE_COARSE_TURNED);
     const uint64_t others = coarse + uint64_t(capacity_) * (sizeof(gpu::FlareVertex) + sizeof(gpu::FlareAreaOut)) +
                             uint64_t(ghosts) * wavelengths * sizeof(gpu::FlareItem) +
                             uint64_t(ghosts) * (sizeof(gpu::FlareGhostPlan) + 5 * sizeof(uint32_t));
@@ -112,12 +114,14 @@ void FlareRenderer::checkDeviceLimits(const gpu::Context& ctx, size_t ghosts, si
         const bool range = coarse > storageLimit_;
         std::snprintf(text, sizeof(text),
                       "the flare's coarse pass needs %.0f MiB for %zu ghosts x %zu wavelengths on a %d x %d grid "
-                      "(%.0f MiB with the other flare buffers), more than this device %s (%.0f MiB): at most %llu "
-                      "wavelengths here (--wavelengths)",
+                      "(and the sun disc's two turned lights; %.0f MiB with the other flare buffers), more than this "
+                      "device %s (%.0f MiB): at most %llu wavelengths here (--wavelengths)",
                       coarse / kMiB, ghosts, wavelengths, config_.coarseGrid, config_.coarseGrid, others / kMiB,
                       range ? "binds in one storage buffer (maxStorageBufferRange)" : "has in device-local memory",
                       (range ? storageLimit_ : heap) / kMiB,
-                      (unsigned long long)((range ? storageLimit_ : heap) / std::max<uint64_t>(perWavelength, 1)));
+                      (unsigned long long)std::max<uint64_t>(
+                          (range ? storageLimit_ : heap) / std::max<uint64_t>(perWavelength, 1), FL_FLARE_COARSE_TURNED) -
+                          FL_FLARE_COARSE_TURNED);
         throwUserError(text);
     }
     memoryLeft_ = heap - others;
@@ -139,7 +143,7 @@ void FlareRenderer::createBuffers() {
     items_ = storage(ghosts * k * sizeof(gpu::FlareItem));
     counters_ = storage(sizeof(gpu::FlareCounters), VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT);
     const uint64_t g = uint64_t(config_.coarseGrid);
-    coarse_ = storage(ghosts * k * g * g * sizeof(gpu::FlareVertex));
+    coarse_ = storage(ghosts * (k + FL_FLARE_COARSE_TURNED) * g * g * sizeof(gpu::FlareVertex));
     vertices_ = storage(uint64_t(capacity_) * sizeof(gpu::FlareVertex));
     areas_ = storage(uint64_t(capacity_) * sizeof(gpu::FlareAreaOut));
     plans_ = storage(ghosts * sizeof(gpu::FlareGhostPlan));
@@ -352,11 +356,12 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
     lastActive_ = active;
 
     // What may be kept from earlier frames (FlareConfig::replanDeg, reuseImage).
-    const FrameKey key{true, active, light, in.sunScale, extent, in.soloGhost, view, in.frameWidthMm, in.frameHeightMm};
+    const FrameKey key{true,     active, light,           in.sunScale,     extent,
+                       in.soloGhost, view, in.frameWidthMm, in.frameHeightMm, in.sunDiameterDeg};
     auto sameSetting = [](const FrameKey& a, const FrameKey& b) {
         return a.valid && b.valid && a.active == b.active && a.extent.width == b.extent.width &&
                a.extent.height == b.extent.height && a.solo == b.solo && a.frameWidthMm == b.frameWidthMm &&
-               a.frameHeightMm == b.frameHeightMm;
+               a.frameHeightMm == b.frameHeightMm && a.sunDiameterDeg == b.sunDiameterDeg;
     };
     auto brighter = [](const glm::dvec3& now, const glm::dvec3& then) {
         return now.x > 2.0 * then.x || now.y > 2.0 * then.y || now.z > 2.0 * then.z;
@@ -386,7 +391,8 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
     f.cull = glm::vec4(float(std::max(0.0, config_.cullThreshold) / kPeakSafety), float(capacity_),
                        config_.boxFromCoarse ? 1.0f : 0.0f, float(config_.splatLevelSpanPx));
     const double pixelAreaMm2 = (in.frameWidthMm / std::max(1u, extent.width)) * (in.frameHeightMm / std::max(1u, extent.height));
-    f.target = glm::vec4(float(extent.width), float(extent.height), float(pixelAreaMm2), 0.0f);
+    const double sunRadiusRad = std::clamp(in.sunDiameterDeg, 0.0, 20.0) * 0.5 * std::numbers::pi / 180.0;
+    f.target = glm::vec4(float(extent.width), float(extent.height), float(pixelAreaMm2), float(sunRadiusRad));
     f.select = glm::uvec4(in.soloGhost >= 0 ? uint32_t(in.soloGhost) : 0xffffffffu,
                           uint32_t(config_.maxAdaptiveGrid), active ? 1u : 0u, uint32_t(config_.minAdaptiveGrid));
 
@@ -422,7 +428,9 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
         if (active) {
             dispatchCompute(cmd, plan_, 0, groupsFor(ghostCount), coarse_, false);
             barrier(cmd, cs, rw, cs, rw);
-            dispatchCompute(cmd, trace_, 2, groupsFor(uint64_t(ghostCount) * k * g * g), coarse_, false);
+            // With the sun's disc (f.target.w > 0) the middle wavelength again at two turned lights (flare_trace.comp).
+            const uint64_t slots = k + (f.target.w > 0.0f ? FL_FLARE_COARSE_TURNED : 0u);
+            dispatchCompute(cmd, trace_, 2, groupsFor(uint64_t(ghostCount) * slots * g * g), coarse_, false);
             barrier(cmd, cs, rw, cs, rw);
             dispatchCompute(cmd, plan_, 1, groupsFor(ghostCount), coarse_, false);
             barrier(cmd, cs, rw, cs, rw);

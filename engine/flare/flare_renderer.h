@@ -67,6 +67,9 @@ struct FlareFrameInput {
     FlareView view = FlareView::Beauty;
     int soloGhost = -1;                        // index into ghosts(): only that ghost
     bool clearTarget = false;                  // draw over black (the flare and debug views)
+    // The sun's angular diameter: each ghost is drawn as its point image convolved with the disc as that
+    // ghost images it (splat only: the debug views and the triangle raster draw a point sun). 0: a point.
+    double sunDiameterDeg = 0.0;
 };
 
 struct GhostPlanInfo {
@@ -143,7 +146,7 @@ private:
         VkExtent2D extent{0, 0};
         int solo = -1;
         uint32_t view = 0;
-        double frameWidthMm = 0.0, frameHeightMm = 0.0;
+        double frameWidthMm = 0.0, frameHeightMm = 0.0, sunDiameterDeg = 0.0;
     };
     FrameKey planKey_, traceKey_, imageKey_;
     uint64_t frames_ = 0, plansMade_ = 0, traces_ = 0, resolvesOnly_ = 0;

@@ -8,7 +8,7 @@
 namespace fl::flare {
 
 SensorImage renderSensorImage(const gpu::Context& ctx, FlareRenderer& renderer, const glm::dvec3& light, int width,
-                              int height, int soloGhost, const glm::dvec3& sunScale) {
+                              int height, int soloGhost, const glm::dvec3& sunScale, double sunDiameterDeg) {
     const optics::Lens& lens = renderer.lens();
     if (renderer.config().targetFormat != VK_FORMAT_R32G32B32A32_SFLOAT)
         throw std::logic_error("renderSensorImage needs a renderer targeting RGBA32F");
@@ -32,6 +32,7 @@ SensorImage renderSensorImage(const gpu::Context& ctx, FlareRenderer& renderer, 
     in.frameHeightMm = lens.sensorHeightMm;
     in.soloGhost = soloGhost;
     in.clearTarget = true;
+    in.sunDiameterDeg = sunDiameterDeg;
     gpu::submitNow(ctx, [&](VkCommandBuffer cmd) {
         timer.reset(cmd);
         gpu::transitionImage(cmd, image.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);

@@ -17,6 +17,7 @@ struct SensorImage {
 
 // height 0: from the sensor's aspect ratio (as the reference). The renderer must target RGBA32F.
 SensorImage renderSensorImage(const gpu::Context& ctx, FlareRenderer& renderer, const glm::dvec3& lightDirection,
-                              int width, int height, int soloGhost = -1, const glm::dvec3& sunScale = glm::dvec3(1.0));
+                              int width, int height, int soloGhost = -1, const glm::dvec3& sunScale = glm::dvec3(1.0),
+                              double sunDiameterDeg = 0.0);
 
 } // namespace fl::flare

@@ -3,6 +3,7 @@ add_library(flarelab_optics STATIC)
 target_link_libraries(flarelab_optics PUBLIC flarelab_core)
 target_sources(flarelab_optics PRIVATE
     coating.cpp
+    ghost_magnification.cpp
     ghosts.cpp
     lens.cpp
     lens_catalogue.cpp

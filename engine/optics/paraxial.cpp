@@ -13,7 +13,8 @@ RayTransfer multiply(const RayTransfer& l, const RayTransfer& r) {
     return {l.a * r.a + l.b * r.c, l.a * r.b + l.b * r.d, l.c * r.a + l.d * r.c, l.c * r.b + l.d * r.d};
 }
 
-// The surface that limits an axial beam: the stop if there is one, else the tightest clear aperture.
+} // namespace
+
 int apertureStopIndex(const Lens& lens, double wavelengthNm) {
     if (lens.stopIndex() >= 0) return lens.stopIndex();
     int best = 0;
@@ -29,8 +30,6 @@ int apertureStopIndex(const Lens& lens, double wavelengthNm) {
     }
     return best;
 }
-
-} // namespace
 
 double paraxialCurvature(const Surface& s) {
     if (s.kind == SurfaceKind::Asphere) return s.curvature() + 2.0 * s.asphereCoefficients[0];

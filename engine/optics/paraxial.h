@@ -41,6 +41,9 @@ inline constexpr double kMaxFocalLengthPerSize = 1e4;
 double paraxialCurvature(const Surface& s);
 bool hasAxiconTerm(const Surface& s);
 
+// The surface that limits an axial beam: the stop if there is one, else the tightest clear aperture.
+int apertureStopIndex(const Lens& lens, double wavelengthNm = kDLineNm);
+
 // Matrix of surfaces [first, last] inclusive (refraction at each, transfer after each but the last).
 RayTransfer systemMatrix(const Lens& lens, int first, int last, double wavelengthNm = kDLineNm);
 // Throws UserError when the lens has no power or is nearly afocal (see kMaxFocalLengthPerSize).

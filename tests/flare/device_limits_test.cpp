@@ -20,7 +20,8 @@ TEST_F(FlareDeviceLimits, CoarseGridsPastTheStorageRangeAreRefusedBeforeAllocati
     const uint64_t ghosts = optics::enumerateGhosts(lens).size();
     const uint64_t perWavelength = ghosts * 32 * 32 * 48; // FlareVertex: 48 bytes (flare_shared.h)
     const uint64_t range = ctx.properties.limits.maxStorageBufferRange;
-    ASSERT_GT(perWavelength * 16, range) << "this device binds it all: nothing to refuse";
+    const uint64_t fits = range / perWavelength - 2; // 2: the sun disc's turned lights (FL_FLARE_COARSE_TURNED)
+    ASSERT_GT(perWavelength * 18, range) << "this device binds it all: nothing to refuse";
     flare::FlareRenderer renderer;
     try {
         renderer.init(ctx, lens, config);
@@ -31,12 +32,12 @@ TEST_F(FlareDeviceLimits, CoarseGridsPastTheStorageRangeAreRefusedBeforeAllocati
         EXPECT_NE(what.find("maxStorageBufferRange"), std::string::npos) << what;
         EXPECT_NE(what.find(std::to_string(ghosts) + " ghosts x 16 wavelengths on a 32 x 32 grid"), std::string::npos)
             << what;
-        EXPECT_NE(what.find("at most " + std::to_string(range / perWavelength) + " wavelengths"), std::string::npos)
+        EXPECT_NE(what.find("at most " + std::to_string(fits) + " wavelengths"), std::string::npos)
             << what;
     }
     EXPECT_FALSE(renderer.initialised());
     // The count it names fits.
-    config.wavelengths = int(std::max<uint64_t>(1, range / perWavelength));
+    config.wavelengths = int(std::max<uint64_t>(1, fits));
     renderer.init(ctx, lens, config);
     EXPECT_TRUE(renderer.initialised());
     renderer.destroy();

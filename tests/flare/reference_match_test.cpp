@@ -4,19 +4,22 @@
 #include "flare_test_util.h"
 #include "support/gpu_test.h"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 namespace fl::test {
 namespace {
 
 class FlareReference : public GpuTest {};
 
-// The reference of some ghosts alone, a layer per ghost, a point sun sunXDeg off the axis.
+// The reference of some ghosts alone, a layer per ghost, a sun sunXDeg off the axis (a point, or a disc).
 optics::ReferenceImage ghostReference(const optics::Lens& lens, const std::vector<optics::Ghost>& ghosts,
-                                      double sunXDeg, long raysPerPath, int width, int wavelengths, uint64_t seed) {
+                                      double sunXDeg, long raysPerPath, int width, int wavelengths, uint64_t seed,
+                                      double sunDiameterDeg = 0.0) {
     optics::ReferenceSettings r;
     r.sunXDeg = sunXDeg;
-    r.sunDiameterDeg = 0.0;
+    r.sunDiameterDeg = sunDiameterDeg;
     r.raysPerPath = raysPerPath;
     r.width = width;
     r.wavelengths = wavelengths;
@@ -99,6 +102,71 @@ TEST_F(FlareReference, ExtendedAsphereLensesMatchTheReference) {
         }
         renderer.destroy();
     }
+}
+
+// The sun's disc (0.53 degrees) in the GPU ghosts against the reference with the same disc, for the ten
+// brightest ghosts of every lens in lenses/ at 5 degrees: energy within 5%; L1 within the reference's own noise
+// (1.5 times it, plus 2 points for the GPU's grid) or, where the GPU misses by more with a point sun too, no
+// more than 2 points above the point sun's; over each lens's ghosts the disc no farther from the reference than
+// the point sun (half a point a ghost), and over all lenses nearer by half a point a ghost: the disc is drawn,
+// and to the right size (the near-axis paraxial shift alone made ghost 5,2 of the Nikon worse than a point).
+TEST_F(FlareReference, SunDiscMatchesTheReferenceForEveryLens) {
+    std::vector<std::string> files;
+    for (const auto& e : std::filesystem::directory_iterator(std::string(FLARELAB_REPO_DIR) + "/lenses"))
+        if (e.path().extension() == ".lens") files.push_back("lenses/" + e.path().filename().string());
+    std::sort(files.begin(), files.end());
+    ASSERT_GE(files.size(), 10u);
+    const double sunDeg = 5.0, discDeg = 0.53;
+    const int wavelengths = 4, width = 128;
+    double allDisc = 0.0, allPoint = 0.0;
+    int count = 0, withinNoise = 0;
+    for (const std::string& file : files) {
+        const optics::Lens lens = repoLens(file);
+        flare::CompareSettings select;
+        select.sunXDeg = sunDeg;
+        select.sunDiameterDeg = discDeg;
+        select.selectionRays = 3000;
+        select.wavelengths = wavelengths;
+        const std::vector<optics::Ghost> ghosts = flare::brightestGhosts(lens, select, 10);
+        ASSERT_FALSE(ghosts.empty()) << file;
+        const optics::ReferenceImage ref = ghostReference(lens, ghosts, sunDeg, 60000, width, wavelengths, 1, discDeg);
+        const optics::ReferenceImage ref2 = ghostReference(lens, ghosts, sunDeg, 60000, width, wavelengths, 2, discDeg);
+        const glm::dvec3 light = flare::lightFromSunAngles(sunDeg, 0.0);
+        const double pixelArea = ref.pixelWidthMm * ref.pixelHeightMm;
+        flare::FlareRenderer renderer;
+        renderer.init(ctx, lens, sensorConfig(64, wavelengths, ghosts));
+        double sumDisc = 0.0, sumPoint = 0.0;
+        for (size_t i = 0; i < ghosts.size(); ++i) {
+            const flare::SensorImage disc =
+                flare::renderSensorImage(ctx, renderer, light, ref.width, ref.height, int(i), glm::dvec3(1.0), discDeg);
+            const flare::SensorImage point = flare::renderSensorImage(ctx, renderer, light, ref.width, ref.height, int(i));
+            std::vector<float> mean = ref.pathRgba[i];
+            for (size_t p = 0; p < mean.size(); ++p) mean[p] = 0.5f * (mean[p] + ref2.pathRgba[i][p]);
+            const double refPower = flare::imagePowerMm2(mean, pixelArea);
+            const double energyError = std::abs(flare::imagePowerMm2(disc.rgba, pixelArea) / refPower - 1.0);
+            const double l1Disc = flare::relativeL1(disc.rgba, mean), l1Point = flare::relativeL1(point.rgba, mean);
+            const double noise = 0.5 * flare::relativeL1(ref.pathRgba[i], ref2.pathRgba[i]);
+            const std::string label = file + " " + optics::ghostLabel(ghosts[i]);
+            std::printf("%s: energy error %.2f%%, L1 disc %.2f%%, point %.2f%% (reference noise %.2f%%)\n",
+                        label.c_str(), 100.0 * energyError, 100.0 * l1Disc, 100.0 * l1Point, 100.0 * noise);
+            EXPECT_TRUE(allFinite(disc.rgba)) << label;
+            EXPECT_LT(energyError, 0.05) << label;
+            // Within the reference's noise, or where the GPU's own image misses by more (small ghosts keep a
+            // pixel-edge error at 128 pixels, with a point sun as with the disc), no worse than the point sun.
+            EXPECT_LT(l1Disc, std::max(1.5 * noise + 0.02, l1Point + 0.02)) << label;
+            if (l1Disc < 1.5 * noise + 0.02) ++withinNoise;
+            ++count;
+            sumDisc += l1Disc;
+            sumPoint += l1Point;
+        }
+        renderer.destroy();
+        EXPECT_LE(sumDisc, sumPoint + 0.005 * double(ghosts.size())) << file;
+        allDisc += sumDisc;
+        allPoint += sumPoint;
+    }
+    std::printf("L1 summed over every lens's ghosts: disc %.3f, point %.3f; %d of %d ghosts within 1.5 x the "
+                "reference's noise + 2 points\n", allDisc, allPoint, withinNoise, count);
+    EXPECT_LT(allDisc, allPoint - 0.005 * count);
 }
 
 } // namespace

@@ -2,10 +2,13 @@
 // here, and the published figures of the library lenses (copied from the prescriptions' README).
 #include "core/error.h"
 #include "core/input_limits.h"
+#include "optics/ghost_magnification.h"
 #include "optics/paraxial.h"
 #include "test_lenses.h"
 
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace fl::optics {
 namespace {
@@ -95,6 +98,28 @@ TEST(Paraxial, LibraryLensesMatchPublishedFocalLengths) {
     for (const Published& l : lenses) {
         SCOPED_TRACE(l.file);
         EXPECT_NEAR(analyseParaxial(test::libraryLens(l.file)).eflMm, l.eflMm, 1e-3 * l.eflMm);
+    }
+}
+
+// How far the image moves per radian of the light's direction (optics/ghost_magnification.h), by exact rays a
+// hair off the axis: for the direct path it is the focal length (x = f u at the focus), checked against the
+// published focal lengths; every ghost's is finite and not negative.
+TEST(Paraxial, ImageShiftOfTheDirectPathIsTheFocalLength) {
+    const Published lenses[] = {
+        {"dgauss-50mm.lens", 1, 50.36},
+        {"nikon-af-s-50mm-f1.4g.lens", 1, 51.60},
+        {"canon-ef-200mm-f2.8l-ii.lens", 1, 195.2},
+        {"nikon-af-fisheye-10.5mm-f2.8g.lens", 1, 10.56},
+        {"sony-sonnar-fe-55mm-f1.8-za.lens", 1, 53.61},
+    };
+    for (const Published& l : lenses) {
+        SCOPED_TRACE(l.file);
+        const Lens lens = test::libraryLens(l.file);
+        EXPECT_NEAR(ghostImageShiftMmPerRad(lens, nullptr), l.eflMm, 1e-3 * l.eflMm);
+        for (const Ghost& g : enumerateGhosts(lens)) {
+            const double m = ghostImageShiftMmPerRad(lens, &g);
+            EXPECT_TRUE(std::isfinite(m) && m >= 0.0) << ghostLabel(g);
+        }
     }
 }
 
