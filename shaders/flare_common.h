@@ -30,6 +30,9 @@ const uint kNone = 0xffffffffu;
 // sides of a branch over its SIMD lanes whether or not any lane takes it, so code a lens cannot use is
 // compiled out: a lens without aspheres does not pay for the Newton iteration at every surface.
 layout(constant_id = 0) const bool kLensHasAspheres = true;
+// 1: the frame draws the sun's disc (FlareFrame.target.w > 0): the splat's disc code, compiled out of the
+// point sun's pipeline (the renderer holds both).
+layout(constant_id = 1) const bool kSunDisc = true;
 
 uint globalInvocation() {
     return (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * FL_FLARE_GROUP + gl_LocalInvocationIndex;
@@ -250,24 +253,28 @@ void traceStep(inout TraceState st, uint w, uint si, bool reflectHere) {
     st.d = o;
 }
 
-// The coarse grids' layout: per ghost its K wavelengths, then FL_FLARE_COARSE_TURNED slots of the middle
-// wavelength with the light turned (flareTurnedLight), each G x G vertices.
-uint coarseBase(uint ghost, uint slot) {
-    return (ghost * (header.counts.z + FL_FLARE_COARSE_TURNED) + slot) * frame.config.x * frame.config.x;
+// The coarse grids' layout: per ghost its K wavelengths, G x G vertices each (G the pilot's grid, the most the
+// estimating round uses), then for every ghost the turned light's grid of the sun's disc (flareTurnedLight:
+// the middle wavelength at the estimating grid's even vertices, FL_FLARE_TURNED_SIDE(G) squared a ghost).
+uint coarseBase(uint ghost, uint w) { return (ghost * header.counts.z + w) * frame.config.x * frame.config.x; }
+uint turnedBase(uint ghost) {
+    uint side = FL_FLARE_TURNED_SIDE(frame.config.x);
+    return header.counts.y * header.counts.z * frame.config.x * frame.config.x + ghost * side * side;
 }
 // How far the light is turned for the sun's disc (radians): the disc's radius, at least 0.2 degrees so that the
 // coarse grid's centroids move by more than their rounding.
 float flareTurnAngle() { return max(frame.target.w, 0.0035); }
-// The light turned by flareTurnAngle about one of two axes perpendicular to it (axis 0, 1): the two directions
-// whose centroids give the ghost's image of the disc.
-vec3 flareTurnBasis(vec3 l, uint axis) {
-    vec3 t1 = normalize(abs(l.y) < 0.9 ? cross(vec3(0.0, 1.0, 0.0), l) : cross(vec3(1.0, 0.0, 0.0), l));
-    return axis == 0u ? t1 : cross(l, t1);
+// The direction perpendicular to the light in the plane of the light and the axis, away from the axis (+x
+// for a light along the axis): the light turned that way by flareTurnAngle gives the ghost's radial motion.
+vec3 flareRadialTurn(vec3 l) {
+    vec2 away = length(l.xy) > 1e-6 ? normalize(l.xy) : vec2(1.0, 0.0);
+    return normalize(vec3(away * l.z, -length(l.xy)));
 }
-vec3 flareTurnedLight(uint axis) {
+vec3 flareTurnedLight() {
     vec3 l = frame.lightDirection.xyz;
-    return normalize(l + tan(flareTurnAngle()) * flareTurnBasis(l, axis));
+    return normalize(l + tan(flareTurnAngle()) * flareRadialTurn(l));
 }
+
 
 // Traces the ghost's path 0..a (reflect at a), a-1..b (reflect at b), b+1..last, then to the sensor, the light
 // travelling along `light`.

@@ -50,34 +50,43 @@ void pilot(uint g) {
 }
 
 // The sun's disc as ghost g images it (FlareGhostPlan.disc): the disc of directions (radius FlareFrame.target.w)
-// mapped to the sensor by how the ghost's light moves as the light turns: the throughput-weighted centroids of
-// the passing coarse vertices at the middle wavelength and at the two turned lights (coarseBase), in target
-// pixels; the near-axis shift (FlareGhost.image) where a centroid is missing. Returns the ellipse's covariance
-// (xx, xy, yy) and its longer half-axis; 0 for a point sun.
+// mapped to the sensor by how the ghost's light moves as the light turns, in target pixels. Radially: the
+// throughput-weighted centroids of the passing coarse vertices (every other one each way) at the middle
+// wavelength and with the light turned away from the axis (coarseBase, turnedBase). Tangentially: turning the light by d
+// about the axis's perpendicular rotates the whole image by d / sin(theta) about the axis (the lens is
+// rotationally symmetric), so the centroid c moves by |c| / sin(theta) per radian, perpendicular to c; near
+// the axis, as far as radially. The near-axis shift (FlareGhost.image) where a centroid is missing. Returns
+// the ellipse's covariance (xx, xy, yy) and its longer half-axis; 0 for a point sun.
 vec4 discEllipse(uint g) {
     float alpha = frame.target.w;
     if (!(alpha > 0.0)) return vec4(0.0);
-    uint G = frame.config.x, K = header.counts.z;
-    vec2 c[3];
-    float weight[3];
-    for (uint k = 0u; k < 3u; ++k) {
-        uint base = coarseBase(g, k == 0u ? K / 2u : K + k - 1u);
-        c[k] = vec2(0.0);
-        weight[k] = 0.0;
-        for (uint i = 0u; i < G * G; ++i) {
-            FlareVertex v = vertices[base + i];
-            if (!vertexPasses(v)) continue;
-            c[k] += v.sensor.xy * v.stopB.z;
-            weight[k] += v.stopB.z;
+    uint G = frame.grids.x, K = header.counts.z;
+    uint side = FL_FLARE_TURNED_SIDE(G);
+    vec2 c[2] = vec2[2](vec2(0.0), vec2(0.0));
+    float weight[2] = float[2](0.0, 0.0);
+    for (uint j = 0u; j < side; ++j)
+        for (uint i = 0u; i < side; ++i) {
+            FlareVertex v[2] = FlareVertex[2](vertices[coarseBase(g, K / 2u) + 2u * j * G + 2u * i],
+                                              vertices[turnedBase(g) + j * side + i]);
+            for (uint k = 0u; k < 2u; ++k) {
+                if (!vertexPasses(v[k])) continue;
+                c[k] += v[k].sensor.xy * v[k].stopB.z;
+                weight[k] += v[k].stopB.z;
+            }
         }
-    }
-    mat2 j = mat2(ghosts[g].image.x); // sensor mm per radian of direction
-    if (weight[0] > 0.0 && weight[1] > 0.0 && weight[2] > 0.0) {
+    vec3 l = frame.lightDirection.xyz;
+    vec3 r3 = flareRadialTurn(l);
+    vec2 radialDir = length(r3.xy) > 1e-6 ? normalize(r3.xy) : vec2(1.0, 0.0);
+    vec2 jr = ghosts[g].image.x * radialDir; // sensor mm per radian, radially
+    vec2 jt = ghosts[g].image.x * vec2(-radialDir.y, radialDir.x);
+    if (weight[0] > 0.0 && weight[1] > 0.0) {
         vec2 c0 = c[0] / weight[0];
-        j = mat2((c[1] / weight[1] - c0) / flareTurnAngle(), (c[2] / weight[2] - c0) / flareTurnAngle());
+        jr = (c[1] / weight[1] - c0) / flareTurnAngle();
+        float sinTheta = length(l.xy);
+        jt = sinTheta > 2.0 * flareTurnAngle() ? vec2(-c0.y, c0.x) / sinTheta : vec2(-jr.y, jr.x);
     }
     mat2 toPx = mat2(frame.ndcFromSensorMm.x * 0.5 * frame.target.x, 0.0, 0.0, frame.ndcFromSensorMm.y * 0.5 * frame.target.y);
-    mat2 p = toPx * j * alpha;
+    mat2 p = toPx * mat2(jr, jt) * alpha;
     mat2 cov = p * transpose(p);
     float half_ = 0.5 * (cov[0][0] + cov[1][1]);
     float det = cov[0][0] * cov[1][1] - cov[0][1] * cov[0][1];
@@ -88,7 +97,7 @@ vec4 discEllipse(uint g) {
 
 // Mode 1: the estimates, over the coarse grids of each ghost's pilot box.
 void estimate(uint g) {
-    uint G = frame.config.x, K = header.counts.z;
+    uint G = frame.grids.x, K = header.counts.z;
     vec4 pilotBox = plans[g].box;
     bool traced = pilotBox.x < pilotBox.z && pilotBox.y < pilotBox.w;
     vec2 cell = (pilotBox.zw - pilotBox.xy) / float(G - 1u);
@@ -155,7 +164,9 @@ void estimate(uint g) {
     bool discWhole = discPx >= FL_FLARE_DISC_MIN_PX && discPx >= FL_FLARE_DISC_WHOLE_SPAN * spanPx;
     vec4 box = frame.fullBox;
     if (frame.cull.z > 0.5 && lo.x <= hi.x) {
-        vec2 margin = 1.5 * cell;
+        // 1.5 cells of the pilot's grid over this box (the margin the plan had when both rounds used it), at
+        // least 1.1 cells of this coarser one: the bundle's edge lies within a cell of its last passing vertex.
+        vec2 margin = max(1.1 * cell, 1.5 * (pilotBox.zw - pilotBox.xy) / float(frame.config.x - 1u));
         if (discPx >= FL_FLARE_DISC_MIN_PX && !discWhole) {
             // Rays out to the disc's reach beyond the edges: the sensor margin back in entrance units (the
             // larger of the two axes' scales, with a quarter more), at most half the box again on each side.

@@ -35,15 +35,17 @@ using uvec4 = glm::uvec4;
 // other in the buffer, each holding its K wavelength planes.
 #define FL_FLARE_SPLAT_LEVELS 4u
 // The sun's disc in the splat (docs/FLARE.md): a ghost images the disc as an ellipse, the disc of directions
-// mapped by how the ghost's light moves on the sensor as the light's direction turns (its centroid traced at
-// two turned directions in the coarse pass: FL_FLARE_COARSE_TURNED extra slots a ghost, the middle wavelength;
-// FlareGhostPlan.disc). Where the ellipse's longer half-axis reaches half the ghost's size on the sensor
+// mapped by how the ghost's light moves on the sensor as the light's direction turns: radially from its
+// centroid traced again with the light turned away from the axis in the coarse pass (the middle wavelength at
+// every other vertex each way of the estimating grid, FL_FLARE_TURNED_SIDE(G) x that a ghost after all the
+// wavelengths' grids), tangentially from the lens's rotational symmetry (FlareGhostPlan.disc). Where the ellipse's longer half-axis reaches half the ghost's size on the sensor
 // (FL_FLARE_DISC_WHOLE_SPAN) every triangle lands as the ellipse; else the triangles land as they are and the
 // cut edges take the ellipse's profile across them (the fraction of it on one side of a line), and triangles
 // shorter than FL_FLARE_DISC_SMALL_EDGE of its shorter half-axis, or on an edge whose ramp would span more than
 // FL_FLARE_DISC_WIDE_RAMP (relative radius or stop radii), still land as the ellipse. Below
 // FL_FLARE_DISC_MIN_PX pixels of its level the disc is a point.
-#define FL_FLARE_COARSE_TURNED 2u
+// Vertices a side of the turned light's grid: the even ones of a grid of n (n a side).
+#define FL_FLARE_TURNED_SIDE(n) (((n) + 1u) / 2u)
 #define FL_FLARE_DISC_WHOLE_SPAN 0.5
 #define FL_FLARE_DISC_SMALL_EDGE 0.25
 #define FL_FLARE_DISC_MIN_PX 0.25
@@ -111,8 +113,9 @@ struct FlareFrame {
                              // w: min adaptive grid (a ghost few pixels wide may still get less)
     vec4 target;             // x, y: target size (pixels), z: sensor area of one target pixel (mm^2), w: angular
                              // radius of the sun's disc (radians; 0: a point)
+    uvec4 grids;             // x: the estimating round's grid over each pilot box (<= config.x, the pilot's)
 };
-FL_CHECK_SIZE(FlareFrame, 8 * 16);
+FL_CHECK_SIZE(FlareFrame, 9 * 16);
 
 // One traced grid vertex.
 struct FlareVertex {

@@ -78,9 +78,11 @@ void depositDisc(vec2 c, float flux, float soft) {
 // The cuts of the triangle path: the pixel ramp, or with the sun's disc (disc > 0, half-width in value units)
 // its edge profile.
 float lensCut(float rel, float ramp, float disc) {
-    return disc > 0.0 ? flareDiscEdge((1.0 - rel) / disc) : flareLensCut(rel, ramp);
+    return kSunDisc && disc > 0.0 ? flareDiscEdge((1.0 - rel) / disc) : flareLensCut(rel, ramp);
 }
-float stopCut(float sdf, float ramp, float disc) { return disc > 0.0 ? flareDiscEdge(-sdf / disc) : flareStopCut(sdf, ramp); }
+float stopCut(float sdf, float ramp, float disc) {
+    return kSunDisc && disc > 0.0 ? flareDiscEdge(-sdf / disc) : flareStopCut(sdf, ramp);
+}
 
 // The sun's disc for a triangle small beside it, or on an edge of a ghost whose edges land as the disc: the
 // triangle's flux, cut at its centroid, spread over the ellipse. discR, discS > 0: the cuts take the disc's edge
@@ -121,23 +123,23 @@ void splatTriangle(uint ids[3], float flux) {
     }
     ivec2 size = gSize;
     vec2 lo = min(p[0], min(p[1], p[2])), hi = max(p[0], max(p[1], p[2]));
-    float pad = gDisc ? gDiscLonger + max(hi.x - lo.x, hi.y - lo.y) : 0.0; // the disc's reach
+    float pad = kSunDisc && gDisc ? gDiscLonger + max(hi.x - lo.x, hi.y - lo.y) : 0.0; // the disc's reach
     if (hi.x + pad < 0.0 || hi.y + pad < 0.0 || lo.x - pad >= float(size.x) || lo.y - pad >= float(size.y)) return; // off the target
     float a2 = flareCross2(p[1] - p[0], p[2] - p[0]);
     float areaPx = 0.5 * abs(a2);
     vec2 e0 = p[1] - p[0], e1 = p[2] - p[1], e2 = p[0] - p[2];
     float longest2 = max(dot(e0, e0), max(dot(e1, e1), dot(e2, e2)));
     float softR = frame.ndcFromSensorMm.z, softS = frame.ndcFromSensorMm.w;
-    if (gDiscWhole) {
+    if (kSunDisc && gDiscWhole) {
         splatAsDisc(p, stop, stopC, relCorner, thrCorner, sdfCorner, a2, areaPx, longest2, flux, 0.0, 0.0);
         return;
     }
-    if (gDisc && areaPx < kFlareTinyAreaPx) { // a point, its gradients all rounding: the disc's stop profile
+    if (kSunDisc && gDisc && areaPx < kFlareTinyAreaPx) { // a point, its gradients all rounding: the disc's stop profile
         float discS = gDiscWide ? 0.0 : gDiscLonger * gStopPerPx;
         splatAsDisc(p, stop, stopC, relCorner, thrCorner, sdfCorner, a2, areaPx, longest2, flux, 0.0, discS);
         return;
     }
-    if (!gDisc && (longest2 < kFlarePointEdgePx * kFlarePointEdgePx || areaPx < kFlareTinyAreaPx)) {
+    if (!(kSunDisc && gDisc) && (longest2 < kFlarePointEdgePx * kFlarePointEdgePx || areaPx < kFlareTinyAreaPx)) {
         // A point: its whole flux, cut at its centroid with the softest ramps, to the centroid's pixel.
         vec2 c = (p[0] + p[1] + p[2]) / 3.0;
         ivec2 px = ivec2(floor(c));
@@ -160,7 +162,7 @@ void splatTriangle(uint ids[3], float flux) {
     // much light out as in, where a bundle compressed beyond the edge would take in more. The relative
     // radius's is capped at FL_FLARE_DISC_WIDE_RAMP.
     float discR = 0.0, discS = 0.0;
-    if (gDisc && !gDiscWide) {
+    if (kSunDisc && gDisc && !gDiscWide) {
         float g = length(gradR);
         vec2 n = g > 0.0 ? gradR / g : vec2(1.0, 0.0);
         discR = min(max(sqrt(max(0.0, dot(n, gDiscCov * n))) * g, 0.5 * wr), FL_FLARE_DISC_WIDE_RAMP);
@@ -191,7 +193,7 @@ void splatTriangle(uint ids[3], float flux) {
     bool cutFree = lensWhole && stopWhole;
     // Small triangles land as the disc (their flux cut as their neighbours' on an edge), and so do those on the
     // edges of a ghost whose edge ramps would be too wide (gDiscWide).
-    if (gDisc && (longest2 < pow(FL_FLARE_DISC_SMALL_EDGE * gDiscShorter, 2.0) || (gDiscWide && !cutFree))) {
+    if (kSunDisc && gDisc && (longest2 < pow(FL_FLARE_DISC_SMALL_EDGE * gDiscShorter, 2.0) || (gDiscWide && !cutFree))) {
         splatAsDisc(p, stop, stopC, relCorner, thrCorner, sdfCorner, a2, areaPx, longest2, flux,
                     cutFree ? 0.0 : discR, cutFree ? 0.0 : discS);
         return;
@@ -262,7 +264,7 @@ void main() {
              it.ids.y * uint(gSize.x) * uint(gSize.y) * FL_FLARE_SPLAT_WORDS;
     gThrice = ghosts[it.ids.x].ids.z != 0u;
     vec4 disc = plans[it.ids.x].disc / vec4(vec3(float(1u << (2u * gLevel))), float(1u << gLevel));
-    gDisc = disc.x + disc.z > 0.0;
+    gDisc = kSunDisc && disc.x + disc.z > 0.0;
     gStopPerPx = disc.w > 0.0 ? 2.0 / disc.w : 0.0;
     if (gDisc) {
         gDiscCov = mat2(disc.x + 0.0625, disc.y, disc.y, disc.z + 0.0625);

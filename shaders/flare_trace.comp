@@ -1,8 +1,8 @@
 #version 460
 // Trace pass: one invocation per grid vertex. Mode 0 (pilot): every ghost at its middle wavelength on a G x G
 // grid over the full entrance box. Mode 2 (coarse): every (ghost, wavelength) on a G x G grid over the ghost's
-// pilot box, and with the sun's disc (FlareFrame.target.w > 0) the middle wavelength again with the light turned
-// two ways (coarseBase). Mode 1 (fine): the compacted items of the plan pass, each on its own box and grid,
+// pilot box (the estimating grid, FlareFrame.grids.x), and with the sun's disc (FlareFrame.target.w > 0) the
+// middle wavelength again with the light turned away from the axis at its even vertices (turnedBase). Mode 1 (fine): the compacted items of the plan pass, each on its own box and grid,
 // found by binary search on their first vertex.
 #extension GL_GOOGLE_include_directive : require
 #include "flare_common.h"
@@ -16,8 +16,9 @@ void main() {
     uint out_ = v; // where the vertex is written
     vec4 box;
     vec3 light = frame.lightDirection.xyz;
+    float steps = 0.0; // > 0: the grid's steps across its box (the turned light's: half its estimating grid's)
     if (push.args.x != 1u) { // the coarse grids: 0 over the full entrance box, 2 over each ghost's pilot box
-        n = frame.config.x;
+        n = push.args.x == 0u ? frame.config.x : frame.grids.x;
         uint perItem = n * n;
         uint item = v / perItem;
         uint K = header.counts.z;
@@ -31,14 +32,25 @@ void main() {
             first = item * perItem;
             out_ = coarseBase(ghost, w) + (v - first);
         } else {
-            uint slots = K + (frame.target.w > 0.0 ? FL_FLARE_COARSE_TURNED : 0u);
-            if (item >= header.counts.y * slots) return;
-            ghost = item / slots;
-            uint slot = item % slots;
-            w = slot < K ? slot : K / 2u;
-            if (slot >= K) light = flareTurnedLight(slot - K);
-            first = item * perItem;
-            out_ = coarseBase(ghost, slot) + (v - first);
+            uint grids = header.counts.y * K * perItem; // then the turned light's grids (turnedBase)
+            if (v < grids) {
+                ghost = item / K;
+                w = item % K;
+                first = item * perItem;
+                out_ = coarseBase(ghost, w) + (v - first);
+            } else {
+                // The turned light: the even vertices of the ghost's estimating grid (a grid of `side`, twice the
+                // spacing), the middle wavelength.
+                uint side = FL_FLARE_TURNED_SIDE(n), u = v - grids;
+                ghost = u / (side * side);
+                if (frame.target.w <= 0.0 || ghost >= header.counts.y) return;
+                w = K / 2u;
+                first = v - u % (side * side);
+                out_ = turnedBase(ghost) + u % (side * side);
+                light = flareTurnedLight();
+                steps = 0.5 * float(n - 1u);
+                n = side;
+            }
         }
         box = push.args.x == 0u ? frame.fullBox : plans[ghost].box;
         if (!(box.x < box.z && box.y < box.w)) { // the pilot found nothing: no ray to trace
@@ -61,7 +73,7 @@ void main() {
     }
     uint local = v - first;
     uint i = local % n, j = local / n;
-    vec2 f = vec2(float(i), float(j)) / float(n - 1u);
+    vec2 f = vec2(float(i), float(j)) / (steps > 0.0 ? steps : float(n - 1u));
     vec2 entrance = mix(box.xy, box.zw, f);
-    vertices[out_] = traceGhost(ghost, w, entrance, light);
+    vertices[out_] = traceGhost(ghost, w, entrance, light); // the one call: llvmpipe would pay for two
 }

@@ -147,7 +147,7 @@ void runTraced(const gpu::Context& ctx, const optics::Lens& lens, const BenchMet
             const size_t k = size_t(renderer.wavelengthCount()), g = size_t(renderer.config().coarseGrid);
             const size_t ghosts = renderer.upload().ghostList.size();
             const std::vector<float> outputs = renderer.readOutputs();
-            const size_t coarseFloats = ghosts * k * g * g * 12;
+            const size_t coarseFloats = flare::coarseVertexCount(ghosts, k, g) * 12;
             out.nonFiniteWhere = nonFiniteBuffers(outputs, coarseFloats, ghosts, out.nonFinite);
             // FlareVertex: 12 floats, sensor.w (index 3) is 1 for a valid vertex, 0 for missed or TIR.
             const size_t capacity = (outputs.size() - coarseFloats - ghosts * 8 - 4) / 16;

@@ -24,7 +24,7 @@ namespace {
 
 // One preset's knobs (FlareConfig members of the same names; wavelengths 0: the lens's automatic count).
 struct Preset {
-    int wavelengths, coarseGrid, minAdaptiveGrid, maxAdaptiveGrid;
+    int wavelengths, coarseGrid, estimateGrid, minAdaptiveGrid, maxAdaptiveGrid;
     double replanDeg, splatLevelSpanPx;
 };
 
@@ -39,9 +39,11 @@ struct Preset {
 //   the stale entrance boxes cost 2.5 points of L1 at 10 degrees);
 // - quality: seven wavelengths (the main accuracy knob: 16 x 16 grids at 7 wavelengths gave 1.90% L1 against
 //   2.97% at 3), grids of 16 to 32 by deformation, finer splat levels.
-constexpr Preset kDraft{0, 16, 8, 8, 1.0, 16.0};
-constexpr Preset kDefault{0, 32, 16, 16, 0.5, 32.0};
-constexpr Preset kQuality{7, 32, 16, 32, 0.5, 48.0};
+// The estimating round over each pilot box on 16 x 16 grids but for the quality preset: a re-planned default
+// frame's coarse pass 534 -> 226 ms, 3.54% -> 3.72% L1 (docs/PERFORMANCE.md, 2026-12-18).
+constexpr Preset kDraft{0, 16, 16, 8, 8, 1.0, 16.0};
+constexpr Preset kDefault{0, 32, 16, 16, 16, 0.5, 32.0};
+constexpr Preset kQuality{7, 32, 32, 16, 32, 0.5, 48.0};
 
 } // namespace
 
@@ -49,6 +51,7 @@ FlareConfig withFlareQuality(FlareConfig c, FlareQuality q) {
     const Preset& p = q == FlareQuality::Draft ? kDraft : q == FlareQuality::Quality ? kQuality : kDefault;
     if (c.wavelengths == 0) c.wavelengths = p.wavelengths;
     c.coarseGrid = p.coarseGrid;
+    c.estimateGrid = p.estimateGrid;
     c.minAdaptiveGrid = p.minAdaptiveGrid;
     c.maxAdaptiveGrid = p.maxAdaptiveGrid;
     c.replanDeg = p.replanDeg;

@@ -60,6 +60,8 @@ void FlareRenderer::init(const gpu::Context& ctx, const optics::Lens& lens, cons
     if (config.fixedGrid != 0 && (config.fixedGrid < 4 || config.fixedGrid > 256))
         throwUserError("--grid must be 4..256 (or 0: adaptive)");
     if (config.coarseGrid < 4 || config.coarseGrid > 64) throwUserError("the coarse grid must be 4..64");
+    if (config.estimateGrid != 0 && (config.estimateGrid < 4 || config.estimateGrid > config.coarseGrid))
+        throwUserError("the estimating grid must be 4..the coarse grid (" + std::to_string(config.coarseGrid) + ")");
     if (config.minAdaptiveGrid < 2 || config.minAdaptiveGrid > config.maxAdaptiveGrid)
         throwUserError("the smallest adaptive grid must be 2..the largest");
     if (!(config.cullThreshold < 1e6)) throwUserError("--cull-threshold must be a finite number");
@@ -94,6 +96,11 @@ void FlareRenderer::init(const gpu::Context& ctx, const optics::Lens& lens, cons
 // The vertex pool shrinks to fit (capacity_, the plan lowers grids to it) and the splat sums give way to the
 // triangle raster (ensureSplatCapacity); the coarse grids of every ghost and wavelength cannot shrink, so
 // too many are refused here, before anything is allocated.
+uint64_t coarseVertexCount(uint64_t ghosts, uint64_t wavelengths, uint64_t coarseGrid) {
+    const uint64_t side = FL_FLARE_TURNED_SIDE(coarseGrid);
+    return ghosts * (wavelengths * coarseGrid * coarseGrid + side * side);
+}
+
 void FlareRenderer::checkDeviceLimits(const gpu::Context& ctx, size_t ghosts, size_t wavelengths) {
     constexpr double kMiB = 1024.0 * 1024.0;
     storageLimit_ = ctx.properties.limits.maxStorageBufferRange;
@@ -103,8 +110,9 @@ void FlareRenderer::checkDeviceLimits(const gpu::Context& ctx, size_t ghosts, si
             heap = std::max(heap, ctx.memoryProperties.memoryHeaps[i].size);
     const uint64_t g = uint64_t(config_.coarseGrid);
     const uint64_t perWavelength = uint64_t(ghosts) * g * g * sizeof(gpu::FlareVertex);
-    // Each ghost's coarse grids: its wavelengths and the two turned lights of the sun's disc (FL_FLARE_COARSE_TURNED).
-    const uint64_t coarse = perWavelength * (wavelengths + FL_FLARE_COARSE_TURNED);
+    // Each ghost's coarse grids: its wavelengths and the turned light of the sun's disc (coarseVertexCount).
+    const uint64_t turned = coarseVertexCount(ghosts, 0, g) * sizeof(gpu::FlareVertex);
+    const uint64_t coarse = coarseVertexCount(ghosts, wavelengths, g) * sizeof(gpu::FlareVertex);
     const uint64_t others = coarse + uint64_t(capacity_) * (sizeof(gpu::FlareVertex) + sizeof(gpu::FlareAreaOut)) +
                             uint64_t(ghosts) * wavelengths * sizeof(gpu::FlareItem) +
                             uint64_t(ghosts) * (sizeof(gpu::FlareGhostPlan) + 5 * sizeof(uint32_t));
@@ -114,14 +122,13 @@ void FlareRenderer::checkDeviceLimits(const gpu::Context& ctx, size_t ghosts, si
         const bool range = coarse > storageLimit_;
         std::snprintf(text, sizeof(text),
                       "the flare's coarse pass needs %.0f MiB for %zu ghosts x %zu wavelengths on a %d x %d grid "
-                      "(and the sun disc's two turned lights; %.0f MiB with the other flare buffers), more than this "
+                      "(and the sun disc's turned light; %.0f MiB with the other flare buffers), more than this "
                       "device %s (%.0f MiB): at most %llu wavelengths here (--wavelengths)",
                       coarse / kMiB, ghosts, wavelengths, config_.coarseGrid, config_.coarseGrid, others / kMiB,
                       range ? "binds in one storage buffer (maxStorageBufferRange)" : "has in device-local memory",
                       (range ? storageLimit_ : heap) / kMiB,
-                      (unsigned long long)std::max<uint64_t>(
-                          (range ? storageLimit_ : heap) / std::max<uint64_t>(perWavelength, 1), FL_FLARE_COARSE_TURNED) -
-                          FL_FLARE_COARSE_TURNED);
+                      (unsigned long long)((std::max<uint64_t>(range ? storageLimit_ : heap, turned) - turned) /
+                                           std::max<uint64_t>(perWavelength, 1)));
         throwUserError(text);
     }
     memoryLeft_ = heap - others;
@@ -143,7 +150,7 @@ void FlareRenderer::createBuffers() {
     items_ = storage(ghosts * k * sizeof(gpu::FlareItem));
     counters_ = storage(sizeof(gpu::FlareCounters), VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT);
     const uint64_t g = uint64_t(config_.coarseGrid);
-    coarse_ = storage(ghosts * (k + FL_FLARE_COARSE_TURNED) * g * g * sizeof(gpu::FlareVertex));
+    coarse_ = storage(coarseVertexCount(ghosts, k, g) * sizeof(gpu::FlareVertex));
     vertices_ = storage(uint64_t(capacity_) * sizeof(gpu::FlareVertex));
     areas_ = storage(uint64_t(capacity_) * sizeof(gpu::FlareAreaOut));
     plans_ = storage(ghosts * sizeof(gpu::FlareGhostPlan));
@@ -179,11 +186,12 @@ void FlareRenderer::createPipelines() {
         cb.push_back(gpu::binding(i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT));
     cb.push_back(gpu::binding(kComputeBindings - 1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_COMPUTE_BIT));
     std::string error;
-    // flare_common.h's specialization constants: 0 the lens has aspheres.
+    // flare_common.h's specialization constants: 0 the lens has aspheres, 1 the sun's disc is drawn (the splat
+    // only: a point-sun pipeline and a disc one).
     bool aspheres = false;
     for (const gpu::FlareSurface& s : upload_.surfaces) aspheres = aspheres || uint32_t(s.kind.x) == FL_SURFACE_ASPHERE;
-    const std::vector<uint32_t> specialization = {aspheres ? 1u : 0u};
-    auto compute = [&](const char* name, gpu::Pipeline& out) {
+    auto compute = [&](const char* name, gpu::Pipeline& out, bool disc = false) {
+        const std::vector<uint32_t> specialization = {aspheres ? 1u : 0u, disc ? 1u : 0u};
         if (!gpu::createComputePipeline(ctx, name, cb, sizeof(gpu::FlarePush), out, error, specialization))
             throw std::runtime_error(std::string("flare: ") + error);
     };
@@ -192,6 +200,7 @@ void FlareRenderer::createPipelines() {
     compute("flare_alloc.comp", alloc_);
     compute("flare_area.comp", area_);
     compute("flare_splat.comp", splatPass_);
+    compute("flare_splat.comp", splatDisc_, true);
 
     const VkShaderStageFlags vf = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
     gpu::GraphicsPipelineDesc d;
@@ -261,7 +270,8 @@ VkDeviceSize FlareRenderer::ensureSplatCapacity(VkExtent2D extent) {
 void FlareRenderer::destroy() {
     if (!ctx_) return;
     const gpu::Context& ctx = *ctx_;
-    for (gpu::Pipeline* p : {&trace_, &plan_, &alloc_, &area_, &splatPass_, &rasterAdd_, &rasterGrid_, &resolve_})
+    for (gpu::Pipeline* p :
+         {&trace_, &plan_, &alloc_, &area_, &splatPass_, &splatDisc_, &rasterAdd_, &rasterGrid_, &resolve_})
         gpu::destroyPipeline(ctx, *p);
     for (gpu::Buffer* b : {&header_, &frame_, &surfaces_, &iors_, &reflectance_, &ghosts_, &items_, &counters_,
                            &coarse_, &vertices_, &plans_, &areas_, &draws_, &splat_, &statsCopies_[0],
@@ -393,6 +403,7 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
     const double pixelAreaMm2 = (in.frameWidthMm / std::max(1u, extent.width)) * (in.frameHeightMm / std::max(1u, extent.height));
     const double sunRadiusRad = std::clamp(in.sunDiameterDeg, 0.0, 20.0) * 0.5 * std::numbers::pi / 180.0;
     f.target = glm::vec4(float(extent.width), float(extent.height), float(pixelAreaMm2), float(sunRadiusRad));
+    f.grids = glm::uvec4(uint32_t(config_.estimateGrid > 0 ? config_.estimateGrid : config_.coarseGrid), 0u, 0u, 0u);
     f.select = glm::uvec4(in.soloGhost >= 0 ? uint32_t(in.soloGhost) : 0xffffffffu,
                           uint32_t(config_.maxAdaptiveGrid), active ? 1u : 0u, uint32_t(config_.minAdaptiveGrid));
 
@@ -428,9 +439,10 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
         if (active) {
             dispatchCompute(cmd, plan_, 0, groupsFor(ghostCount), coarse_, false);
             barrier(cmd, cs, rw, cs, rw);
-            // With the sun's disc (f.target.w > 0) the middle wavelength again at two turned lights (flare_trace.comp).
-            const uint64_t slots = k + (f.target.w > 0.0f ? FL_FLARE_COARSE_TURNED : 0u);
-            dispatchCompute(cmd, trace_, 2, groupsFor(uint64_t(ghostCount) * slots * g * g), coarse_, false);
+            // With the sun's disc (f.target.w > 0) the middle wavelength again at a turned light (flare_trace.comp).
+            const uint64_t g2 = f.grids.x, side = FL_FLARE_TURNED_SIDE(g2);
+            const uint64_t turned = f.target.w > 0.0f ? uint64_t(ghostCount) * side * side : 0;
+            dispatchCompute(cmd, trace_, 2, groupsFor(uint64_t(ghostCount) * k * g2 * g2 + turned), coarse_, false);
             barrier(cmd, cs, rw, cs, rw);
             dispatchCompute(cmd, plan_, 1, groupsFor(ghostCount), coarse_, false);
             barrier(cmd, cs, rw, cs, rw);
@@ -463,7 +475,7 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
         timer.begin(cmd, "flare.splat");
         vkCmdFillBuffer(cmd, splat_.buffer, 0, splatBytes, 0); // this target's planes only
         barrier(cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, cs, rw);
-        if (active) dispatchCompute(cmd, splatPass_, 0, 0, vertices_, true);
+        if (active) dispatchCompute(cmd, f.target.w > 0.0f ? splatDisc_ : splatPass_, 0, 0, vertices_, true);
         barrier(cmd, cs, rw, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
         timer.end(cmd);
         recordResolve(cmd, target, extent, in.clearTarget, timer);

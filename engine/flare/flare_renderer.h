@@ -36,6 +36,9 @@ struct FlareConfig {
     int maxAdaptiveGrid = 128;    // adaptive grids from {8, 16, 32, 64, 128} up to this
     int minAdaptiveGrid = 8;      // and down to this (a ghost smaller in pixels may still get less)
     int coarseGrid = 32;
+    // The estimating round's grid over each ghost's pilot box (energy, box, peak, deformation, the sun disc's
+    // centroids): 0 the coarse grid; at most the coarse grid.
+    int estimateGrid = 0;
     double cullThreshold = 1e-3;  // display units (1 = display white); <= 0: no culling
     bool boxFromCoarse = true;    // fine grid over the coarse pass's surviving box (else the full box)
     std::vector<optics::Ghost> ghosts; // empty: all ghosts of the lens
@@ -59,6 +62,10 @@ struct FlareConfig {
     double splatLevelSpanPx = 0.0;
     bool reuseImage = true;
 };
+
+// Vertices of the coarse buffer: every ghost's grid of `coarseGrid` squared at each wavelength, then each
+// ghost's grid of the sun disc's turned light (FL_FLARE_TURNED_SIDE, flare_common.h turnedBase).
+uint64_t coarseVertexCount(uint64_t ghosts, uint64_t wavelengths, uint64_t coarseGrid);
 
 struct FlareFrameInput {
     glm::dvec3 lightDirection{0.0, 0.0, 1.0}; // lens space, toward the sensor; z <= ~0: nothing to draw
@@ -170,7 +177,7 @@ private:
     std::vector<gpu::Buffer> retired_;   // smaller splat buffers an earlier recorded frame may still use
     gpu::Image aperture_;
     VkSampler sampler_ = VK_NULL_HANDLE;
-    gpu::Pipeline trace_, plan_, alloc_, area_, splatPass_, rasterAdd_, rasterGrid_, resolve_;
+    gpu::Pipeline trace_, plan_, alloc_, area_, splatPass_, splatDisc_, rasterAdd_, rasterGrid_, resolve_;
 };
 
 } // namespace fl::flare

@@ -20,8 +20,9 @@ TEST_F(FlareDeviceLimits, CoarseGridsPastTheStorageRangeAreRefusedBeforeAllocati
     const uint64_t ghosts = optics::enumerateGhosts(lens).size();
     const uint64_t perWavelength = ghosts * 32 * 32 * 48; // FlareVertex: 48 bytes (flare_shared.h)
     const uint64_t range = ctx.properties.limits.maxStorageBufferRange;
-    const uint64_t fits = range / perWavelength - 2; // 2: the sun disc's turned lights (FL_FLARE_COARSE_TURNED)
-    ASSERT_GT(perWavelength * 18, range) << "this device binds it all: nothing to refuse";
+    const uint64_t turned = ghosts * 16 * 16 * 48; // the sun disc's turned light, every other vertex each way
+    const uint64_t fits = (range - turned) / perWavelength;
+    ASSERT_GT(perWavelength * 16 + turned, range) << "this device binds it all: nothing to refuse";
     flare::FlareRenderer renderer;
     try {
         renderer.init(ctx, lens, config);

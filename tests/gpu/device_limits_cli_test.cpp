@@ -41,10 +41,11 @@ TEST(DeviceLimitsCli, CoarseGridsPastTheStorageRangeAreRefusedBeforeAnyFrame) {
                                "--flare-resolution", "1", "--grid", "8", "--out", dir + "/x.png"});
     EXPECT_EQ(r.exitCode, 1) << r.output;
     EXPECT_EQ(r.output.find("validation"), std::string::npos) << r.output;
-    // 351 x 32 x 32 vertices of 48 bytes, 16.5 MiB, for each of 16 wavelengths and the sun disc's 2 turned lights.
-    EXPECT_NE(r.output.find("the flare's coarse pass needs 296 MiB for 351 ghosts x 16 wavelengths on a 32 x 32 "
+    // 351 x 32 x 32 vertices of 48 bytes, 16.5 MiB, for each of 16 wavelengths, and 351 x 16 x 16 for the sun
+    // disc's turned light.
+    EXPECT_NE(r.output.find("the flare's coarse pass needs 267 MiB for 351 ghosts x 16 wavelengths on a 32 x 32 "
                             "grid"), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("maxStorageBufferRange) (128 MiB): at most 5 wavelengths here"), std::string::npos)
+    EXPECT_NE(r.output.find("maxStorageBufferRange) (128 MiB): at most 7 wavelengths here"), std::string::npos)
         << r.output;
     EXPECT_TRUE(std::filesystem::is_empty(dir));
 }
