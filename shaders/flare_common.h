@@ -312,6 +312,13 @@ float signedQuadArea(vec2 p00, vec2 p10, vec2 p01, vec2 p11) {
     return 0.5 * (d1.x * d2.y - d1.y * d2.x);
 }
 
+// The half-axes (longer, shorter) of the ellipse of covariance (xx, xy, yy): the square roots of its eigenvalues.
+vec2 flareEllipseHalfAxes(float xx, float xy, float yy) {
+    float half_ = 0.5 * (xx + yy);
+    float root = sqrt(max(0.0, half_ * half_ - (xx * yy - xy * xy)));
+    return sqrt(max(vec2(0.0), vec2(half_ + root, half_ - root)));
+}
+
 bool vertexPasses(FlareVertex v) { return v.sensor.w > 0.5 && v.sensor.z < 1.0 && v.stopB.w < 0.0; }
 
 #endif

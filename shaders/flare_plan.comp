@@ -88,10 +88,7 @@ vec4 discEllipse(uint g) {
     mat2 toPx = mat2(frame.ndcFromSensorMm.x * 0.5 * frame.target.x, 0.0, 0.0, frame.ndcFromSensorMm.y * 0.5 * frame.target.y);
     mat2 p = toPx * mat2(jr, jt) * alpha;
     mat2 cov = p * transpose(p);
-    float half_ = 0.5 * (cov[0][0] + cov[1][1]);
-    float det = cov[0][0] * cov[1][1] - cov[0][1] * cov[0][1];
-    float longer = sqrt(max(0.0, half_ + sqrt(max(0.0, half_ * half_ - det))));
-    vec4 e = vec4(cov[0][0], cov[0][1], cov[1][1], longer);
+    vec4 e = vec4(cov[0][0], cov[0][1], cov[1][1], flareEllipseHalfAxes(cov[0][0], cov[0][1], cov[1][1]).x);
     return any(isinf(e)) || any(isnan(e)) ? vec4(0.0) : e;
 }
 
@@ -157,17 +154,20 @@ void estimate(uint g) {
         vec2 extent = (sensorHi - sensorLo) / sqrt(frame.target.z);
         spanPx = max(extent.x, extent.y);
     }
-    float discPx = disc.w; // the ellipse's longer half-axis (target pixels)
+    // The ellipse's half-axes (target pixels); below FL_FLARE_DISC_MIN_PX the disc is a point.
+    vec2 axes = flareEllipseHalfAxes(disc.x, disc.y, disc.z);
+    bool hasDisc = axes.x >= FL_FLARE_DISC_MIN_PX;
+    float discPx = hasDisc ? axes.x : 0.0;
     float discMm = discPx * sqrt(frame.target.z);
     // The disc splatted whole per triangle where it is as large as half the ghost (its shape then hardly shows);
     // else the cut edges take the disc's profile, which reaches discMm beyond the edges on the sensor.
-    bool discWhole = discPx >= FL_FLARE_DISC_MIN_PX && discPx >= FL_FLARE_DISC_WHOLE_SPAN * spanPx;
+    bool discWhole = hasDisc && discPx >= FL_FLARE_DISC_WHOLE_SPAN * spanPx;
     vec4 box = frame.fullBox;
     if (frame.cull.z > 0.5 && lo.x <= hi.x) {
         // 1.5 cells of the pilot's grid over this box (the margin the plan had when both rounds used it), at
         // least 1.1 cells of this coarser one: the bundle's edge lies within a cell of its last passing vertex.
         vec2 margin = max(1.1 * cell, 1.5 * (pilotBox.zw - pilotBox.xy) / float(frame.config.x - 1u));
-        if (discPx >= FL_FLARE_DISC_MIN_PX && !discWhole) {
+        if (hasDisc && !discWhole) {
             // Rays out to the disc's reach beyond the edges: the sensor margin back in entrance units (the
             // larger of the two axes' scales, with a quarter more), at most half the box again on each side.
             vec2 entranceExtent = hi - lo, sensorExtent = max(sensorHi - sensorLo, vec2(1e-6));
@@ -180,7 +180,7 @@ void estimate(uint g) {
     // The splat level: the coarsest at which the ghost, blurred by the disc, still spans frame.cull.w pixels
     // (0: level 0 for all).
     uint level = 0u;
-    float blurredSpanPx = spanPx + (discPx >= FL_FLARE_DISC_MIN_PX ? 2.0 * discPx : 0.0);
+    float blurredSpanPx = spanPx + 2.0 * discPx;
     if (frame.cull.w > 0.0)
         while (level + 1u < FL_FLARE_SPLAT_LEVELS && blurredSpanPx / float(2u << level) >= frame.cull.w) level++;
     uint n = frame.config.y;
@@ -192,9 +192,7 @@ void estimate(uint g) {
         // pixels exactly, so finer cells only cost vertices).
         if (spanPx > 0.0 && !discWhole) {
             // Cells need not be finer than half the ellipse's shorter half-axis either: it blurs finer detail away.
-            float levelPx = float(1u << level);
-            float trace2 = 0.5 * (disc.x + disc.z);
-            float shorter = sqrt(max(0.0, trace2 - sqrt(max(0.0, trace2 * trace2 - (disc.x * disc.z - disc.y * disc.y)))));
+            float levelPx = float(1u << level), shorter = hasDisc ? axes.y : 0.0;
             float need = spanPx / levelPx / max(level > 0u ? 1.0 : 0.5, 0.5 * shorter / levelPx);
             uint cap = need <= 8.0 ? 8u : need <= 16.0 ? 16u : need <= 32.0 ? 32u : need <= 64.0 ? 64u : 128u;
             n = min(n, cap);
@@ -207,7 +205,7 @@ void estimate(uint g) {
     plans[g].box = box;
     plans[g].stats = vec4(energy, peakRatio, variation, peakDisplay);
     plans[g].misc = uvec4(0u, discWhole ? 1u : 0u, 0u, level);
-    plans[g].disc = discPx >= FL_FLARE_DISC_MIN_PX ? vec4(disc.xyz, spanPx) : vec4(0.0);
+    plans[g].disc = hasDisc ? vec4(disc.xyz, spanPx) : vec4(0.0);
 }
 
 void main() {

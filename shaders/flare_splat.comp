@@ -268,10 +268,9 @@ void main() {
     gStopPerPx = disc.w > 0.0 ? 2.0 / disc.w : 0.0;
     if (gDisc) {
         gDiscCov = mat2(disc.x + 0.0625, disc.y, disc.y, disc.z + 0.0625);
-        float half_ = 0.5 * (gDiscCov[0][0] + gDiscCov[1][1]);
-        float root = sqrt(max(0.0, half_ * half_ - determinant(gDiscCov)));
-        gDiscLonger = sqrt(half_ + root);
-        gDiscShorter = sqrt(max(0.0, half_ - root));
+        vec2 axes = flareEllipseHalfAxes(gDiscCov[0][0], gDiscCov[0][1], gDiscCov[1][1]);
+        gDiscLonger = axes.x;
+        gDiscShorter = axes.y;
         if (gDiscLonger > FL_FLARE_DISC_MAX_PX) { // bounded work per triangle: the ellipse shrunk to fit
             float k = FL_FLARE_DISC_MAX_PX / gDiscLonger;
             gDiscCov *= k * k;

@@ -81,21 +81,23 @@ struct Published {
     double eflMm;
 };
 
+// The library lenses and their published focal lengths.
+constexpr Published kPublishedLenses[] = {
+    {"dgauss-50mm.lens", 1, 50.36},
+    {"nikon-af-s-50mm-f1.4g.lens", 1, 51.60},
+    {"zeiss-planar-50mm-f1.4.lens", 1, 50.00},
+    {"leica-apo-summicron-m-35mm-f2-asph.lens", 1, 34.99},
+    {"canon-ef-200mm-f2.8l-ii.lens", 1, 195.2},
+    {"nikon-af-fisheye-10.5mm-f2.8g.lens", 1, 10.56},
+    {"nikon-af-s-24-70mm-f2.8g.lens", 1, 24.78},
+    {"nikon-af-s-24-70mm-f2.8g-config2.lens", 1, 51.99},
+    {"nikon-af-s-24-70mm-f2.8g-config3.lens", 1, 67.69},
+    {"arri-zeiss-master-prime-100mm-t1.3.lens", 1, 99.79},
+    {"sony-sonnar-fe-55mm-f1.8-za.lens", 1, 53.61},
+};
+
 TEST(Paraxial, LibraryLensesMatchPublishedFocalLengths) {
-    const Published lenses[] = {
-        {"dgauss-50mm.lens", 1, 50.36},
-        {"nikon-af-s-50mm-f1.4g.lens", 1, 51.60},
-        {"zeiss-planar-50mm-f1.4.lens", 1, 50.00},
-        {"leica-apo-summicron-m-35mm-f2-asph.lens", 1, 34.99},
-        {"canon-ef-200mm-f2.8l-ii.lens", 1, 195.2},
-        {"nikon-af-fisheye-10.5mm-f2.8g.lens", 1, 10.56},
-        {"nikon-af-s-24-70mm-f2.8g.lens", 1, 24.78},
-        {"nikon-af-s-24-70mm-f2.8g-config2.lens", 1, 51.99},
-        {"nikon-af-s-24-70mm-f2.8g-config3.lens", 1, 67.69},
-        {"arri-zeiss-master-prime-100mm-t1.3.lens", 1, 99.79},
-        {"sony-sonnar-fe-55mm-f1.8-za.lens", 1, 53.61},
-    };
-    for (const Published& l : lenses) {
+    for (const Published& l : kPublishedLenses) {
         SCOPED_TRACE(l.file);
         EXPECT_NEAR(analyseParaxial(test::libraryLens(l.file)).eflMm, l.eflMm, 1e-3 * l.eflMm);
     }
@@ -105,14 +107,7 @@ TEST(Paraxial, LibraryLensesMatchPublishedFocalLengths) {
 // hair off the axis: for the direct path it is the focal length (x = f u at the focus), checked against the
 // published focal lengths; every ghost's is finite and not negative.
 TEST(Paraxial, ImageShiftOfTheDirectPathIsTheFocalLength) {
-    const Published lenses[] = {
-        {"dgauss-50mm.lens", 1, 50.36},
-        {"nikon-af-s-50mm-f1.4g.lens", 1, 51.60},
-        {"canon-ef-200mm-f2.8l-ii.lens", 1, 195.2},
-        {"nikon-af-fisheye-10.5mm-f2.8g.lens", 1, 10.56},
-        {"sony-sonnar-fe-55mm-f1.8-za.lens", 1, 53.61},
-    };
-    for (const Published& l : lenses) {
+    for (const Published& l : kPublishedLenses) {
         SCOPED_TRACE(l.file);
         const Lens lens = test::libraryLens(l.file);
         EXPECT_NEAR(ghostImageShiftMmPerRad(lens, nullptr), l.eflMm, 1e-3 * l.eflMm);
