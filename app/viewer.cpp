@@ -19,9 +19,11 @@
 #include <GLFW/glfw3.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <thread>
 
 namespace fl::app {
 
@@ -272,8 +274,12 @@ void runView(const ViewArgs& args) {
     bool haveLast = false;
     while (session.presenter().pollEvents()) {
         // Simulated key presses (--keys): one a frame from the second frame on, as a user would type them.
-        if (frames >= 1 && frames - 1 < scriptedKeys.size())
-            state.pending.push_back(scriptedKeys[frames - 1]);
+        if (frames >= 1 && frames - 1 < scriptedKeys.size()) {
+            if (scriptedKeys[frames - 1].first == kWaitKey)
+                std::this_thread::sleep_for(std::chrono::duration<double>(kWaitSeconds));
+            else
+                state.pending.push_back(scriptedKeys[frames - 1]);
+        }
         // The ghosts ranked by energy: every 8 frames from the plan of a frame two frames back (read without
         // waiting for the device); before keys are handled from the last frame's (the keys act on what is
         // shown, so then the device is waited for). Not while one ghost is drawn alone (the plan marks the
@@ -399,7 +405,7 @@ void registerViewCommand(CLI::App& app) {
     view->add_option("--script", a.script, "Preview a capture script (scripts/README.md) in a loop")
         ->check(CLI::ExistingFile);
     view->add_option("--keys", a.keys, "Simulated key presses, one a frame, e.g. V,V,Right,N,Shift+N,C (for scripted "
-                                       "checks; H in the viewer lists every key)");
+                                       "checks; H in the viewer lists every key; Wait: no key, 0.5 s still)");
     view->add_flag("--no-overlay", a.noOverlay, "Start with the overlay hidden (O toggles it)");
     view->add_option("--lens-dir", a.lensDir, "Folder of lens files the L / Shift+L keys walk (default lenses/)")
         ->check(CLI::ExistingDirectory);

@@ -76,7 +76,10 @@ void drawCompareLabels(overlay::OverlayBuilder& ov, const render::CompareSetting
 
 // The help panel's lines (every key).
 const std::vector<std::string>& viewerHelpLines();
-// A --keys name ("V", "Shift+N", "Left", "]" ...) as (GLFW key, mods); UserError for an unknown name.
+// A --keys name ("V", "Shift+N", "Left", "]" ...) as (GLFW key, mods); UserError for an unknown name. "Wait"
+// is no key: that frame comes kWaitSeconds after the last, as a user resting (the progressive flare settles).
+inline constexpr int kWaitKey = -1;
+inline constexpr double kWaitSeconds = 0.5;
 std::pair<int, int> keyFromName(const std::string& name);
 
 } // namespace fl::app

@@ -59,6 +59,8 @@ std::pair<int, int> keyFromName(const std::string& text) {
         mods = GLFW_MOD_SHIFT;
         name = name.substr(6);
     }
+    if (name == "Wait" && mods == 0)
+        return {kWaitKey, 0};
     if (name.size() == 1 && name[0] >= 'A' && name[0] <= 'Z')
         return {GLFW_KEY_A + (name[0] - 'A'), mods};
     static const std::map<std::string, int> names = {
@@ -70,7 +72,7 @@ std::pair<int, int> keyFromName(const std::string& text) {
     auto it = names.find(name);
     if (it == names.end())
         throwUserError("--keys: unknown key '" + text + "' (A..Z, Shift+A.., Left Right Up Down Plus Minus F1 "
-                       "Escape Enter [ ] Comma Period)");
+                       "Escape Enter [ ] Comma Period, or Wait)");
     return {it->second, mods};
 }
 

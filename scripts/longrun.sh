@@ -6,7 +6,8 @@
 #            the debug views, ghosts, overlay, tone mapper, cross-section, exposure, sun, aperture and the lens
 #            (every 100 frames L, the next lens, then Shift+L, back: each lens's renderer made and destroyed ten
 #            times, and the memory of two lenses compared, where walking all of them would measure the largest
-#            lens's buffers as growth); P every 100 frames writes a screenshot, at which VmRSS is read
+#            lens's buffers as growth); P every 100 frames writes a screenshot, at which VmRSS is read, after
+#            two frames of rest (Wait)
 #   objects  both again, shorter (TRACK_FRAMES), with the Khronos validation layer: its object tracker
 #            reports every Vulkan object not destroyed at vkDestroyDevice / vkDestroyInstance; the layer logs
 #            to a file too (vk_layer_settings.txt), so that reports after the program's messenger is gone count
@@ -84,7 +85,12 @@ cycle = ["V", "N", "O", "T", "Right", "C", "Plus", "V", "N", "Shift+N", "B", "Mi
          "V", "Period", "Comma"]
 keys = []
 for i in range(int(sys.argv[1])):
-    if i % 100 == 98: keys.append("P")     # screenshot: the sample point (frame i + 1 = 100, 200, ...)
+    # Before each screenshot two frames of rest (Wait: no key, half a second each, in place of the H, H pair):
+    # the progressive flare has settled on the chosen quality whatever the frame rate, so every sample sees
+    # the same renderers alive (without it, whether the draft or the full renderer drew the last frames
+    # depended on the frame times, and samples of one state differed by up to 30 MiB).
+    if i % 100 in (95, 96): keys.append("Wait")
+    elif i % 100 == 98: keys.append("P")     # screenshot: the sample point (frame i + 1 = 100, 200, ...)
     elif i % 100 == 49: keys.append("L" if i % 200 == 49 else "Shift+L")  # the next lens of lenses/, then back
     else: keys.append(cycle[i % len(cycle)])
 print(",".join(keys))

@@ -36,6 +36,7 @@ list(APPEND FLARELAB_SHADERS
     anamorphic_blur.comp
     anamorphic_composite.frag
     diffraction_pack.comp
+    diffraction_downsample.comp
     diffraction_multiply.comp
     diffraction_unpack.comp)
 

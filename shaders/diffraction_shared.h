@@ -12,10 +12,15 @@ namespace fl::gpu {
 #define FL_DIFFRACTION_CORE_RADIUS 2
 #define FL_DIFFRACTION_CORE_TAPS ((2 * FL_DIFFRACTION_CORE_RADIUS + 1) * (2 * FL_DIFFRACTION_CORE_RADIUS + 1))
 
+// The far tails' level: s x s pixel blocks, and the width of the window's fall from near to far (pixels).
+#define FL_DIFFRACTION_FAR_SCALE 4
+#define FL_DIFFRACTION_TAPER_PX 32
+
 struct GpuDiffractionPush {
-    uvec4 size; // xy: the frame (pixels), zw: the padded FFT grid
+    uvec4 size; // xy: the frame (pixels), zw: the grid of the level a dispatch works on
+    uvec4 far;  // xy: the frame's blocks on the coarse level, zw: the coarse grid (0, 0: one level)
 };
-FL_CHECK_SIZE(GpuDiffractionPush, 16);
+FL_CHECK_SIZE(GpuDiffractionPush, 32);
 
 #ifdef __cplusplus
 } // namespace fl::gpu

@@ -12,11 +12,19 @@
 // channel over the grid (energy conserved; kernelIntegral() is its sum before, the part of the PSF the
 // grid holds).
 //
-// Per frame: pack (frame -> three complex grids nx x ny, nx >= 2 w and ny >= 2 h so that a kernel of reach
-// one frame each way does not wrap around; the 5 x 5 core by direct convolution) -> VkFFT forward ->
-// times the kernel's spectrum -> VkFFT inverse -> unpack (core + real part) into the HDR target.
-// Rebuilt (kernel on the CPU, its FFT once) when the frame size, the field of view or the starburst's
-// aperture changes. GpuTimer scope "diffraction".
+// Two levels (docs/FLARE_FAMILY.md, "Diffraction of the whole frame"): the kernel out to the near reach R
+// at full resolution, the rest (the far tails) at 1/FL_DIFFRACTION_FAR_SCALE of it, blended by a radial window
+// that falls from 1 to 0 over the last FL_DIFFRACTION_TAPER_PX pixels of R. R is where the coarse level's own
+// blur (its box and bilinear upsampling, about half a coarse pixel rms) is no wider than the far field's spike
+// at that distance (the spiral filter's rotation widens a spike in proportion to its distance), and past the
+// texture's part of the PSF. Where R would reach half the frame, one full-resolution level carries everything.
+//
+// Per frame: pack (frame -> three complex grids, one per channel, at least w + R by h + R so that a kernel of
+// reach R does not wrap around; the 5 x 5 core by direct convolution), and the frame's s x s block sums into
+// three coarse grids of at least twice the coarse frame (a far kernel of reach one frame) -> VkFFT forward ->
+// times the kernel's spectrum -> VkFFT inverse -> unpack (core + near real part + the coarse real part,
+// bilinearly upsampled) into the HDR target. Rebuilt (kernels on the CPU, their FFTs once) when the frame size,
+// the field of view or the starburst's aperture changes. GpuTimer scope "diffraction".
 
 #include "flare_family/fft.h"
 #include "flare_family/starburst.h"
@@ -35,35 +43,48 @@ public:
     void recordConvolution(VkCommandBuffer cmd, const render::HdrPassInfo& info, const FlareFamilyFrame& frame,
                            const StarburstPass& starburst);
 
-    // The padded grid for a frame: the smallest sizes >= 2 w, 2 h whose factors are 2, 3, 5, 7 (VkFFT's radices).
-    static VkExtent2D paddedExtent(VkExtent2D frame);
-    VkExtent2D grid() const { return grid_; }
+    VkExtent2D grid() const { return near_.grid; }        // the full-resolution grid
+    VkExtent2D farGrid() const { return far_.grid; }      // the coarse grid ({0, 0} with one level)
+    VkExtent2D farFrame() const { return far_.frame; }    // the frame's blocks on the coarse level
+    double nearReachPx() const { return nearReachPx_; }   // R (the whole frame with one level)
+    bool twoLevels() const { return far_.grid.width > 0; }
     glm::dvec3 kernelIntegral() const { return kernelIntegral_; }
-    // For tests: the real part of one channel's grid after the inverse transform (the tails, nx x ny).
-    std::vector<float> readTails(int channel) const;
+    // For tests: the light each channel's grids hold past the frame (the full-resolution grid's real part
+    // outside the frame, plus the coarse grid's outside the coarse frame), after a convolution.
+    double lightPastFrame(int channel) const;
     // The normalised kernel's core taps ((2 R + 1)^2, RGBA, row-major from offset (-R, -R)).
     const std::vector<glm::vec4>& coreTaps() const { return core_; }
 
 private:
+    // One level's grids: per channel the frame's (or its blocks') complex grid and the kernel's spectrum, and a
+    // plan. One plan per channel grid: VkFFT binds a plan's buffer in its descriptor sets, so a plan handed
+    // another buffer at launch rewrites them, which would retarget transforms already recorded in the frame.
+    struct Level {
+        VkExtent2D frame{}, grid{};
+        std::array<gpu::Buffer, 3> grids, kernels;
+        std::array<FftPlan2D, 3> plans;
+    };
+    struct Key {
+        uint32_t w = 0, h = 0;
+        double tanX = 0.0, tanY = 0.0, halfAngle = 0.0, peak = 0.0, smoothing = 0.0;
+        glm::dvec3 far{0.0};
+        bool operator==(const Key&) const = default;
+    };
     void ensure(const render::HdrPassInfo& info, const FlareFamilyFrame& frame, const StarburstPass& starburst);
+    void allocate(Level& level, VkExtent2D frame, VkExtent2D grid);
     void buildKernel(const FlareFamilyFrame& frame, const StarburstPass& starburst);
+    void destroyLevel(Level& level);
     void destroyBuffers();
+    void recordLevel(VkCommandBuffer cmd, const Level& level, bool inverse) const;
     const gpu::Context* ctx_ = nullptr;
-    gpu::Pipeline pack_, multiply_, unpack_;
-    // One plan per channel grid: VkFFT binds a plan's buffer in its descriptor sets, so a plan handed another
-    // buffer at launch rewrites them, which would retarget transforms already recorded in the frame.
-    std::array<FftPlan2D, 3> plans_;
-    VkExtent2D frame_{}, grid_{};
-    std::array<gpu::Buffer, 3> grids_, kernels_;
+    gpu::Pipeline pack_, downsample_, multiply_, unpack_;
+    VkExtent2D frame_{};
+    Level near_, far_;
+    double nearReachPx_ = 0.0;
     gpu::Buffer coreImage_, coreTaps_;
     std::vector<glm::vec4> core_;
     glm::dvec3 kernelIntegral_{0.0};
-    struct Key {
-        uint32_t w = 0, h = 0;
-        double tanX = 0.0, tanY = 0.0, halfAngle = 0.0, peak = 0.0;
-        glm::dvec3 far{0.0};
-        bool operator==(const Key&) const = default;
-    } key_;
+    Key key_;
 };
 
 } // namespace fl::flare_family

@@ -6,6 +6,7 @@
 #include "flare_family/diffraction.h"
 #include "support/gpu_test.h"
 #include "support/run_cli.h"
+#include "diffraction_shared.h"
 
 #include <glm/gtc/packing.hpp>
 #include <gtest/gtest.h>
@@ -69,16 +70,16 @@ flare_family::StarburstSettings small() {
     return s;
 }
 
-TEST_F(Diffraction, EnergyIsConservedAndTheKernelHoldsThePsf) {
+// A dim random background and a few highlights (away from the border: the core stays in the frame) through
+// the pass: returns the pass's level count (1 or 2).
+int checkEnergy(const gpu::Context& ctx, VkExtent2D extent) {
     flare_family::StarburstPass sb;
     sb.init(ctx, small(), 10.0);
     flare_family::DiffractionPass pass;
     pass.init(ctx);
-    const VkExtent2D extent{160, 90};
     flare_family::FlareFamilyFrame frame;
     frame.tanHalfFovX = 0.4;
-    frame.tanHalfFovY = 0.4 * 90.0 / 160.0;
-    // A dim random background and a few highlights (away from the border: the core stays in the frame).
+    frame.tanHalfFovY = 0.4 * extent.height / extent.width;
     std::vector<float> rgba(size_t(extent.width) * extent.height * 4, 0.0f);
     std::mt19937 rng(7);
     std::uniform_real_distribution<float> u(0.0f, 0.05f);
@@ -86,49 +87,76 @@ TEST_F(Diffraction, EnergyIsConservedAndTheKernelHoldsThePsf) {
     for (uint32_t y = 3; y + 3 < extent.height; ++y)
         for (uint32_t x = 3; x + 3 < extent.width; ++x)
             for (int c = 0; c < 3; ++c) rgba[(size_t(y) * extent.width + x) * 4 + size_t(c)] = u(rng);
-    for (auto [x, y, v] : {std::tuple{40, 30, 3000.0f}, {120, 60, 800.0f}, {80, 45, 20000.0f}})
-        for (int c = 0; c < 3; ++c) rgba[(size_t(y) * extent.width + size_t(x)) * 4 + size_t(c)] = v * (1.0f + 0.2f * c);
+    const double fx = extent.width / 160.0, fy = extent.height / 90.0;
+    for (auto [x, y, v] : {std::tuple{40.0, 30.0, 3000.0f}, {120.0, 60.0, 800.0f}, {80.0, 45.0, 20000.0f}})
+        for (int c = 0; c < 3; ++c)
+            rgba[(size_t(y * fy) * extent.width + size_t(x * fx)) * 4 + size_t(c)] = v * (1.0f + 0.2f * c);
     const std::vector<float> out = convolve(ctx, pass, sb, frame, rgba, extent);
-    // The PSF integrates to 1 per channel (Parseval, starburst_test.cpp); the grid spans +-1 frame each way.
+    // The PSF integrates to 1 per channel (Parseval, starburst_test.cpp); the grids span +-1 frame each way.
     for (int c = 0; c < 3; ++c) {
         EXPECT_GT(pass.kernelIntegral()[c], 0.97) << "channel " << c;
         EXPECT_LT(pass.kernelIntegral()[c], 1.05) << "channel " << c;
     }
     const VkExtent2D grid = pass.grid();
-    EXPECT_GE(grid.width, 2 * extent.width);
-    EXPECT_GE(grid.height, 2 * extent.height);
+    if (pass.twoLevels()) {
+        EXPECT_GE(grid.width, extent.width + pass.nearReachPx());
+        EXPECT_GE(grid.height, extent.height + pass.nearReachPx());
+        EXPECT_GE(pass.farGrid().width, 2 * pass.farFrame().width);
+        EXPECT_GE(pass.farGrid().height, 2 * pass.farFrame().height);
+        EXPECT_EQ(pass.farFrame().width, (extent.width + FL_DIFFRACTION_FAR_SCALE - 1) / FL_DIFFRACTION_FAR_SCALE);
+    } else {
+        EXPECT_GE(grid.width, 2 * extent.width);
+        EXPECT_GE(grid.height, 2 * extent.height);
+    }
     for (int c = 0; c < 3; ++c) {
-        double in = 0.0, frameOut = 0.0, past = 0.0;
+        double in = 0.0, frameOut = 0.0;
         for (size_t i = 0; i < size_t(extent.width) * extent.height; ++i) {
             in += rgba[i * 4 + size_t(c)];
             frameOut += out[i * 4 + size_t(c)];
-            ASSERT_TRUE(std::isfinite(out[i * 4 + size_t(c)]));
+            EXPECT_TRUE(std::isfinite(out[i * 4 + size_t(c)]));
         }
-        const std::vector<float> tails = pass.readTails(c);
-        for (uint32_t y = 0; y < grid.height; ++y)
-            for (uint32_t x = 0; x < grid.width; ++x)
-                if (x >= extent.width || y >= extent.height) past += tails[size_t(y) * grid.width + x];
+        const double past = pass.lightPastFrame(c);
         EXPECT_GT(past, 0.0) << "some light leaves the frame";
         EXPECT_NEAR((frameOut + past) / in, 1.0, 3e-3) << "channel " << c;
     }
+    const int levels = pass.twoLevels() ? 2 : 1;
     pass.destroy();
     sb.destroy();
+    return levels;
 }
 
-// A point light straight ahead of a 255 x 255 frame images on the centre of pixel (127, 127).
-TEST_F(Diffraction, OneBrightPixelGivesTheStarburstSpritesPattern) {
-    const uint32_t n = 255;
-    const std::string scene = sceneWithLights("diffraction_sprite", {{0.0, 1.0, -5.0}}, 12.5);
+// One level where the near reach would take in half the frame (160 x 90), two where the far tails go to the
+// coarse level (640 x 360).
+TEST_F(Diffraction, EnergyIsConservedAndTheKernelHoldsThePsf) {
+    EXPECT_EQ(checkEnergy(ctx, {160, 90}), 1);
+    EXPECT_EQ(checkEnergy(ctx, {640, 360}), 2);
+}
+
+struct SpriteMatch {
+    bool twoLevels = false;
+    double reachPx = 0.0, halfPx = 0.0, nearReachPx = 0.0;
+    glm::dvec3 nearL1{0.0}, farL1{0.0}; // between the texture's reach and R, and between R and the sprite's edge
+};
+
+// A point light straight ahead of an n x n frame (n odd) images on the centre of pixel (n / 2, n / 2): one
+// bright pixel of the same irradiance through the pass against the sprite.
+// `thresholdScale` scales the sprite's threshold (a larger sprite: the far tails are compared farther out).
+SpriteMatch matchSprite(const gpu::Context& ctx, uint32_t n, double intensityCd, double thresholdScale = 1.0) {
+    SpriteMatch m;
+    const uint32_t mid = n / 2;
+    const std::string scene = sceneWithLights("diffraction_sprite", {{0.0, 1.0, -5.0}}, intensityCd);
     flare_family::FlareFamilySettings fs = nothing();
     fs.starburst = true;
     fs.solo = flare_family::FamilyPart::Starburst;
+    fs.starburstSettings.threshold *= thresholdScale;
     const FamilyRender sprite = renderFamily(scene, n, n, lookAlongMinusZ, fs);
-    ASSERT_EQ(sprite.validationMessages, 0u);
-    ASSERT_EQ(sprite.starbursts, 1u);
+    EXPECT_EQ(sprite.validationMessages, 0u);
+    EXPECT_EQ(sprite.starbursts, 1u);
+    if (sprite.frame.sources.empty()) return m;
     const flare_family::FlareSource& src = sprite.frame.sources.at(0);
     const double px = (src.ndc.x + 1.0) * 0.5 * n - 0.5, py = (src.ndc.y + 1.0) * 0.5 * n - 0.5;
-    ASSERT_NEAR(px, 127.0, 1e-3);
-    ASSERT_NEAR(py, 127.0, 1e-3);
+    EXPECT_NEAR(px, double(mid), 1e-3);
+    EXPECT_NEAR(py, double(mid), 1e-3);
 
     flare_family::StarburstPass sb;
     sb.init(ctx, fs.starburstSettings, 20.0); // the harness's pupil
@@ -139,31 +167,59 @@ TEST_F(Diffraction, OneBrightPixelGivesTheStarburstSpritesPattern) {
     // The pixel of irradiance E holds the value E / (its solid angle).
     std::vector<float> rgba(size_t(n) * n * 4, 0.0f);
     for (int c = 0; c < 3; ++c)
-        rgba[(size_t(127) * n + 127) * 4 + size_t(c)] = float(src.irradianceRgb[c] / (pxTanX * pxTanY));
+        rgba[(size_t(mid) * n + mid) * 4 + size_t(c)] = float(src.irradianceRgb[c] / (pxTanX * pxTanY));
     const std::vector<float> out = convolve(ctx, pass, sb, frame, rgba, {n, n});
     // Compared past the texture's reach plus a pixel: inside it the sprite point-samples a core far narrower
     // than a pixel, which the kernel integrates over the pixel instead.
     // And inside the sprite's square: the sprite ends where its brightest spike falls below the threshold
     // (1e-3 of display white), the kernel does not.
-    const double reach = std::tan(sb.halfAngleRad()) / pxTanX + 1.0;
-    const double half = std::tan(sb.spriteHalfAngleRad(src.irradianceRgb)) / pxTanX - 1.0;
-    ASSERT_GT(half, 3.0 * reach);
+    m.twoLevels = pass.twoLevels();
+    m.nearReachPx = pass.nearReachPx();
+    m.reachPx = std::tan(sb.halfAngleRad()) / pxTanX + 1.0;
+    m.halfPx = std::tan(sb.spriteHalfAngleRad(src.irradianceRgb)) / pxTanX - 1.0;
     for (int c = 0; c < 3; ++c) {
-        double diff = 0.0, ref = 0.0;
+        glm::dvec2 diff(0.0), ref(0.0); // near, far
         for (uint32_t y = 0; y < n; ++y)
             for (uint32_t x = 0; x < n; ++x) {
-                if (std::hypot(double(x) - 127.0, double(y) - 127.0) <= reach) continue;
-                if (std::max(std::abs(double(x) - 127.0), std::abs(double(y) - 127.0)) > half) continue;
+                const double r = std::hypot(double(x) - mid, double(y) - mid);
+                if (r <= m.reachPx) continue;
+                if (std::max(std::abs(double(x) - mid), std::abs(double(y) - mid)) > m.halfPx) continue;
                 const size_t i = (size_t(y) * n + x) * 4 + size_t(c);
-                diff += std::abs(double(out[i]) - sprite.hdr[i]);
-                ref += sprite.hdr[i];
+                const int part = m.twoLevels && r > m.nearReachPx ? 1 : 0;
+                diff[part] += std::abs(double(out[i]) - sprite.hdr[i]);
+                ref[part] += sprite.hdr[i];
             }
-        ASSERT_GT(ref, 0.0);
-        EXPECT_LT(diff / ref, 0.05) << "channel " << c << ": L1 " << diff / ref;
-        std::printf("channel %d: L1 %.4f from %.1f to %.1f px, kernel integral %.4f\n", c, diff / ref, reach, half, pass.kernelIntegral()[c]);
+        EXPECT_GT(ref[0], 0.0);
+        m.nearL1[c] = ref[0] > 0.0 ? diff[0] / ref[0] : 1.0;
+        m.farL1[c] = ref[1] > 0.0 ? diff[1] / ref[1] : 0.0;
+        std::printf("%u px, channel %d: L1 %.4f from %.1f to %.1f px, %.4f from %.1f to %.1f px (%s), kernel integral "
+                    "%.4f\n", n, c, m.nearL1[c], m.reachPx, m.twoLevels ? m.nearReachPx : m.halfPx, m.farL1[c],
+                    m.nearReachPx, m.halfPx, m.twoLevels ? "coarse level" : "one level", pass.kernelIntegral()[c]);
     }
     pass.destroy();
     sb.destroy();
+    return m;
+}
+
+// 255 x 255: one level (the near reach would take in half the frame).
+TEST_F(Diffraction, OneBrightPixelGivesTheStarburstSpritesPattern) {
+    const SpriteMatch m = matchSprite(ctx, 255, 12.5);
+    EXPECT_FALSE(m.twoLevels);
+    ASSERT_GT(m.halfPx, 3.0 * m.reachPx);
+    for (int c = 0; c < 3; ++c) EXPECT_LT(m.nearL1[c], 0.05) << "channel " << c;
+}
+
+// 1023 x 1023, the light 16 times dimmer (its pixel stays within the HDR target's half floats: 4 times finer
+// pixels each way hold 16 times the value) and the sprite's threshold 2,000 times lower, so that the sprite
+// reaches far past R: the far tails come from the coarse level, and match the sprite there too.
+TEST_F(Diffraction, TheCoarseLevelsTailsMatchTheSprite) {
+    const SpriteMatch m = matchSprite(ctx, 1023, 12.5 / 16.0, 1.0 / 2000.0);
+    EXPECT_TRUE(m.twoLevels);
+    ASSERT_GT(m.halfPx, 2.0 * m.nearReachPx);
+    for (int c = 0; c < 3; ++c) {
+        EXPECT_LT(m.nearL1[c], 0.05) << "channel " << c;
+        EXPECT_LT(m.farL1[c], 0.03) << "channel " << c; // 1.7 %; the blocks half a block off: 3.6 %
+    }
 }
 
 // Bad values name the option and exit 1, with nothing written: an unknown part, and a frame whose padded grids

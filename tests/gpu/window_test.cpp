@@ -70,7 +70,7 @@ TEST(WindowXvfb, KeyPressesSwitchViewGhostAndOverlay) {
 // Changing the exposure (+, -), the tone mapper (T), the view of the traced flare (V: the flare alone, then
 // the relative-distance view) or the overlay (O) re-traces nothing: the renderer's counters, printed by
 // --flare-stats when the viewer quits, show one trace for the first frame and the other frames drawn from
-// what it kept. A turned sun (Right) is traced again.
+// what it kept. A turned sun (Right) is traced again, by the chosen quality once the sun is still (Wait).
 TEST(WindowXvfb, ExposureToneMapViewAndOverlayRetraceNothing) {
     auto run = [&](const std::string& keys) {
         CliResult r = runProcess({"xvfb-run", "-a", "-s", "-screen 0 640x480x24", FLARELAB_EXE, "view",
@@ -99,6 +99,10 @@ TEST(WindowXvfb, ExposureToneMapViewAndOverlayRetraceNothing) {
     EXPECT_GE(counter(still, "frames re-traced nothing"), 4) << still; // the relative-distance frames redraw, untraced
     const std::string turned = run("Right");
     EXPECT_GE(counter(turned, "traces") + (turned.find("reuse (draft") != std::string::npos ? 1 : 0), 2) << turned;
+    // Wait (no key, the frame half a second later): the sun has been still past kStillSeconds, so the chosen
+    // quality traces the turned sun whatever the frame rate (the draft drew the frames while it moved).
+    const std::string rested = run("Right,Wait");
+    EXPECT_EQ(counter(rested, "traces"), 2) << rested;
 }
 
 // The cross-section panel (C) is drawn in the bottom-right corner and nowhere else; the ghost browser steps
