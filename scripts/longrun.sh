@@ -6,8 +6,8 @@
 #            the debug views, ghosts, overlay, tone mapper, cross-section, exposure, sun, aperture and the lens
 #            (every 100 frames L, the next lens, then Shift+L, back: each lens's renderer made and destroyed ten
 #            times, and the memory of two lenses compared, where walking all of them would measure the largest
-#            lens's buffers as growth); P every 100 frames writes a screenshot, at which VmRSS is read, after
-#            two frames of rest (Wait)
+#            lens's buffers as growth); P every 100 frames writes a screenshot, at which VmRSS is read, in a
+#            rest (Wait) of two frames before and one after
 #   objects  both again, shorter (TRACK_FRAMES), with the Khronos validation layer: its object tracker
 #            reports every Vulkan object not destroyed at vkDestroyDevice / vkDestroyInstance; the layer logs
 #            to a file too (vk_layer_settings.txt), so that reports after the program's messenger is gone count
@@ -85,11 +85,14 @@ cycle = ["V", "N", "O", "T", "Right", "C", "Plus", "V", "N", "Shift+N", "B", "Mi
          "V", "Period", "Comma"]
 keys = []
 for i in range(int(sys.argv[1])):
-    # Before each screenshot two frames of rest (Wait: no key, half a second each, in place of the H, H pair):
-    # the progressive flare has settled on the chosen quality whatever the frame rate, so every sample sees
-    # the same renderers alive (without it, whether the draft or the full renderer drew the last frames
-    # depended on the frame times, and samples of one state differed by up to 30 MiB).
-    if i % 100 in (95, 96): keys.append("Wait")
+    # Rest around each screenshot (Wait: no key, half a second): two frames before it, in place of the H, H
+    # pair, so the progressive flare has settled on the chosen quality whatever the frame rate, and one after
+    # it, in place of Comma (its Period is the screenshot's slot), so the sample, read within 0.2 s of the
+    # screenshot, falls in a frame that allocates nothing. Between keys VmRSS swings by up to 250 MiB (an
+    # aperture change, K, or a lens change builds the flare anew: its two renderers, the starburst's spectrum
+    # and FFT plan; the old ones are freed), so a sample read while the next keys ran measured which of those
+    # was alive (2026-12-18: samples of one state 274 to 303 MiB).
+    if i % 100 in (95, 96, 99): keys.append("Wait")
     elif i % 100 == 98: keys.append("P")     # screenshot: the sample point (frame i + 1 = 100, 200, ...)
     elif i % 100 == 49: keys.append("L" if i % 200 == 49 else "Shift+L")  # the next lens of lenses/, then back
     else: keys.append(cycle[i % len(cycle)])
