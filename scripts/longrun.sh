@@ -138,6 +138,7 @@ run_view() { # run_view FRAMES DIR [ENV...]
         local rss n
         rss=$(rss_kib "$pid")
         n=$(grep -c "wrote flarelab-screenshot" "$dir/view.log" || true)
+        (( rss > 0 )) || break # the viewer has quit (its last screenshot comes right before)
         if (( n > seen )); then
             echo "$((n * 100)) $rss" >> "$dir/rss.txt"
             seen=$n
