@@ -68,7 +68,10 @@ frames, path, repo = int(sys.argv[1]), sys.argv[2], sys.argv[3]
 s = json.load(open(repo + "/scripts/captures/demo.json"))
 s["scene"] = repo + "/scenes/outdoor.gltf"
 s["lens"] = repo + "/lenses/nikon-28-75mm.lens"
-s["width"], s["height"], s["frames"] = 320, 180, frames
+# One frame more than is rendered (--frames 0-(FRAMES-1)): the capture then ends without its contact sheet,
+# which reads every frame back at the end and would be read as growth by the last sample (2026-12-18: 273.0
+# MiB at frame 900, 277.3 at 1,000 with the sheet).
+s["width"], s["height"], s["frames"] = 320, 180, frames + 1
 s["fps"] = frames / 2.0  # the keys span 2 s: the sun moves every frame, so every frame is traced anew
 s["shots"] = [{"from": 0, "to": frames - 1, "view": "beauty", "overlay": True}]
 json.dump(s, open(path, "w"), indent=1)
@@ -105,7 +108,8 @@ run_capture() { # run_capture FRAMES DIR [ENV...]: prints the samples file
     shift 2
     mkdir -p "$dir/frames"
     demo_script "$frames" "$dir/demo320.json"
-    env "$@" nice -n 19 "$exe" capture "$dir/demo320.json" --out "$dir/frames" > "$dir/capture.log" 2>&1 &
+    env "$@" nice -n 19 "$exe" capture "$dir/demo320.json" --out "$dir/frames" --frames "0-$((frames - 1))" \
+        > "$dir/capture.log" 2>&1 &
     local pid=$! next=100 rss=0
     : > "$dir/rss.txt"
     while kill -0 "$pid" 2>/dev/null; do
