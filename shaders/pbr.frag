@@ -112,6 +112,12 @@ void main() {
 
     vec3 directDiffuse = vec3(0.0), directSpecular = vec3(0.0);
     int lightCount = int(frame.lighting.x);
+    // The shadow-casting light's visibility, once, before the loop (frame.lighting.w: its index + 1). Inside
+    // the loop llvmpipe ran the nine shadow taps for every light.
+    int shadowLight = int(frame.lighting.w) - 1;
+    float sunVisibility = 1.0;
+    if (shadowLight >= 0)
+        sunVisibility = sunShadow(inPositionWorld, normalize(inNormalWorld), -lights[shadowLight].directionRange.xyz);
     for (int i = 0; i < lightCount; ++i) {
         GpuLight light = lights[i];
         int type = int(light.positionType.w);
@@ -146,7 +152,7 @@ void main() {
         if (NdotL <= 0.0 || attenuation <= 0.0)
             continue;
         if (light.cone.z > 0.5)
-            attenuation *= sunShadow(inPositionWorld, normalize(inNormalWorld), l);
+            attenuation *= sunVisibility;
         BrdfTerms terms = evaluateBrdf(base.rgb, metallic, roughness, params.z, n, v, l, energyCompensation);
         vec3 irradianceLight = light.intensity.rgb * attenuation * NdotL;
         directDiffuse += terms.diffuse * irradianceLight;

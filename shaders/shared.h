@@ -34,7 +34,8 @@ struct FrameConstants {
     vec4 display;                // x: exposure, y: tone mapper, z: debug layer (FL_LAYER_*),
                                  // w: 1 = the environment map is the background
     mat4 shadowClipFromWorld;    // the sun's shadow map projection
-    vec4 lighting;               // x: light count, y: falloff (FL_FALLOFF_*), z: clamped epsilon (m), w: shadows on
+    vec4 lighting;               // x: light count, y: falloff (FL_FALLOFF_*), z: clamped epsilon (m), w: the shadow-casting
+                                 // light's index + 1 (0: no shadows)
     vec4 ambient;                // x: environment scale (exposure), y: prefiltered mip count, z: multiscatter on,
                                  // w: ambient on
 };

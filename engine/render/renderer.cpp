@@ -213,7 +213,9 @@ gpu::FrameConstants Renderer::frameConstants(const FrameSettings& s, VkExtent2D 
         fc.sunDiscRadiance = fc.skyZenithRadiance = fc.skyHorizonRadiance = glm::vec4(0.0f);
     }
     fc.lighting = glm::vec4(0.0f, float(int(s.falloff)), float(s.clampedEpsilonMeters),
-                            (s.shadows && s.sunLight >= 0) ? 1.0f : 0.0f);
+                            s.shadows && s.sunLight >= 0 && scene_ && size_t(s.sunLight) < scene_->lights.size()
+                                ? float(s.sunLight + 1) // the shadow-casting light's index + 1
+                                : 0.0f);
     fc.ambient = glm::vec4(float(e), scene_ ? float(scene_->prefilteredLevels) : 1.0f, s.multiscatter ? 1.0f : 0.0f,
                            s.ambient ? 1.0f : 0.0f);
     // The sun's shadow map: an orthographic view along the sun over the scene's bounding sphere.
