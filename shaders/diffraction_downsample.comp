@@ -10,11 +10,6 @@ layout(set = 0, binding = 2, std430) writeonly buffer GridG { vec2 gridG[]; };
 layout(set = 0, binding = 3, std430) writeonly buffer GridB { vec2 gridB[]; };
 layout(push_constant) uniform Push { GpuDiffractionPush pc; };
 
-// NaN or infinity reads as black, as in the pack.
-vec3 finite(vec3 c) {
-    return vec3(isnan(c.r) || isinf(c.r) ? 0.0 : c.r, isnan(c.g) || isinf(c.g) ? 0.0 : c.g,
-                isnan(c.b) || isinf(c.b) ? 0.0 : c.b);
-}
 
 void main() {
     ivec2 p = ivec2(gl_GlobalInvocationID.xy);
@@ -26,7 +21,7 @@ void main() {
         for (int y = 0; y < s; ++y)
             for (int x = 0; x < s; ++x) {
                 ivec2 q = p * s + ivec2(x, y);
-                if (q.x < frame.x && q.y < frame.y) sum += finite(imageLoad(hdr, q).rgb);
+                if (q.x < frame.x && q.y < frame.y) sum += diffractionFinite(imageLoad(hdr, q).rgb);
             }
     }
     uint i = uint(p.y) * uint(grid.x) + uint(p.x);

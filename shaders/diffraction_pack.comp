@@ -12,19 +12,13 @@ layout(set = 0, binding = 4, std430) writeonly buffer Core { vec4 core[]; };
 layout(set = 0, binding = 5, std430) readonly buffer CoreTaps { vec4 taps[]; };
 layout(push_constant) uniform Push { GpuDiffractionPush pc; };
 
-// A value that cannot be spread over the whole frame by the FFT: NaN or infinity reads as black.
-vec3 finite(vec3 c) {
-    return vec3(isnan(c.r) || isinf(c.r) ? 0.0 : c.r, isnan(c.g) || isinf(c.g) ? 0.0 : c.g,
-                isnan(c.b) || isinf(c.b) ? 0.0 : c.b);
-}
-
 void main() {
     ivec2 p = ivec2(gl_GlobalInvocationID.xy);
     ivec2 frame = ivec2(pc.size.xy), grid = ivec2(pc.size.zw);
     if (p.x >= grid.x || p.y >= grid.y) return;
     uint i = uint(p.y) * uint(grid.x) + uint(p.x);
     bool inside = p.x < frame.x && p.y < frame.y;
-    vec3 c = inside ? finite(imageLoad(hdr, p).rgb) : vec3(0.0);
+    vec3 c = inside ? diffractionFinite(imageLoad(hdr, p).rgb) : vec3(0.0);
     gridR[i] = vec2(c.r, 0.0);
     gridG[i] = vec2(c.g, 0.0);
     gridB[i] = vec2(c.b, 0.0);
@@ -35,7 +29,7 @@ void main() {
         for (int dx = -r; dx <= r; ++dx) {
             ivec2 q = p - ivec2(dx, dy);
             if (q.x < 0 || q.y < 0 || q.x >= frame.x || q.y >= frame.y) continue;
-            sum += taps[(dy + r) * (2 * r + 1) + dx + r].rgb * finite(imageLoad(hdr, q).rgb);
+            sum += taps[(dy + r) * (2 * r + 1) + dx + r].rgb * diffractionFinite(imageLoad(hdr, q).rgb);
         }
     core[uint(p.y) * uint(frame.x) + uint(p.x)] = vec4(sum, imageLoad(hdr, p).a);
 }

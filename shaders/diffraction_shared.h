@@ -24,5 +24,11 @@ FL_CHECK_SIZE(GpuDiffractionPush, 32);
 
 #ifdef __cplusplus
 } // namespace fl::gpu
+#else
+// A value that cannot be spread over the whole frame by the FFT: NaN or infinity reads as black.
+vec3 diffractionFinite(vec3 c) {
+    return vec3(isnan(c.r) || isinf(c.r) ? 0.0 : c.r, isnan(c.g) || isinf(c.g) ? 0.0 : c.g,
+                isnan(c.b) || isinf(c.b) ? 0.0 : c.b);
+}
 #endif
 #endif

@@ -275,7 +275,6 @@ vec3 flareTurnedLight() {
     return normalize(l + tan(flareTurnAngle()) * flareRadialTurn(l));
 }
 
-
 // Traces the ghost's path 0..a (reflect at a), a-1..b (reflect at b), b+1..last, then to the sensor, the light
 // travelling along `light`.
 FlareVertex traceGhost(uint ghost, uint w, vec2 entrance, vec3 light) {

@@ -45,8 +45,6 @@ vec3 shIrradiance(vec3 n) {
 }
 
 float sunShadow(vec3 p, vec3 n, vec3 l) {
-    if (frame.lighting.w < 0.5)
-        return 1.0;
     vec4 clip = frame.shadowClipFromWorld * vec4(p + n * 0.02, 1.0);
     vec3 ndc = clip.xyz / clip.w;
     vec2 uv = ndc.xy * 0.5 + 0.5;
@@ -151,7 +149,7 @@ void main() {
         float NdotL = dot(n, l);
         if (NdotL <= 0.0 || attenuation <= 0.0)
             continue;
-        if (light.cone.z > 0.5)
+        if (i == shadowLight)
             attenuation *= sunVisibility;
         BrdfTerms terms = evaluateBrdf(base.rgb, metallic, roughness, params.z, n, v, l, energyCompensation);
         vec3 irradianceLight = light.intensity.rgb * attenuation * NdotL;

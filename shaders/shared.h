@@ -61,7 +61,8 @@ struct GpuLight {
     vec4 positionType;           // xyz world position, w: FL_LIGHT_*
     vec4 directionRange;         // xyz: unit direction the light shines, w: range in m (0: none)
     vec4 intensity;              // rgb: colour * intensity (cd or lux) * exposure, w: IES layer (-1: none)
-    vec4 cone;                   // x: spot scale, y: spot offset (KHR_lights_punctual), z: casts the sun shadow
+    vec4 cone;                   // x: spot scale, y: spot offset (KHR_lights_punctual); z, w: unused (the light
+                                 // that casts the sun's shadow is FrameConstants::lighting.w)
     vec4 axisXWorld;             // xyz: the light node's +X (IES horizontal angle 0)
 };
 FL_CHECK_SIZE(GpuLight, 5 * 16);

@@ -88,8 +88,7 @@ Psf psfOf(const StarburstPass& starburst) {
     psf.m = starburst.textureSize();
     psf.textureTan = std::tan(starburst.halfAngleRad());
     psf.far = starburst.farFieldCoefficient();
-    const StarburstSettings& s = starburst.settings();
-    psf.smoothingRad = s.spiralTaps > 1 ? s.spiralRotationDeg * std::numbers::pi / 180.0 : 0.0;
+    psf.smoothingRad = starburst.smoothingRad();
     const std::vector<float>& table = starburst.boundaryTable();
     const int b = int(table.size()) - 1;
     const double binRad = 2.0 * std::numbers::pi / b;
@@ -171,8 +170,7 @@ void DiffractionPass::allocate(Level& level, VkExtent2D frame, VkExtent2D grid) 
 
 void DiffractionPass::ensure(const render::HdrPassInfo& info, const FlareFamilyFrame& frame,
                              const StarburstPass& starburst) {
-    const StarburstSettings& settings = starburst.settings();
-    const double smoothingRad = settings.spiralTaps > 1 ? settings.spiralRotationDeg * std::numbers::pi / 180.0 : 0.0;
+    const double smoothingRad = starburst.smoothingRad();
     const Key key{info.extent.width, info.extent.height, frame.tanHalfFovX, frame.tanHalfFovY,
                   starburst.halfAngleRad(), starburst.boundaryPeak(), smoothingRad, starburst.farFieldCoefficient()};
     if (key == key_) return;
@@ -361,7 +359,7 @@ void DiffractionPass::recordConvolution(VkCommandBuffer cmd, const render::HdrPa
     };
     const auto g = three(near_.grids), kr = three(near_.kernels);
     // With one level the unpack's far bindings hold the near grids (not read: push.far is zero).
-    const auto fg = two ? three(far_.grids) : g, fk = two ? three(far_.kernels) : kr;
+    const auto fg = two ? three(far_.grids) : g, fk = three(far_.kernels);
     const VkDescriptorBufferInfo core = whole(coreImage_), taps = whole(coreTaps_);
     const VkDescriptorImageInfo hdr{VK_NULL_HANDLE, info.hdrView, VK_IMAGE_LAYOUT_GENERAL};
     const auto sb = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;

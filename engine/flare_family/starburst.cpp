@@ -318,8 +318,7 @@ void StarburstPass::buildBoundaryTable(int na, int offset, double texelRadii) {
         boundaryCumulative_[size_t(i) + 1] = float(sum);
     }
     // The peak of c averaged over the spiral's rotation (at least two bins): the brightest spike's level.
-    const double a = std::max(settings_.spiralTaps > 1 ? settings_.spiralRotationDeg * std::numbers::pi / 180.0 : 0.0,
-                              2.0 * binRad);
+    const double a = std::max(smoothingRad(), 2.0 * binRad);
     boundaryPeak_ = 0.0;
     for (int i = 0; i < bins; ++i) {
         const double phi = (i + 0.5) * binRad;
@@ -375,8 +374,7 @@ void StarburstPass::record(VkCommandBuffer cmd, const render::HdrPassInfo& info,
     const double pixelRad = 2.0 * frame.tanHalfFovX / std::max(1u, info.extent.width);
     // A sprite never needs to reach much past the frame from wherever its source lies.
     const double maxTan = 4.0 * std::max(frame.tanHalfFovX, frame.tanHalfFovY);
-    const float smoothingRad =
-        settings_.spiralTaps > 1 ? float(settings_.spiralRotationDeg * std::numbers::pi / 180.0) : 0.0f;
+    const float smoothing = float(smoothingRad());
     for (uint32_t i = 0; i < visibility.sourceCount(); ++i) {
         const FlareSource& s = frame.sources[i];
         if (!s.inFront || (!s.onScreen && !frame.offscreenLights)) continue;
@@ -389,7 +387,7 @@ void StarburstPass::record(VkCommandBuffer cmd, const render::HdrPassInfo& info,
         sp.centerHalfSize = glm::vec4(glm::vec2(s.ndc), float(t / frame.tanHalfFovX), float(-t / frame.tanHalfFovY));
         sp.color = glm::vec4(glm::vec3(color), float(i));
         sp.params = glm::vec4(1.0f, float(textureTan / t), float(t), float(pixelRad));
-        sp.farField = glm::vec4(glm::vec3(farCoefficient_), smoothingRad);
+        sp.farField = glm::vec4(glm::vec3(farCoefficient_), smoothing);
     }
     drawSprites(*ctx_, cmd, info, draw_, sprites_buf_[slot_], sprites_, visibility, boundary_.view, filtered_.view,
                 sampler_);

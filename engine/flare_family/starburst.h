@@ -36,6 +36,7 @@
 
 #include <array>
 #include <functional>
+#include <numbers>
 #include <vector>
 
 namespace fl::flare_family {
@@ -68,6 +69,10 @@ public:
                 const LightVisibility& visibility, gpu::GpuTimer& timer);
 
     double halfAngleRad() const { return halfAngleRad_; } // the texture spans [-h, h]^2 around the source
+    // The spiral filter's rotation half range (radians; 0 without the filter): how far it spreads a spike.
+    double smoothingRad() const {
+        return settings_.spiralTaps > 1 ? settings_.spiralRotationDeg * std::numbers::pi / 180.0 : 0.0;
+    }
     // The far field's coefficient lambda / (4 pi^2 A R) per channel (sr^-1 rad^3 per unit of c), the
     // cumulative boundary table (kBoundaryBins + 1 values over phi = 0..2 pi) and its peak, averaged over
     // the spiral's rotation (what sizes the sprite).

@@ -212,15 +212,14 @@ gpu::FrameConstants Renderer::frameConstants(const FrameSettings& s, VkExtent2D 
     if (!s.sky) {
         fc.sunDiscRadiance = fc.skyZenithRadiance = fc.skyHorizonRadiance = glm::vec4(0.0f);
     }
+    const bool sunLight = scene_ && s.sunLight >= 0 && size_t(s.sunLight) < scene_->lights.size();
     fc.lighting = glm::vec4(0.0f, float(int(s.falloff)), float(s.clampedEpsilonMeters),
-                            s.shadows && s.sunLight >= 0 && scene_ && size_t(s.sunLight) < scene_->lights.size()
-                                ? float(s.sunLight + 1) // the shadow-casting light's index + 1
-                                : 0.0f);
+                            s.shadows && sunLight ? float(s.sunLight + 1) : 0.0f); // the shadow's light index + 1
     fc.ambient = glm::vec4(float(e), scene_ ? float(scene_->prefilteredLevels) : 1.0f, s.multiscatter ? 1.0f : 0.0f,
                            s.ambient ? 1.0f : 0.0f);
     // The sun's shadow map: an orthographic view along the sun over the scene's bounding sphere.
     if (scene_ && !scene_->bounds.empty()) {
-        if (s.sunLight >= 0 && size_t(s.sunLight) < scene_->lights.size())
+        if (sunLight)
             dir = -scene_->lights[s.sunLight].directionWorld;
         fc.shadowClipFromWorld = shadowClipFromWorld(scene_->bounds, dir);
     }
@@ -243,7 +242,7 @@ void Renderer::fillLights(const FrameSettings& s, gpu::FrameConstants& fc) {
         g.intensity = glm::vec4(glm::dvec3(l.colorLinear) * value, float(l.ies));
         double cosOuter = std::cos(double(l.outerConeRad));
         double scale = 1.0 / std::max(0.001, std::cos(double(l.innerConeRad)) - cosOuter);
-        g.cone = glm::vec4(float(scale), float(-cosOuter * scale), int(i) == s.sunLight ? 1.0f : 0.0f, 0.0f);
+        g.cone = glm::vec4(float(scale), float(-cosOuter * scale), 0.0f, 0.0f);
         g.axisXWorld = glm::vec4(scene_->lightAxisX[i], 0.0f);
         out[i] = g;
     }
