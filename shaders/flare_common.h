@@ -9,10 +9,10 @@
 #include "flare_shared.h"
 #include "flare_coverage.h"
 
-layout(std430, set = 0, binding = 0) buffer HeaderBuf { FlareLensHeader header; };
-layout(std430, set = 0, binding = 1) buffer FrameBuf { FlareFrame frame; };
-layout(std430, set = 0, binding = 2) buffer SurfaceBuf { FlareSurface surfaces[]; };
-layout(std430, set = 0, binding = 3) buffer IorBuf { vec4 iors[]; };          // [w * S + s]: before, after
+layout(std140, set = 0, binding = 0) uniform HeaderBuf { FlareLensHeader header; };
+layout(std140, set = 0, binding = 1) uniform FrameBuf { FlareFrame frame; };
+layout(std140, set = 0, binding = 2) uniform SurfaceBuf { FlareSurface surfaces[FL_FLARE_MAX_SURFACES]; };
+layout(std140, set = 0, binding = 3) uniform IorBuf { vec4 iors[FL_FLARE_MAX_WAVELENGTHS * FL_FLARE_MAX_SURFACES]; };          // [w * S + s]: before, after
 layout(std430, set = 0, binding = 4) buffer ReflBuf { float reflectance[]; }; // [((w * S + s) * 2 + side) * K + j]
 layout(std430, set = 0, binding = 5) buffer GhostBuf { FlareGhost ghosts[]; };
 layout(std430, set = 0, binding = 6) buffer ItemBuf { FlareItem items[]; };

@@ -12,7 +12,7 @@
 #include "flare_colormap.h"
 #include "flare_coverage.h"
 
-layout(std430, set = 0, binding = 1) readonly buffer FrameBuf { FlareFrame frame; };
+layout(std140, set = 0, binding = 1) uniform FrameBuf { FlareFrame frame; };
 layout(set = 0, binding = 5) uniform sampler2D apertureSdf;
 layout(push_constant) uniform Push { FlarePush push; };
 

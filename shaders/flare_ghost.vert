@@ -11,8 +11,8 @@
 #include "flare_shared.h"
 #include "flare_coverage.h"
 
-layout(std430, set = 0, binding = 0) readonly buffer HeaderBuf { FlareLensHeader header; };
-layout(std430, set = 0, binding = 1) readonly buffer FrameBuf { FlareFrame frame; };
+layout(std140, set = 0, binding = 0) uniform HeaderBuf { FlareLensHeader header; };
+layout(std140, set = 0, binding = 1) uniform FrameBuf { FlareFrame frame; };
 layout(std430, set = 0, binding = 2) readonly buffer PlanBuf { FlareGhostPlan plans[]; };
 layout(std430, set = 0, binding = 3) readonly buffer VertexBuf { FlareVertex vertices[]; };
 layout(std430, set = 0, binding = 4) readonly buffer AreaBuf { FlareAreaOut areas[]; };

@@ -7,10 +7,10 @@
 #include "flare_shared.h"
 #include "flare_coverage.h"
 
-layout(std430, set = 0, binding = 0) readonly buffer HeaderBuf { FlareLensHeader header; };
-layout(std430, set = 0, binding = 1) readonly buffer FrameBuf { FlareFrame frame; };
+layout(std140, set = 0, binding = 0) uniform HeaderBuf { FlareLensHeader header; };
+layout(std140, set = 0, binding = 1) uniform FrameBuf { FlareFrame frame; };
 layout(std430, set = 0, binding = 2) readonly buffer SplatBuf { uint splat[]; };
-layout(std430, set = 0, binding = 3) readonly buffer CounterBuf { FlareCounters counters; };
+layout(std140, set = 0, binding = 3) uniform CounterBuf { FlareCounters counters; };
 layout(location = 0) out vec4 outColour;
 
 float sumAt(uint word) {

@@ -20,6 +20,7 @@ using uvec4 = glm::uvec4;
 #endif
 
 #define FL_FLARE_MAX_WAVELENGTHS 16
+#define FL_FLARE_MAX_SURFACES 128
 #define FL_FLARE_GRID_SIZES 6      // entries of FlareLensHeader.gridN
 #define FL_FLARE_REFLECTANCE_SAMPLES 128 // per (wavelength, surface, side): R at cos = j / (samples - 1)
 #define FL_FLARE_GROUP 64

@@ -76,6 +76,17 @@ void FlareRenderer::init(const gpu::Context& ctx, const optics::Lens& lens, cons
     lens_ = lensAtFNumber(lens, config.fNumber);
     std::vector<optics::Ghost> ghosts = config.ghosts.empty() ? optics::enumerateGhosts(lens_) : config.ghosts;
     if (ghosts.empty()) throwUserError(lens.name + ": the lens has no two-reflection ghosts");
+    // The lens's surfaces and indices are uniform buffers of fixed size (flare_common.h): llvmpipe reads a uniform
+    // buffer with vector gathers and a storage buffer lane by lane, and the tracer reads them at every step.
+    if (lens_.surfaces.size() > FL_FLARE_MAX_SURFACES)
+        throwUserError(lens.name + ": " + std::to_string(lens_.surfaces.size()) + " surfaces; the flare traces at most " +
+                       std::to_string(FL_FLARE_MAX_SURFACES));
+    constexpr VkDeviceSize kUniformBytes =
+        std::max(sizeof(gpu::FlareSurface) * FL_FLARE_MAX_SURFACES, sizeof(glm::vec4) * FL_FLARE_MAX_SURFACES * FL_FLARE_MAX_WAVELENGTHS);
+    if (ctx.properties.limits.maxUniformBufferRange < kUniformBytes)
+        throw std::runtime_error("flare: the device binds at most " + std::to_string(ctx.properties.limits.maxUniformBufferRange) +
+                                 " bytes in one uniform buffer (maxUniformBufferRange), the flare's lens tables need " +
+                                 std::to_string(kUniformBytes));
     std::vector<int> sizes = {8, 16, 32, 64, 128};
     if (config.fixedGrid > 0 && std::find(sizes.begin(), sizes.end(), config.fixedGrid) == sizes.end())
         sizes.push_back(config.fixedGrid);
@@ -137,18 +148,23 @@ void FlareRenderer::checkDeviceLimits(const gpu::Context& ctx, size_t ghosts, si
 void FlareRenderer::createBuffers() {
     const gpu::Context& ctx = *ctx_;
     const size_t ghosts = upload_.ghosts.size(), k = upload_.wavelengthsNm.size();
-    header_ = uploadBuffer(ctx, std::vector<gpu::FlareLensHeader>{upload_.header}, kStorage);
-    surfaces_ = uploadBuffer(ctx, upload_.surfaces, kStorage);
-    iors_ = uploadBuffer(ctx, upload_.iors, kStorage);
+    constexpr VkBufferUsageFlags kUniform = kStorage | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT;
+    header_ = uploadBuffer(ctx, std::vector<gpu::FlareLensHeader>{upload_.header}, kUniform);
+    std::vector<gpu::FlareSurface> surfaces = upload_.surfaces;
+    surfaces.resize(FL_FLARE_MAX_SURFACES);
+    surfaces_ = uploadBuffer(ctx, surfaces, kUniform);
+    std::vector<glm::vec4> iors = upload_.iors;
+    iors.resize(FL_FLARE_MAX_SURFACES * FL_FLARE_MAX_WAVELENGTHS);
+    iors_ = uploadBuffer(ctx, iors, kUniform);
     reflectance_ = uploadBuffer(ctx, upload_.reflectance, kStorage);
     ghosts_ = uploadBuffer(ctx, upload_.ghosts, kStorage);
     auto storage = [&](VkDeviceSize bytes, VkBufferUsageFlags extra = 0) {
         return gpu::createBuffer(ctx, std::max<VkDeviceSize>(bytes, 64),
                                  kStorage | VK_BUFFER_USAGE_TRANSFER_DST_BIT | extra, gpu::MemoryKind::DeviceLocal);
     };
-    frame_ = storage(sizeof(gpu::FlareFrame));
+    frame_ = storage(sizeof(gpu::FlareFrame), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
     items_ = storage(ghosts * k * sizeof(gpu::FlareItem));
-    counters_ = storage(sizeof(gpu::FlareCounters), VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT);
+    counters_ = storage(sizeof(gpu::FlareCounters), VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
     const uint64_t g = uint64_t(config_.coarseGrid);
     coarse_ = storage(coarseVertexCount(ghosts, k, g) * sizeof(gpu::FlareVertex));
     vertices_ = storage(uint64_t(capacity_) * sizeof(gpu::FlareVertex));
@@ -183,7 +199,7 @@ void FlareRenderer::createPipelines() {
     const gpu::Context& ctx = *ctx_;
     std::vector<VkDescriptorSetLayoutBinding> cb;
     for (uint32_t i = 0; i < kComputeBindings - 1; ++i)
-        cb.push_back(gpu::binding(i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT));
+        cb.push_back(gpu::binding(i, i < 4 ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT));
     cb.push_back(gpu::binding(kComputeBindings - 1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_COMPUTE_BIT));
     std::string error;
     // flare_common.h's specialization constants: 0 the lens has aspheres, 1 the sun's disc is drawn (the splat
@@ -208,8 +224,8 @@ void FlareRenderer::createPipelines() {
     d.fragmentShader = "flare_ghost.frag";
     d.colorFormats = {config_.targetFormat};
     d.pushConstantBytes = sizeof(gpu::FlarePush);
-    d.bindings = {gpu::binding(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vf),
-                  gpu::binding(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vf),
+    d.bindings = {gpu::binding(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, vf),
+                  gpu::binding(1, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, vf),
                   gpu::binding(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT),
                   gpu::binding(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT),
                   gpu::binding(4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT),
@@ -227,10 +243,10 @@ void FlareRenderer::createPipelines() {
     r.fragmentShader = "flare_resolve.frag";
     r.colorFormats = {config_.targetFormat};
     r.blend = gpu::BlendMode::Additive;
-    r.bindings = {gpu::binding(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT),
-                  gpu::binding(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT),
+    r.bindings = {gpu::binding(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT),
+                  gpu::binding(1, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT),
                   gpu::binding(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT),
-                  gpu::binding(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT)};
+                  gpu::binding(3, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT)};
     if (!gpu::createGraphicsPipeline(ctx, r, resolve_, error)) throw std::runtime_error(std::string("flare: ") + error);
 }
 
@@ -308,7 +324,7 @@ void FlareRenderer::dispatchCompute(VkCommandBuffer cmd, const gpu::Pipeline& p,
     std::vector<VkWriteDescriptorSet> writes;
     for (uint32_t i = 0; i < kComputeBindings - 1; ++i) {
         infos[i] = {buffers[i]->buffer, 0, VK_WHOLE_SIZE};
-        writes.push_back(gpu::writeBuffer(i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &infos[i]));
+        writes.push_back(gpu::writeBuffer(i, i < 4 ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &infos[i]));
     }
     VkDescriptorImageInfo image{sampler_, aperture_.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     writes.push_back(gpu::writeImage(kComputeBindings - 1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, &image));
@@ -333,7 +349,8 @@ void FlareRenderer::recordResolve(VkCommandBuffer cmd, VkImageView target, VkExt
                                     {splat_.buffer, 0, VK_WHOLE_SIZE},
                                     {counters_.buffer, 0, VK_WHOLE_SIZE}};
     std::vector<VkWriteDescriptorSet> writes;
-    for (uint32_t i = 0; i < 4; ++i) writes.push_back(gpu::writeBuffer(i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &ri[i]));
+    for (uint32_t i = 0; i < 4; ++i)
+        writes.push_back(gpu::writeBuffer(i, i == 2 ? VK_DESCRIPTOR_TYPE_STORAGE_BUFFER : VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, &ri[i]));
     gpu::pushDescriptors(*ctx_, cmd, resolve_, writes);
     vkCmdDraw(cmd, 3, 1, 0, 0);
     vkCmdEndRendering(cmd);
@@ -413,8 +430,9 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
             VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT);
     vkCmdUpdateBuffer(cmd, frame_.buffer, 0, sizeof(f), &f);
     barrier(cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-            VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-            VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+            VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT |
+                VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+            VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_UNIFORM_READ_BIT);
     const VkPipelineStageFlags2 cs = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
     const VkAccessFlags2 rw = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
 
@@ -476,7 +494,8 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
         vkCmdFillBuffer(cmd, splat_.buffer, 0, splatBytes, 0); // this target's planes only
         barrier(cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, cs, rw);
         if (active) dispatchCompute(cmd, f.target.w > 0.0f ? splatDisc_ : splatPass_, 0, 0, vertices_, true);
-        barrier(cmd, cs, rw, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+        barrier(cmd, cs, rw, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_UNIFORM_READ_BIT);
         timer.end(cmd);
         recordResolve(cmd, target, extent, in.clearTarget, timer);
         return;
@@ -491,7 +510,8 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
                                     {vertices_.buffer, 0, VK_WHOLE_SIZE},
                                     {areas_.buffer, 0, VK_WHOLE_SIZE}};
     std::vector<VkWriteDescriptorSet> writes;
-    for (uint32_t i = 0; i < 5; ++i) writes.push_back(gpu::writeBuffer(i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &bi[i]));
+    for (uint32_t i = 0; i < 5; ++i)
+        writes.push_back(gpu::writeBuffer(i, i < 2 ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &bi[i]));
     VkDescriptorImageInfo image{sampler_, aperture_.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     writes.push_back(gpu::writeImage(5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, &image));
     gpu::pushDescriptors(*ctx_, cmd, p, writes);
