@@ -206,6 +206,7 @@ void estimate(uint g) {
     plans[g].stats = vec4(energy, peakRatio, variation, peakDisplay);
     plans[g].misc = uvec4(0u, discWhole ? 1u : 0u, 0u, level);
     plans[g].disc = hasDisc ? vec4(disc.xyz, spanPx) : vec4(0.0);
+    plans[g].extent = vec4(spanPx, 0.0, 0.0, 0.0);
 }
 
 void main() {

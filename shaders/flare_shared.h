@@ -54,6 +54,11 @@ using uvec4 = glm::uvec4;
 // The longest half-axis the splat draws, in pixels of the ghost's level (a longer ellipse is shrunk to it, so a
 // triangle's work stays bounded; the plan's levels reach 8 target pixels a pixel, so 384 target pixels).
 #define FL_FLARE_DISC_MAX_PX 48.0
+// Centre sampling in the splat (flare_splat.comp): a ghost whose fine-grid cells are at least
+// FL_FLARE_CENTRE_CELL_PX pixels of its splat level across (its size over the grid's cells) and whose bundle does
+// not fold lights each pixel by the irradiance at the pixel's centre; the others (small, focused or folded
+// bundles, where a triangle may be narrower than a pixel) clip each triangle to its pixels exactly.
+#define FL_FLARE_CENTRE_CELL_PX 1.0
 #define FL_FLARE_LEVEL_SIZE(n, l) (((n) + (1u << (l)) - 1u) >> (l))
 
 #define FL_SURFACE_SPHERICAL 0
@@ -114,7 +119,8 @@ struct FlareFrame {
                              // w: min adaptive grid (a ghost few pixels wide may still get less)
     vec4 target;             // x, y: target size (pixels), z: sensor area of one target pixel (mm^2), w: angular
                              // radius of the sun's disc (radians; 0: a point)
-    uvec4 grids;             // x: the estimating round's grid over each pilot box (<= config.x, the pilot's)
+    uvec4 grids;             // x: the estimating round's grid over each pilot box (<= config.x, the pilot's),
+                             // y: 1 where the splat may sample pixel centres (FL_FLARE_CENTRE_CELL_PX)
 };
 FL_CHECK_SIZE(FlareFrame, 9 * 16);
 
@@ -155,8 +161,10 @@ struct FlareGhostPlan {
                              // covariance x: xx, y: xy, z: yy (half-axes the square roots of its eigenvalues),
                              // w: the ghost's size (target pixels; the scale of its stop image); all 0 for a
                              // point sun
+    vec4 extent;             // x: the ghost's size in target pixels (the larger side of its passing rays' sensor
+                             // box; 0: none passed), yzw: 0
 };
-FL_CHECK_SIZE(FlareGhostPlan, 80);
+FL_CHECK_SIZE(FlareGhostPlan, 96);
 
 struct FlareCounters {
     uvec4 counts;            // x: items, y: vertices, z: ghosts drawn, w: ghosts culled

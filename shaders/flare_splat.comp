@@ -6,6 +6,10 @@
 // fast path, the others the closed-form clip), times the cuts at the centroid of that part. The cuts are
 // classified per triangle first: a triangle wholly inside the clear apertures and the stop needs no cut per
 // pixel, one wholly outside lands nowhere. A triangle far below a pixel gives its flux to its centroid's pixel.
+// A ghost whose grid cells span FL_FLARE_CENTRE_CELL_PX pixels or more and whose bundle does not fold samples
+// pixel centres instead of clipping: each pixel whose centre a triangle holds takes the triangle's irradiance
+// there over one pixel (nearly every pixel these few-pixel triangles touch is an edge pixel, which the exact
+// clip made the splat's main cost).
 // The sums are fixed point, one scalar plane per wavelength (FL_FLARE_SPLAT_* in flare_shared.h): 32-bit
 // atomics only, so any Vulkan 1.3 device runs it, and the image is the same bit for bit whatever order the
 // invocations ran in. flare_resolve.frag weights the planes into colour and adds them to the target.
@@ -19,6 +23,7 @@ uint gLevel;   // the ghost's splat level (FL_FLARE_SPLAT_LEVELS): pixels 2^leve
 ivec2 gSize;   // that level's size in its pixels
 uint gPlane;   // first word of this invocation's wavelength plane at that level
 bool gThrice;  // the ghost crosses the stop three times (else the three stop coordinates are one)
+bool gCentre;  // the item's triangles sample pixel centres (else each is clipped to its pixels exactly)
 // The sun's disc as the ghost images it, in pixels of its level (FlareGhostPlan.disc): the ellipse's covariance
 // (with a quarter pixel added in quadrature, so a flat one still has an inverse), its inverse, its half-axes.
 bool gDisc;       // false: a point sun
@@ -199,6 +204,40 @@ void splatTriangle(uint ids[3], float flux) {
         return;
     }
     float perPx = flux / areaPx;
+    if (gCentre) {
+        // Centre sampling: each pixel whose centre lies inside the triangle takes the triangle's irradiance there
+        // (times one pixel). The rule is half-open in x and y and each edge is evaluated from its lower end, so
+        // the two triangles sharing an edge compute the same crossing and every centre is counted once.
+        int y0 = max(int(ceil(lo.y - 0.5)), 0), y1 = min(int(ceil(hi.y - 0.5)) - 1, size.y - 1);
+        for (int y = y0; y <= y1; ++y) {
+            float yc = float(y) + 0.5;
+            float xl = 1e30, xr = -1e30;
+            for (int k = 0; k < 3; ++k) {
+                vec2 a = p[k], b = p[(k + 1) % 3];
+                bool up = a.y < b.y || (a.y == b.y && a.x < b.x);
+                vec2 u = up ? a : b, t = up ? b : a;
+                if (!(u.y <= yc && yc < t.y)) continue;
+                float x = u.x + (yc - u.y) * ((t.x - u.x) / (t.y - u.y));
+                xl = min(xl, x);
+                xr = max(xr, x);
+            }
+            int x0 = max(int(ceil(xl - 0.5)), 0), x1 = min(int(ceil(xr - 0.5)) - 1, size.x - 1);
+            for (int x = x0; x <= x1; ++x) {
+                vec2 q = vec2(float(x), yc) + vec2(0.5, 0.0);
+                vec3 l = vec3(flareCross2(p[1] - q, p[2] - q), flareCross2(p[2] - q, p[0] - q),
+                              flareCross2(p[0] - q, p[1] - q)) / a2;
+                float w = dot(l, thrCorner);
+                if (!cutFree) {
+                    vec4 s = l.x * stop[0] + l.y * stop[1] + l.z * stop[2];
+                    vec2 sc = l.x * stopC[0] + l.y * stopC[1] + l.z * stopC[2];
+                    if (!lensWhole) w *= lensCut(dot(l, relCorner), wr, discR);
+                    if (!stopWhole) w *= stopCut(flareStopSdf(apertureSdf, s, sc, gThrice), ws, discS);
+                }
+                if (w > 0.0) deposit(ivec2(x, y), perPx * w);
+            }
+        }
+        return;
+    }
     int y0 = max(int(floor(lo.y)), 0), y1 = min(int(floor(hi.y)), size.y - 1);
     for (int y = y0; y <= y1; ++y) {
         // The columns the triangle reaches within the row [y, y + 1]: its edges clipped to the row.
@@ -263,6 +302,8 @@ void main() {
     gPlane = flareLevelBase(uvec2(frame.target.xy), header.counts.z, gLevel) +
              it.ids.y * uint(gSize.x) * uint(gSize.y) * FL_FLARE_SPLAT_WORDS;
     gThrice = ghosts[it.ids.x].ids.z != 0u;
+    FlareGhostPlan plan = plans[it.ids.x];
+    gCentre = frame.grids.y != 0u && plan.extent.x / float(1u << gLevel) / float(n - 1u) >= FL_FLARE_CENTRE_CELL_PX && plan.grid.w == 0u;
     vec4 disc = plans[it.ids.x].disc / vec4(vec3(float(1u << (2u * gLevel))), float(1u << gLevel));
     gDisc = kSunDisc && disc.x + disc.z > 0.0;
     gStopPerPx = disc.w > 0.0 ? 2.0 / disc.w : 0.0;

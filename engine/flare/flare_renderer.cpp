@@ -420,7 +420,8 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
     const double pixelAreaMm2 = (in.frameWidthMm / std::max(1u, extent.width)) * (in.frameHeightMm / std::max(1u, extent.height));
     const double sunRadiusRad = std::clamp(in.sunDiameterDeg, 0.0, 20.0) * 0.5 * std::numbers::pi / 180.0;
     f.target = glm::vec4(float(extent.width), float(extent.height), float(pixelAreaMm2), float(sunRadiusRad));
-    f.grids = glm::uvec4(uint32_t(config_.estimateGrid > 0 ? config_.estimateGrid : config_.coarseGrid), 0u, 0u, 0u);
+    f.grids = glm::uvec4(uint32_t(config_.estimateGrid > 0 ? config_.estimateGrid : config_.coarseGrid),
+                         config_.centreSampling ? 1u : 0u, 0u, 0u);
     f.select = glm::uvec4(in.soloGhost >= 0 ? uint32_t(in.soloGhost) : 0xffffffffu,
                           uint32_t(config_.maxAdaptiveGrid), active ? 1u : 0u, uint32_t(config_.minAdaptiveGrid));
 

@@ -50,6 +50,9 @@ struct FlareConfig {
     VkFormat targetFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
     int apertureTextureSize = 512;
     bool splat = true;            // beauty through the splat pass (false: the triangle raster; same image)
+    // The splat samples pixel centres for ghosts whose grid cells are at least FL_FLARE_CENTRE_CELL_PX pixels of
+    // their level across and whose bundles do not fold (flare_shared.h); false: every triangle clipped exactly.
+    bool centreSampling = true;
     // Reuse across frames. The plan (boxes, grids, culling) is kept while the sun stays within replanDeg of
     // the direction it was made for and nothing else it depends on changed (target size, solo ghost, a sun
     // brighter than 2x the planned one: culling is in display units); 0 re-plans every frame. A frame whose
