@@ -26,6 +26,7 @@ namespace {
 struct Preset {
     int wavelengths, coarseGrid, estimateGrid, minAdaptiveGrid, maxAdaptiveGrid;
     double replanDeg, splatLevelSpanPx;
+    bool centreSampling;
 };
 
 // Where the lens disperses, 3 wavelengths at least: 1 misses most of the colour (23% L1 on the Nikon at 10
@@ -39,11 +40,13 @@ struct Preset {
 //   the stale entrance boxes cost 2.5 points of L1 at 10 degrees);
 // - quality: seven wavelengths (the main accuracy knob: 16 x 16 grids at 7 wavelengths gave 1.90% L1 against
 //   2.97% at 3), grids of 16 to 32 by deformation, finer splat levels.
+// Centre sampling in the splat (FlareConfig::centreSampling) but for the quality preset: the default's splat
+// 182 -> 125 ms for 3.72% -> 3.77% L1, the quality's 2.37% -> 2.49% (docs/PERFORMANCE.md, 2026-12-18).
 // The estimating round over each pilot box on 16 x 16 grids but for the quality preset: a re-planned default
 // frame's coarse pass 534 -> 226 ms, 3.54% -> 3.72% L1 (docs/PERFORMANCE.md, 2026-12-18).
-constexpr Preset kDraft{0, 16, 16, 8, 8, 1.0, 16.0};
-constexpr Preset kDefault{0, 32, 16, 16, 16, 0.5, 32.0};
-constexpr Preset kQuality{7, 32, 32, 16, 32, 0.5, 48.0};
+constexpr Preset kDraft{0, 16, 16, 8, 8, 1.0, 16.0, true};
+constexpr Preset kDefault{0, 32, 16, 16, 16, 0.5, 32.0, true};
+constexpr Preset kQuality{7, 32, 32, 16, 32, 0.5, 48.0, false};
 
 } // namespace
 
@@ -56,6 +59,7 @@ FlareConfig withFlareQuality(FlareConfig c, FlareQuality q) {
     c.maxAdaptiveGrid = p.maxAdaptiveGrid;
     c.replanDeg = p.replanDeg;
     c.splatLevelSpanPx = p.splatLevelSpanPx;
+    c.centreSampling = p.centreSampling;
     return c;
 }
 
