@@ -89,6 +89,21 @@ float stopCut(float sdf, float ramp, float disc) {
     return kSunDisc && disc > 0.0 ? flareDiscEdge(-sdf / disc) : flareStopCut(sdf, ramp);
 }
 
+// A pixel's weight at barycentric coordinates l of its triangle: the throughput there times the cuts the
+// triangle's classification left to take per pixel (lensWhole, stopWhole: wholly inside, no cut), both pixel
+// walks of splatTriangle alike.
+float weightAt(vec3 l, vec3 thrCorner, vec3 relCorner, vec4 stop[3], vec2 stopC[3], bool lensWhole, bool stopWhole,
+               float wr, float ws, float discR, float discS) {
+    float w = dot(l, thrCorner);
+    if (!lensWhole) w *= lensCut(dot(l, relCorner), wr, discR);
+    if (!stopWhole) {
+        vec4 s = l.x * stop[0] + l.y * stop[1] + l.z * stop[2];
+        vec2 sc = l.x * stopC[0] + l.y * stopC[1] + l.z * stopC[2];
+        w *= stopCut(flareStopSdf(apertureSdf, s, sc, gThrice), ws, discS);
+    }
+    return w;
+}
+
 // The sun's disc for a triangle small beside it, or on an edge of a ghost whose edges land as the disc: the
 // triangle's flux, cut at its centroid, spread over the ellipse. discR, discS > 0: the cuts take the disc's edge
 // profile of those half-widths, as the triangles of the ghost's edges around it do (FL_FLARE_DISC_WIDE_RAMP);
@@ -226,13 +241,7 @@ void splatTriangle(uint ids[3], float flux) {
                 vec2 q = vec2(float(x), yc) + vec2(0.5, 0.0);
                 vec3 l = vec3(flareCross2(p[1] - q, p[2] - q), flareCross2(p[2] - q, p[0] - q),
                               flareCross2(p[0] - q, p[1] - q)) / a2;
-                float w = dot(l, thrCorner);
-                if (!cutFree) {
-                    vec4 s = l.x * stop[0] + l.y * stop[1] + l.z * stop[2];
-                    vec2 sc = l.x * stopC[0] + l.y * stopC[1] + l.z * stopC[2];
-                    if (!lensWhole) w *= lensCut(dot(l, relCorner), wr, discR);
-                    if (!stopWhole) w *= stopCut(flareStopSdf(apertureSdf, s, sc, gThrice), ws, discS);
-                }
+                float w = weightAt(l, thrCorner, relCorner, stop, stopC, lensWhole, stopWhole, wr, ws, discR, discS);
                 if (w > 0.0) deposit(ivec2(x, y), perPx * w);
             }
         }
@@ -273,13 +282,7 @@ void splatTriangle(uint ids[3], float flux) {
                 if (covered <= 0.0) continue;
             }
             vec3 l = vec3(flareCross2(b - q, c - q), flareCross2(c - q, a - q), flareCross2(a - q, b - q)) / a2;
-            float w = dot(l, thrCorner);
-            if (!cutFree) {
-                vec4 s = l.x * stop[0] + l.y * stop[1] + l.z * stop[2];
-                vec2 sc = l.x * stopC[0] + l.y * stopC[1] + l.z * stopC[2];
-                if (!lensWhole) w *= lensCut(dot(l, relCorner), wr, discR);
-                if (!stopWhole) w *= stopCut(flareStopSdf(apertureSdf, s, sc, gThrice), ws, discS);
-            }
+            float w = weightAt(l, thrCorner, relCorner, stop, stopC, lensWhole, stopWhole, wr, ws, discR, discS);
             if (w > 0.0) deposit(ivec2(x, y), perPx * covered * w);
         }
     }
@@ -297,14 +300,15 @@ void main() {
     uint n = it.ids.z, first = it.ids.w;
     uint i = (v - first) % n, j = (v - first) / n;
     if (i + 1u >= n || j + 1u >= n) return;
-    gLevel = plans[it.ids.x].misc.w;
+    FlareGhostPlan plan = plans[it.ids.x];
+    gLevel = plan.misc.w;
     gSize = ivec2(flareLevelSize(uvec2(frame.target.xy), gLevel));
     gPlane = flareLevelBase(uvec2(frame.target.xy), header.counts.z, gLevel) +
              it.ids.y * uint(gSize.x) * uint(gSize.y) * FL_FLARE_SPLAT_WORDS;
     gThrice = ghosts[it.ids.x].ids.z != 0u;
-    FlareGhostPlan plan = plans[it.ids.x];
-    gCentre = frame.grids.y != 0u && plan.extent.x / float(1u << gLevel) / float(n - 1u) >= FL_FLARE_CENTRE_CELL_PX && plan.grid.w == 0u;
-    vec4 disc = plans[it.ids.x].disc / vec4(vec3(float(1u << (2u * gLevel))), float(1u << gLevel));
+    gCentre = frame.grids.y != 0u && plan.extent.x / float(1u << gLevel) / float(n - 1u) >= FL_FLARE_CENTRE_CELL_PX &&
+              plan.grid.w == 0u;
+    vec4 disc = plan.disc / vec4(vec3(float(1u << (2u * gLevel))), float(1u << gLevel));
     gDisc = kSunDisc && disc.x + disc.z > 0.0;
     gStopPerPx = disc.w > 0.0 ? 2.0 / disc.w : 0.0;
     if (gDisc) {
@@ -321,7 +325,7 @@ void main() {
         gDiscInv = inverse(gDiscCov);
         gDisc = gDiscLonger >= FL_FLARE_DISC_MIN_PX;
     }
-    gDiscWhole = gDisc && plans[it.ids.x].misc.y != 0u;
+    gDiscWhole = gDisc && plan.misc.y != 0u;
     gDiscWide = gDisc && !(gStopPerPx > 0.0 && gDiscLonger * gStopPerPx <= FL_FLARE_DISC_WIDE_RAMP);
     vec2 cell = (it.box.zw - it.box.xy) / float(n - 1u);
     // Entrance area * cos of one triangle over the sensor area of one pixel of the level.

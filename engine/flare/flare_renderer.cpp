@@ -1,6 +1,7 @@
 #include "flare/flare_renderer.h"
 
 #include "core/error.h"
+#include "core/input_limits.h"
 #include "gpu/vk_check.h"
 
 #include <algorithm>
@@ -42,7 +43,23 @@ const char* flareViewName(FlareView v) {
 
 namespace {
 
-constexpr uint32_t kComputeBindings = 14; // 0..12 storage buffers (12: the splat sums), 13 the aperture SDF
+constexpr uint32_t kComputeBindings = 14; // 0..12 buffers (12: the splat sums), 13 the aperture SDF
+// The descriptor type of each of flare_common.h's bindings, for the layout and the writes alike: header,
+// frame, surfaces and indices are uniform buffers (llvmpipe reads a storage buffer lane by lane, a uniform
+// buffer with one load or a gather), the rest storage buffers, the last the aperture SDF.
+constexpr VkDescriptorType kComputeBindingTypes[kComputeBindings] = {
+    VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
+    VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+    VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+    VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+    VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER};
+// flare_resolve.frag's bindings: header, frame, the splat sums, counters.
+constexpr VkDescriptorType kResolveBindingTypes[4] = {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
+                                                      VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER};
+// flare_ghost.vert/.frag's buffers: header, frame, plans, vertices, areas (then the aperture SDF).
+constexpr VkDescriptorType kRasterBindingTypes[5] = {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
+                                                     VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                                     VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
 constexpr VkBufferUsageFlags kStorage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT;
 
 template <class T> gpu::Buffer uploadBuffer(const gpu::Context& ctx, const std::vector<T>& data, VkBufferUsageFlags usage) {
@@ -76,17 +93,11 @@ void FlareRenderer::init(const gpu::Context& ctx, const optics::Lens& lens, cons
     lens_ = lensAtFNumber(lens, config.fNumber);
     std::vector<optics::Ghost> ghosts = config.ghosts.empty() ? optics::enumerateGhosts(lens_) : config.ghosts;
     if (ghosts.empty()) throwUserError(lens.name + ": the lens has no two-reflection ghosts");
-    // The lens's surfaces and indices are uniform buffers of fixed size (flare_common.h): llvmpipe reads a uniform
-    // buffer with vector gathers and a storage buffer lane by lane, and the tracer reads them at every step.
-    if (lens_.surfaces.size() > FL_FLARE_MAX_SURFACES)
-        throwUserError(lens.name + ": " + std::to_string(lens_.surfaces.size()) + " surfaces; the flare traces at most " +
-                       std::to_string(FL_FLARE_MAX_SURFACES));
-    constexpr VkDeviceSize kUniformBytes =
-        std::max(sizeof(gpu::FlareSurface) * FL_FLARE_MAX_SURFACES, sizeof(glm::vec4) * FL_FLARE_MAX_SURFACES * FL_FLARE_MAX_WAVELENGTHS);
-    if (ctx.properties.limits.maxUniformBufferRange < kUniformBytes)
-        throw std::runtime_error("flare: the device binds at most " + std::to_string(ctx.properties.limits.maxUniformBufferRange) +
-                                 " bytes in one uniform buffer (maxUniformBufferRange), the flare's lens tables need " +
-                                 std::to_string(kUniformBytes));
+    // The lens's surfaces and indices are uniform buffers of FL_FLARE_MAX_SURFACES (kComputeBindingTypes): the
+    // lens readers' limit, checked again for a lens made in code.
+    static_assert(FL_FLARE_MAX_SURFACES >= limits::kMaxLensSurfaces, "the flare's surface table holds every lens");
+    if (lens_.surfaces.size() > limits::kMaxLensSurfaces) ctx_ = nullptr; // nothing was made: not initialised
+    limits::checkAtMost(lens.name, 0, "the number of surfaces", lens_.surfaces.size(), limits::kMaxLensSurfaces);
     std::vector<int> sizes = {8, 16, 32, 64, 128};
     if (config.fixedGrid > 0 && std::find(sizes.begin(), sizes.end(), config.fixedGrid) == sizes.end())
         sizes.push_back(config.fixedGrid);
@@ -128,6 +139,16 @@ void FlareRenderer::checkDeviceLimits(const gpu::Context& ctx, size_t ghosts, si
                             uint64_t(ghosts) * wavelengths * sizeof(gpu::FlareItem) +
                             uint64_t(ghosts) * (sizeof(gpu::FlareGhostPlan) + 5 * sizeof(uint32_t));
     char text[512];
+    constexpr VkDeviceSize kUniformBytes = std::max(sizeof(gpu::FlareSurface) * FL_FLARE_MAX_SURFACES,
+                                                    sizeof(glm::vec4) * FL_FLARE_MAX_SURFACES * FL_FLARE_MAX_WAVELENGTHS);
+    if (ctx.properties.limits.maxUniformBufferRange < kUniformBytes) {
+        ctx_ = nullptr;
+        std::snprintf(text, sizeof(text),
+                      "the flare's lens tables need %llu bytes in one uniform buffer, more than this device binds "
+                      "(maxUniformBufferRange %u)",
+                      (unsigned long long)kUniformBytes, ctx.properties.limits.maxUniformBufferRange);
+        throwUserError(text);
+    }
     if (coarse > storageLimit_ || others > heap) {
         ctx_ = nullptr; // nothing was made: not initialised
         const bool range = coarse > storageLimit_;
@@ -198,9 +219,8 @@ void FlareRenderer::createBuffers() {
 void FlareRenderer::createPipelines() {
     const gpu::Context& ctx = *ctx_;
     std::vector<VkDescriptorSetLayoutBinding> cb;
-    for (uint32_t i = 0; i < kComputeBindings - 1; ++i)
-        cb.push_back(gpu::binding(i, i < 4 ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT));
-    cb.push_back(gpu::binding(kComputeBindings - 1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_COMPUTE_BIT));
+    for (uint32_t i = 0; i < kComputeBindings; ++i)
+        cb.push_back(gpu::binding(i, kComputeBindingTypes[i], VK_SHADER_STAGE_COMPUTE_BIT));
     std::string error;
     // flare_common.h's specialization constants: 0 the lens has aspheres, 1 the sun's disc is drawn (the splat
     // only: a point-sun pipeline and a disc one).
@@ -224,11 +244,11 @@ void FlareRenderer::createPipelines() {
     d.fragmentShader = "flare_ghost.frag";
     d.colorFormats = {config_.targetFormat};
     d.pushConstantBytes = sizeof(gpu::FlarePush);
-    d.bindings = {gpu::binding(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, vf),
-                  gpu::binding(1, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, vf),
-                  gpu::binding(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT),
-                  gpu::binding(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT),
-                  gpu::binding(4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT),
+    d.bindings = {gpu::binding(0, kRasterBindingTypes[0], vf),
+                  gpu::binding(1, kRasterBindingTypes[1], vf),
+                  gpu::binding(2, kRasterBindingTypes[2], VK_SHADER_STAGE_VERTEX_BIT),
+                  gpu::binding(3, kRasterBindingTypes[3], VK_SHADER_STAGE_VERTEX_BIT),
+                  gpu::binding(4, kRasterBindingTypes[4], VK_SHADER_STAGE_VERTEX_BIT),
                   gpu::binding(5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT)};
     auto graphics = [&](gpu::BlendMode blend, VkPolygonMode mode, gpu::Pipeline& out) {
         d.blend = blend;
@@ -243,10 +263,7 @@ void FlareRenderer::createPipelines() {
     r.fragmentShader = "flare_resolve.frag";
     r.colorFormats = {config_.targetFormat};
     r.blend = gpu::BlendMode::Additive;
-    r.bindings = {gpu::binding(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT),
-                  gpu::binding(1, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT),
-                  gpu::binding(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT),
-                  gpu::binding(3, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT)};
+    for (uint32_t i = 0; i < 4; ++i) r.bindings.push_back(gpu::binding(i, kResolveBindingTypes[i], VK_SHADER_STAGE_FRAGMENT_BIT));
     if (!gpu::createGraphicsPipeline(ctx, r, resolve_, error)) throw std::runtime_error(std::string("flare: ") + error);
 }
 
@@ -324,10 +341,10 @@ void FlareRenderer::dispatchCompute(VkCommandBuffer cmd, const gpu::Pipeline& p,
     std::vector<VkWriteDescriptorSet> writes;
     for (uint32_t i = 0; i < kComputeBindings - 1; ++i) {
         infos[i] = {buffers[i]->buffer, 0, VK_WHOLE_SIZE};
-        writes.push_back(gpu::writeBuffer(i, i < 4 ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &infos[i]));
+        writes.push_back(gpu::writeBuffer(i, kComputeBindingTypes[i], &infos[i]));
     }
     VkDescriptorImageInfo image{sampler_, aperture_.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    writes.push_back(gpu::writeImage(kComputeBindings - 1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, &image));
+    writes.push_back(gpu::writeImage(kComputeBindings - 1, kComputeBindingTypes[kComputeBindings - 1], &image));
     gpu::pushDescriptors(*ctx_, cmd, p, writes);
     gpu::FlarePush push{glm::uvec4(mode, 0u, 0u, 0u)};
     vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
@@ -350,7 +367,7 @@ void FlareRenderer::recordResolve(VkCommandBuffer cmd, VkImageView target, VkExt
                                     {counters_.buffer, 0, VK_WHOLE_SIZE}};
     std::vector<VkWriteDescriptorSet> writes;
     for (uint32_t i = 0; i < 4; ++i)
-        writes.push_back(gpu::writeBuffer(i, i == 2 ? VK_DESCRIPTOR_TYPE_STORAGE_BUFFER : VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, &ri[i]));
+        writes.push_back(gpu::writeBuffer(i, kResolveBindingTypes[i], &ri[i]));
     gpu::pushDescriptors(*ctx_, cmd, resolve_, writes);
     vkCmdDraw(cmd, 3, 1, 0, 0);
     vkCmdEndRendering(cmd);
@@ -512,7 +529,7 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
                                     {areas_.buffer, 0, VK_WHOLE_SIZE}};
     std::vector<VkWriteDescriptorSet> writes;
     for (uint32_t i = 0; i < 5; ++i)
-        writes.push_back(gpu::writeBuffer(i, i < 2 ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &bi[i]));
+        writes.push_back(gpu::writeBuffer(i, kRasterBindingTypes[i], &bi[i]));
     VkDescriptorImageInfo image{sampler_, aperture_.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     writes.push_back(gpu::writeImage(5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, &image));
     gpu::pushDescriptors(*ctx_, cmd, p, writes);

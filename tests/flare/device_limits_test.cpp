@@ -7,6 +7,7 @@
 #include "flare_test_util.h"
 #include "optics/ghosts.h"
 #include "support/gpu_test.h"
+#include "core/input_limits.h"
 
 namespace fl::test {
 namespace {
@@ -42,6 +43,24 @@ TEST_F(FlareDeviceLimits, CoarseGridsPastTheStorageRangeAreRefusedBeforeAllocati
     renderer.init(ctx, lens, config);
     EXPECT_TRUE(renderer.initialised());
     renderer.destroy();
+}
+
+// The tracer reads the lens from uniform buffers of FL_FLARE_MAX_SURFACES surfaces. The lens readers refuse a
+// longer lens; one made in code is refused by the renderer, with its name and both counts, and nothing is made.
+TEST_F(FlareDeviceLimits, ALensOfMoreSurfacesThanTheTracerHoldsIsRefused) {
+    optics::Lens lens = repoLens("lenses/dgauss-50mm.lens");
+    while (lens.surfaces.size() <= limits::kMaxLensSurfaces) lens.surfaces.insert(lens.surfaces.begin(), lens.surfaces[0]);
+    flare::FlareRenderer renderer;
+    try {
+        renderer.init(ctx, lens, sensorConfig(8, 3));
+        renderer.destroy();
+        FAIL() << "accepted";
+    } catch (const UserError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find(std::to_string(lens.surfaces.size())), std::string::npos) << what;
+        EXPECT_NE(what.find("maximum " + std::to_string(limits::kMaxLensSurfaces)), std::string::npos) << what;
+    }
+    EXPECT_FALSE(renderer.initialised());
 }
 
 } // namespace
