@@ -33,6 +33,9 @@ layout(constant_id = 0) const bool kLensHasAspheres = true;
 // 1: the frame draws the sun's disc (FlareFrame.target.w > 0): the splat's disc code, compiled out of the
 // point sun's pipeline (the renderer holds both).
 layout(constant_id = 1) const bool kSunDisc = true;
+// 0: the tracer leaves the throughput at 1 (no reflectance lookups: the pilot round only finds where the rays
+// pass, and the reflectance table's storage-buffer reads were a quarter of the trace on llvmpipe).
+layout(constant_id = 2) const bool kThroughput = true;
 
 uint globalInvocation() {
     return (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * FL_FLARE_GROUP + gl_LocalInvocationIndex;
@@ -241,7 +244,7 @@ void traceStep(inout TraceState st, uint w, uint si, bool reflectHere) {
     float n2 = forward ? ior.y : ior.x;
     float cosI = abs(dot(n, st.d));
     if (!reflectHere && n1 == n2 && s.kind.y == 0.0) return;
-    float r = surfaceReflectance(w, si, !forward, cosI); // one table lookup for either branch
+    float r = kThroughput ? surfaceReflectance(w, si, !forward, cosI) : 0.0; // one table lookup for either branch
     if (reflectHere) {
         st.throughput *= r;
         st.d = normalize(reflect(st.d, n));

@@ -223,15 +223,17 @@ void FlareRenderer::createPipelines() {
         cb.push_back(gpu::binding(i, kComputeBindingTypes[i], VK_SHADER_STAGE_COMPUTE_BIT));
     std::string error;
     // flare_common.h's specialization constants: 0 the lens has aspheres, 1 the sun's disc is drawn (the splat
-    // only: a point-sun pipeline and a disc one).
+    // only: a point-sun pipeline and a disc one), 2 the tracer carries the throughput (all but the pilot round,
+    // which only finds where the rays pass).
     bool aspheres = false;
     for (const gpu::FlareSurface& s : upload_.surfaces) aspheres = aspheres || uint32_t(s.kind.x) == FL_SURFACE_ASPHERE;
-    auto compute = [&](const char* name, gpu::Pipeline& out, bool disc = false) {
-        const std::vector<uint32_t> specialization = {aspheres ? 1u : 0u, disc ? 1u : 0u};
+    auto compute = [&](const char* name, gpu::Pipeline& out, bool disc = false, bool throughput = true) {
+        const std::vector<uint32_t> specialization = {aspheres ? 1u : 0u, disc ? 1u : 0u, throughput ? 1u : 0u};
         if (!gpu::createComputePipeline(ctx, name, cb, sizeof(gpu::FlarePush), out, error, specialization))
             throw std::runtime_error(std::string("flare: ") + error);
     };
     compute("flare_trace.comp", trace_);
+    compute("flare_trace.comp", pilot_, false, false);
     compute("flare_plan.comp", plan_);
     compute("flare_alloc.comp", alloc_);
     compute("flare_area.comp", area_);
@@ -304,7 +306,7 @@ void FlareRenderer::destroy() {
     if (!ctx_) return;
     const gpu::Context& ctx = *ctx_;
     for (gpu::Pipeline* p :
-         {&trace_, &plan_, &alloc_, &area_, &splatPass_, &splatDisc_, &rasterAdd_, &rasterGrid_, &resolve_})
+         {&trace_, &pilot_, &plan_, &alloc_, &area_, &splatPass_, &splatDisc_, &rasterAdd_, &rasterGrid_, &resolve_})
         gpu::destroyPipeline(ctx, *p);
     for (gpu::Buffer* b : {&header_, &frame_, &surfaces_, &iors_, &reflectance_, &ghosts_, &items_, &counters_,
                            &coarse_, &vertices_, &plans_, &areas_, &draws_, &splat_, &statsCopies_[0],
@@ -466,7 +468,7 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
     const uint64_t g = uint64_t(config_.coarseGrid);
     timer.begin(cmd, "flare.pilot");
     if (!keepPlan && active) {
-        dispatchCompute(cmd, trace_, 0, groupsFor(uint64_t(ghostCount) * g * g), coarse_, false);
+        dispatchCompute(cmd, pilot_, 0, groupsFor(uint64_t(ghostCount) * g * g), coarse_, false);
         barrier(cmd, cs, rw, cs, rw);
     }
     timer.end(cmd);

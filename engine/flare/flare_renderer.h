@@ -180,7 +180,7 @@ private:
     std::vector<gpu::Buffer> retired_;   // smaller splat buffers an earlier recorded frame may still use
     gpu::Image aperture_;
     VkSampler sampler_ = VK_NULL_HANDLE;
-    gpu::Pipeline trace_, plan_, alloc_, area_, splatPass_, splatDisc_, rasterAdd_, rasterGrid_, resolve_;
+    gpu::Pipeline trace_, pilot_, plan_, alloc_, area_, splatPass_, splatDisc_, rasterAdd_, rasterGrid_, resolve_;
 };
 
 } // namespace fl::flare
