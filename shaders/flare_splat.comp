@@ -104,18 +104,21 @@ float weightAt(vec3 l, vec3 thrCorner, vec3 relCorner, vec4 stop[3], vec2 stopC[
     return w;
 }
 
-// The sun's disc for a triangle small beside it, or on an edge of a ghost whose edges land as the disc: the
-// triangle's flux, cut at its centroid, spread over the ellipse. discR, discS > 0: the cuts take the disc's edge
-// profile of those half-widths, as the triangles of the ghost's edges around it do (FL_FLARE_DISC_WIDE_RAMP);
-// else ramps as wide as the values change across the triangle (about the share of it inside).
-void splatAsDisc(vec2 p[3], vec4 stop[3], vec2 stopC[3], vec3 relCorner, vec3 thrCorner, vec3 sdfCorner, float a2,
-                 float areaPx, float longest2, float flux, float discR, float discS) {
+// A triangle landing at its centroid, its flux cut there: as the sun's disc (spread: the ellipse around the
+// centroid) for a triangle small beside the disc or on an edge of a ghost whose edges land as the disc, else as
+// a point (its whole flux to the centroid's pixel, the softest ramps: spanR = spanS = 0). discR, discS > 0: the
+// cuts take the disc's edge profile of those half-widths, as the triangles of the ghost's edges around it do
+// (FL_FLARE_DISC_WIDE_RAMP); else ramps as wide as the values change across the triangle (about the share of it
+// inside). One call site in splatTriangle: llvmpipe runs every inlined copy of it (its aperture lookups, the
+// ellipse's loops) over all lanes, taken or not.
+void splatAtCentroid(vec2 p[3], vec4 stop[3], vec2 stopC[3], vec3 relCorner, vec3 thrCorner, vec3 sdfCorner, float a2,
+                     float areaPx, float longest2, float flux, float discR, float discS, bool spread) {
     float edgePx = sqrt(longest2);
     vec2 c = (p[0] + p[1] + p[2]) / 3.0;
     vec4 s = (stop[0] + stop[1] + stop[2]) / 3.0;
     vec2 sc = (stopC[0] + stopC[1] + stopC[2]) / 3.0;
     float spanR = 0.0, spanS = 0.0;
-    if (areaPx >= kFlareTinyAreaPx) {
+    if (spread && areaPx >= kFlareTinyAreaPx) {
         spanR = length(flareGradient(p[0], p[1], p[2], a2, relCorner)) * edgePx;
         spanS = length(flareGradient(p[0], p[1], p[2], a2, sdfCorner)) * edgePx;
     }
@@ -125,7 +128,14 @@ void splatAsDisc(vec2 p[3], vec4 stop[3], vec2 stopC[3], vec3 relCorner, vec3 th
     float w = (thrCorner.x + thrCorner.y + thrCorner.z) / 3.0 *
               (discR > 0.0 ? flareDiscEdge((1.0 - rel) / discR) : flareLensCut(rel, max(softR, spanR))) *
               (discS > 0.0 ? flareDiscEdge(-sdf / discS) : flareStopCut(sdf, max(softS, spanS)));
-    if (w > 0.0) depositDisc(c, flux * w, max(0.5, 0.5 * edgePx));
+    if (!(w > 0.0)) return;
+    if (kSunDisc && spread) {
+        depositDisc(c, flux * w, max(0.5, 0.5 * edgePx));
+        return;
+    }
+    ivec2 px = ivec2(floor(c));
+    if (any(lessThan(px, ivec2(0))) || any(greaterThanEqual(px, gSize))) return;
+    deposit(px, flux * w);
 }
 
 void splatTriangle(uint ids[3], float flux) {
@@ -150,72 +160,70 @@ void splatTriangle(uint ids[3], float flux) {
     vec2 e0 = p[1] - p[0], e1 = p[2] - p[1], e2 = p[0] - p[2];
     float longest2 = max(dot(e0, e0), max(dot(e1, e1), dot(e2, e2)));
     float softR = frame.ndcFromSensorMm.z, softS = frame.ndcFromSensorMm.w;
+    // How the triangle lands: walking its pixels, or at its centroid (as the disc or as a point) with the cuts'
+    // half-widths centreR, centreS (splatAtCentroid, called once below).
+    bool atCentroid = false, spread = false;
+    float centreR = 0.0, centreS = 0.0;
     if (kSunDisc && gDiscWhole) {
-        splatAsDisc(p, stop, stopC, relCorner, thrCorner, sdfCorner, a2, areaPx, longest2, flux, 0.0, 0.0);
-        return;
+        atCentroid = spread = true;
+    } else if (kSunDisc && gDisc && areaPx < kFlareTinyAreaPx) { // a point, its gradients all rounding: the disc's stop profile
+        atCentroid = spread = true;
+        centreS = gDiscWide ? 0.0 : gDiscLonger * gStopPerPx;
+    } else if (!(kSunDisc && gDisc) && (longest2 < kFlarePointEdgePx * kFlarePointEdgePx || areaPx < kFlareTinyAreaPx)) {
+        atCentroid = true; // a point: its whole flux, cut at its centroid with the softest ramps, to the centroid's pixel
     }
-    if (kSunDisc && gDisc && areaPx < kFlareTinyAreaPx) { // a point, its gradients all rounding: the disc's stop profile
-        float discS = gDiscWide ? 0.0 : gDiscLonger * gStopPerPx;
-        splatAsDisc(p, stop, stopC, relCorner, thrCorner, sdfCorner, a2, areaPx, longest2, flux, 0.0, discS);
-        return;
+    // Else the cuts over the triangle, and whether it lands at its centroid after all.
+    float wr = 0.0, ws = 0.0, discR = 0.0, discS = 0.0;
+    bool lensWhole = true, stopWhole = true;
+    if (!atCentroid) {
+        vec2 gradR = flareGradient(p[0], p[1], p[2], a2, relCorner), gradS = flareGradient(p[0], p[1], p[2], a2, sdfCorner);
+        wr = flareRampWidth(softR, gradR);
+        ws = flareRampWidth(softS, gradS);
+        // With the sun's disc, on a ghost whose edges take the disc's profile (not gDiscWide), the cut edges ramp
+        // over half-widths (value units) of the ellipse along the values' gradients (its support, sqrt(n . C n)
+        // times the gradient), at least half the pixel ramp. The stop's is scaled by the ghost's stop image as a
+        // whole, not the triangle's own gradient: a ramp as wide in stop radii on both sides of the edge moves as
+        // much light out as in, where a bundle compressed beyond the edge would take in more. The relative
+        // radius's is capped at FL_FLARE_DISC_WIDE_RAMP.
+        if (kSunDisc && gDisc && !gDiscWide) {
+            float g = length(gradR);
+            vec2 n = g > 0.0 ? gradR / g : vec2(1.0, 0.0);
+            discR = min(max(sqrt(max(0.0, dot(n, gDiscCov * n))) * g, 0.5 * wr), FL_FLARE_DISC_WIDE_RAMP);
+            g = length(gradS);
+            n = g > 0.0 ? gradS / g : vec2(1.0, 0.0);
+            discS = max(sqrt(max(0.0, dot(n, gDiscCov * n))) * gStopPerPx, 0.5 * ws);
+        }
+        // The cuts over the whole triangle. The relative radius is interpolated linearly: its corners bound it.
+        // The stop SDF (1-Lipschitz in stop coordinates, which are linear over the triangle) is within the
+        // triangle's widest stop-coordinate extent of its worst corner value.
+        float relLo = min(relCorner.x, min(relCorner.y, relCorner.z));
+        float relHi = max(relCorner.x, max(relCorner.y, relCorner.z));
+        if (lensCut(relLo, wr, discR) <= 0.0) return;
+        lensWhole = lensCut(relHi, wr, discR) >= 1.0;
+        float sdfLo = 1e30, sdfHi = -1e30, reach = 0.0;
+        for (int k = 0; k < 3; ++k) {
+            float v = sdfCorner[k]; // the tracer's flareStopSdf at the corner (FlareVertex.stopB.w)
+            sdfLo = min(sdfLo, v);
+            sdfHi = max(sdfHi, v);
+            vec4 ds = stop[(k + 1) % 3] - stop[k];
+            vec2 dc = stopC[(k + 1) % 3] - stopC[k];
+            reach = max(reach, max(length(ds.xy), gThrice ? max(length(ds.zw), length(dc)) : 0.0));
+        }
+        // One texel of bilinear filtering on top of the Lipschitz bound (the texture is not exactly the SDF).
+        reach += 2.0 * FL_FLARE_APERTURE_DOMAIN / float(textureSize(apertureSdf, 0).x);
+        if (stopCut(sdfLo - reach, ws, discS) <= 0.0) return;
+        stopWhole = stopCut(sdfHi + reach, ws, discS) >= 1.0;
+        bool cutFree = lensWhole && stopWhole;
+        // Small triangles land as the disc (their flux cut as their neighbours' on an edge), and so do those on
+        // the edges of a ghost whose edge ramps would be too wide (gDiscWide).
+        if (kSunDisc && gDisc && (longest2 < pow(FL_FLARE_DISC_SMALL_EDGE * gDiscShorter, 2.0) || (gDiscWide && !cutFree))) {
+            atCentroid = spread = true;
+            centreR = cutFree ? 0.0 : discR;
+            centreS = cutFree ? 0.0 : discS;
+        }
     }
-    if (!(kSunDisc && gDisc) && (longest2 < kFlarePointEdgePx * kFlarePointEdgePx || areaPx < kFlareTinyAreaPx)) {
-        // A point: its whole flux, cut at its centroid with the softest ramps, to the centroid's pixel.
-        vec2 c = (p[0] + p[1] + p[2]) / 3.0;
-        ivec2 px = ivec2(floor(c));
-        if (any(lessThan(px, ivec2(0))) || any(greaterThanEqual(px, size))) return;
-        vec4 s = (stop[0] + stop[1] + stop[2]) / 3.0;
-        vec2 sc = (stopC[0] + stopC[1] + stopC[2]) / 3.0;
-        float w = (thrCorner.x + thrCorner.y + thrCorner.z) / 3.0 *
-                  flareLensCut((relCorner.x + relCorner.y + relCorner.z) / 3.0, softR) *
-                  flareStopCut(flareStopSdf(apertureSdf, s, sc, gThrice), softS);
-        if (w > 0.0) deposit(px, flux * w);
-        return;
-    }
-    vec2 gradR = flareGradient(p[0], p[1], p[2], a2, relCorner), gradS = flareGradient(p[0], p[1], p[2], a2, sdfCorner);
-    float wr = flareRampWidth(softR, gradR);
-    float ws = flareRampWidth(softS, gradS);
-    // With the sun's disc, on a ghost whose edges take the disc's profile (not gDiscWide), the cut edges ramp
-    // over half-widths (value units) of the ellipse along the values' gradients (its support, sqrt(n . C n)
-    // times the gradient), at least half the pixel ramp. The stop's is scaled by the ghost's stop image as a
-    // whole, not the triangle's own gradient: a ramp as wide in stop radii on both sides of the edge moves as
-    // much light out as in, where a bundle compressed beyond the edge would take in more. The relative
-    // radius's is capped at FL_FLARE_DISC_WIDE_RAMP.
-    float discR = 0.0, discS = 0.0;
-    if (kSunDisc && gDisc && !gDiscWide) {
-        float g = length(gradR);
-        vec2 n = g > 0.0 ? gradR / g : vec2(1.0, 0.0);
-        discR = min(max(sqrt(max(0.0, dot(n, gDiscCov * n))) * g, 0.5 * wr), FL_FLARE_DISC_WIDE_RAMP);
-        g = length(gradS);
-        n = g > 0.0 ? gradS / g : vec2(1.0, 0.0);
-        discS = max(sqrt(max(0.0, dot(n, gDiscCov * n))) * gStopPerPx, 0.5 * ws);
-    }
-    // The cuts over the whole triangle. The relative radius is interpolated linearly: its corners bound it.
-    // The stop SDF (1-Lipschitz in stop coordinates, which are linear over the triangle) is within the
-    // triangle's widest stop-coordinate extent of its worst corner value.
-    float relLo = min(relCorner.x, min(relCorner.y, relCorner.z));
-    float relHi = max(relCorner.x, max(relCorner.y, relCorner.z));
-    if (lensCut(relLo, wr, discR) <= 0.0) return;
-    bool lensWhole = lensCut(relHi, wr, discR) >= 1.0;
-    float sdfLo = 1e30, sdfHi = -1e30, reach = 0.0;
-    for (int k = 0; k < 3; ++k) {
-        float v = sdfCorner[k]; // the tracer's flareStopSdf at the corner (FlareVertex.stopB.w)
-        sdfLo = min(sdfLo, v);
-        sdfHi = max(sdfHi, v);
-        vec4 ds = stop[(k + 1) % 3] - stop[k];
-        vec2 dc = stopC[(k + 1) % 3] - stopC[k];
-        reach = max(reach, max(length(ds.xy), gThrice ? max(length(ds.zw), length(dc)) : 0.0));
-    }
-    // One texel of bilinear filtering on top of the Lipschitz bound (the texture is not exactly the SDF).
-    reach += 2.0 * FL_FLARE_APERTURE_DOMAIN / float(textureSize(apertureSdf, 0).x);
-    if (stopCut(sdfLo - reach, ws, discS) <= 0.0) return;
-    bool stopWhole = stopCut(sdfHi + reach, ws, discS) >= 1.0;
-    bool cutFree = lensWhole && stopWhole;
-    // Small triangles land as the disc (their flux cut as their neighbours' on an edge), and so do those on the
-    // edges of a ghost whose edge ramps would be too wide (gDiscWide).
-    if (kSunDisc && gDisc && (longest2 < pow(FL_FLARE_DISC_SMALL_EDGE * gDiscShorter, 2.0) || (gDiscWide && !cutFree))) {
-        splatAsDisc(p, stop, stopC, relCorner, thrCorner, sdfCorner, a2, areaPx, longest2, flux,
-                    cutFree ? 0.0 : discR, cutFree ? 0.0 : discS);
+    if (atCentroid) {
+        splatAtCentroid(p, stop, stopC, relCorner, thrCorner, sdfCorner, a2, areaPx, longest2, flux, centreR, centreS, spread);
         return;
     }
     float perPx = flux / areaPx;
