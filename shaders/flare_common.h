@@ -23,6 +23,8 @@ layout(std430, set = 0, binding = 10) buffer AreaBuf { FlareAreaOut areas[]; };
 layout(std430, set = 0, binding = 11) buffer DrawBuf { uint draws[]; };       // 5 uints per ghost
 layout(std430, set = 0, binding = 12) buffer SplatBuf { uint splat[]; };   // flare_splat.comp
 layout(set = 0, binding = 13) uniform sampler2D apertureSdf;
+// The same table as packed half floats (entry e: half e % 2 of uint e / 2), read where kReflectanceHalf.
+layout(std140, set = 0, binding = 14) uniform ReflHalfBuf { uvec4 reflectanceHalf[FL_FLARE_REFLECTANCE_HALF_VEC4]; };
 
 const uint kNone = 0xffffffffu;
 
@@ -36,6 +38,9 @@ layout(constant_id = 1) const bool kSunDisc = true;
 // 0: the tracer leaves the throughput at 1 (no reflectance lookups: the pilot round only finds where the rays
 // pass, and the reflectance table's storage-buffer reads were a quarter of the trace on llvmpipe).
 layout(constant_id = 2) const bool kThroughput = true;
+// 1: the reflectance table is read from the half-float uniform buffer (it fits FL_FLARE_REFLECTANCE_HALF_VEC4 and
+// the device binds 64 KiB of uniforms): a gather on llvmpipe instead of the storage buffer's lane-by-lane loads.
+layout(constant_id = 3) const bool kReflectanceHalf = false;
 
 uint globalInvocation() {
     return (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * FL_FLARE_GROUP + gl_LocalInvocationIndex;
@@ -213,6 +218,12 @@ float surfaceReflectance(uint w, uint s, bool fromImageSide, float cosI) {
     uint base = ((w * header.counts.x + s) * 2u + (fromImageSide ? 1u : 0u)) * K;
     float f = clamp(cosI, 0.0, 1.0) * float(K - 1);
     uint i = min(uint(f), K - 2u);
+    if (kReflectanceHalf) {
+        uint e0 = base + i, e1 = e0 + 1u;
+        uint w0 = reflectanceHalf[e0 / 8u][(e0 / 2u) % 4u], w1 = reflectanceHalf[e1 / 8u][(e1 / 2u) % 4u];
+        vec2 h0 = unpackHalf2x16(w0), h1 = unpackHalf2x16(w1);
+        return mix((e0 & 1u) != 0u ? h0.y : h0.x, (e1 & 1u) != 0u ? h1.y : h1.x, f - float(i));
+    }
     return mix(reflectance[base + i], reflectance[base + i + 1u], f - float(i));
 }
 

@@ -23,6 +23,9 @@ using uvec4 = glm::uvec4;
 #define FL_FLARE_MAX_SURFACES 128
 #define FL_FLARE_GRID_SIZES 6      // entries of FlareLensHeader.gridN
 #define FL_FLARE_REFLECTANCE_SAMPLES 128 // per (wavelength, surface, side): R at cos = j / (samples - 1)
+// The reflectance table as half floats in a uniform buffer of this many uvec4 (64 KiB, 32768 entries) where it
+// fits and the device binds that much (flare_common.h kReflectanceHalf); else the float storage buffer.
+#define FL_FLARE_REFLECTANCE_HALF_VEC4 4096
 #define FL_FLARE_GROUP 64
 #define FL_FLARE_APERTURE_DOMAIN 1.25 // the aperture SDF texture covers [-1.25, 1.25]^2 stop radii
 // The splat pass's sums: for each wavelength a plane of pixels, each a 64-bit fixed-point pair of uints

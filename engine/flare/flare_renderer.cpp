@@ -43,16 +43,19 @@ const char* flareViewName(FlareView v) {
 
 namespace {
 
-constexpr uint32_t kComputeBindings = 14; // 0..12 buffers (12: the splat sums), 13 the aperture SDF
+constexpr uint32_t kComputeBindings = 15; // 0..12 buffers (12: the splat sums), 13 the aperture SDF, 14 the half table
 // The descriptor type of each of flare_common.h's bindings, for the layout and the writes alike: header,
 // frame, surfaces and indices are uniform buffers (llvmpipe reads a storage buffer lane by lane, a uniform
-// buffer with one load or a gather), the rest storage buffers, the last the aperture SDF.
+// buffer with one load or a gather), the rest storage buffers, then the aperture SDF and the reflectance table as
+// half floats (a uniform buffer).
 constexpr VkDescriptorType kComputeBindingTypes[kComputeBindings] = {
     VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
     VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
     VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
     VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-    VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER};
+    VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER};
+constexpr uint32_t kApertureBinding = 13, kReflectanceHalfBinding = 14;
+constexpr VkDeviceSize kReflectanceHalfBytes = FL_FLARE_REFLECTANCE_HALF_VEC4 * 16;
 // flare_resolve.frag's bindings: header, frame, the splat sums, counters.
 constexpr VkDescriptorType kResolveBindingTypes[4] = {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
                                                       VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER};
@@ -109,6 +112,8 @@ void FlareRenderer::init(const gpu::Context& ctx, const optics::Lens& lens, cons
     const uint64_t bindable = ctx.properties.limits.maxStorageBufferRange / sizeof(gpu::FlareVertex);
     capacity_ = uint32_t(std::min<uint64_t>({worst, config.maxVertices, bindable}));
     checkDeviceLimits(ctx, ghosts.size(), size_t(wavelengths));
+    useReflectanceHalf_ = upload_.reflectance.size() <= size_t(FL_FLARE_REFLECTANCE_HALF_VEC4) * 8 &&
+                          ctx.properties.limits.maxUniformBufferRange >= kReflectanceHalfBytes;
     createBuffers();
     createPipelines();
 }
@@ -178,6 +183,13 @@ void FlareRenderer::createBuffers() {
     iors.resize(FL_FLARE_MAX_SURFACES * FL_FLARE_MAX_WAVELENGTHS);
     iors_ = uploadBuffer(ctx, iors, kUniform);
     reflectance_ = uploadBuffer(ctx, upload_.reflectance, kStorage);
+    // The half-float copy (flare_common.h kReflectanceHalf), zeros where the table does not fit it.
+    std::vector<uint32_t> half(kReflectanceHalfBytes / sizeof(uint32_t), 0u);
+    if (useReflectanceHalf_)
+        for (size_t e = 0; e < upload_.reflectance.size(); e += 2)
+            half[e / 2] = glm::packHalf2x16(glm::vec2(upload_.reflectance[e],
+                                                      e + 1 < upload_.reflectance.size() ? upload_.reflectance[e + 1] : 0.0f));
+    reflectanceHalf_ = uploadBuffer(ctx, half, kUniform);
     ghosts_ = uploadBuffer(ctx, upload_.ghosts, kStorage);
     auto storage = [&](VkDeviceSize bytes, VkBufferUsageFlags extra = 0) {
         return gpu::createBuffer(ctx, std::max<VkDeviceSize>(bytes, 64),
@@ -224,11 +236,13 @@ void FlareRenderer::createPipelines() {
     std::string error;
     // flare_common.h's specialization constants: 0 the lens has aspheres, 1 the sun's disc is drawn (the splat
     // only: a point-sun pipeline and a disc one), 2 the tracer carries the throughput (all but the pilot round,
-    // which only finds where the rays pass).
+    // which only finds where the rays pass), 3 the reflectance table is read as half floats from its uniform
+    // buffer (where it fits).
     bool aspheres = false;
     for (const gpu::FlareSurface& s : upload_.surfaces) aspheres = aspheres || uint32_t(s.kind.x) == FL_SURFACE_ASPHERE;
     auto compute = [&](const char* name, gpu::Pipeline& out, bool disc = false, bool throughput = true) {
-        const std::vector<uint32_t> specialization = {aspheres ? 1u : 0u, disc ? 1u : 0u, throughput ? 1u : 0u};
+        const std::vector<uint32_t> specialization = {aspheres ? 1u : 0u, disc ? 1u : 0u, throughput ? 1u : 0u,
+                                                      useReflectanceHalf_ ? 1u : 0u};
         if (!gpu::createComputePipeline(ctx, name, cb, sizeof(gpu::FlarePush), out, error, specialization))
             throw std::runtime_error(std::string("flare: ") + error);
     };
@@ -308,7 +322,7 @@ void FlareRenderer::destroy() {
     for (gpu::Pipeline* p :
          {&trace_, &pilot_, &plan_, &alloc_, &area_, &splatPass_, &splatDisc_, &rasterAdd_, &rasterGrid_, &resolve_})
         gpu::destroyPipeline(ctx, *p);
-    for (gpu::Buffer* b : {&header_, &frame_, &surfaces_, &iors_, &reflectance_, &ghosts_, &items_, &counters_,
+    for (gpu::Buffer* b : {&header_, &frame_, &surfaces_, &iors_, &reflectance_, &reflectanceHalf_, &ghosts_, &items_, &counters_,
                            &coarse_, &vertices_, &plans_, &areas_, &draws_, &splat_, &statsCopies_[0],
                            &statsCopies_[1]})
         gpu::destroyBuffer(ctx, *b);
@@ -336,17 +350,22 @@ void FlareRenderer::barrier(VkCommandBuffer cmd, VkPipelineStageFlags2 src, VkAc
 void FlareRenderer::dispatchCompute(VkCommandBuffer cmd, const gpu::Pipeline& p, uint32_t mode, uint32_t groups,
                                     const gpu::Buffer& vertexBuffer, bool indirect) {
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
-    const gpu::Buffer* buffers[kComputeBindings - 1] = {&header_, &frame_, &surfaces_, &iors_,        &reflectance_,
-                                                        &ghosts_, &items_, &counters_, &vertexBuffer, &plans_,
-                                                        &areas_,  &draws_, &splat_};
-    VkDescriptorBufferInfo infos[kComputeBindings - 1];
+    const gpu::Buffer* buffers[kApertureBinding] = {&header_, &frame_, &surfaces_, &iors_,        &reflectance_,
+                                                    &ghosts_, &items_, &counters_, &vertexBuffer, &plans_,
+                                                    &areas_,  &draws_, &splat_};
+    VkDescriptorBufferInfo infos[kApertureBinding + 1];
     std::vector<VkWriteDescriptorSet> writes;
-    for (uint32_t i = 0; i < kComputeBindings - 1; ++i) {
+    for (uint32_t i = 0; i < kApertureBinding; ++i) {
         infos[i] = {buffers[i]->buffer, 0, VK_WHOLE_SIZE};
         writes.push_back(gpu::writeBuffer(i, kComputeBindingTypes[i], &infos[i]));
     }
     VkDescriptorImageInfo image{sampler_, aperture_.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    writes.push_back(gpu::writeImage(kComputeBindings - 1, kComputeBindingTypes[kComputeBindings - 1], &image));
+    writes.push_back(gpu::writeImage(kApertureBinding, kComputeBindingTypes[kApertureBinding], &image));
+    // Bound within the device's range also where the table did not fit it (the shader then never reads it).
+    infos[kApertureBinding] = {reflectanceHalf_.buffer, 0,
+                               std::min<VkDeviceSize>(kReflectanceHalfBytes, ctx_->properties.limits.maxUniformBufferRange)};
+    writes.push_back(gpu::writeBuffer(kReflectanceHalfBinding, kComputeBindingTypes[kReflectanceHalfBinding],
+                                      &infos[kApertureBinding]));
     gpu::pushDescriptors(*ctx_, cmd, p, writes);
     gpu::FlarePush push{glm::uvec4(mode, 0u, 0u, 0u)};
     vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);

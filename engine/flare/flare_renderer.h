@@ -105,6 +105,9 @@ public:
     void init(const gpu::Context& ctx, const optics::Lens& lens, const FlareConfig& config);
     void destroy();
     bool initialised() const { return ctx_ != nullptr; }
+    // The tracer reads the reflectance table as half floats from a uniform buffer (it fits there), else as floats
+    // from a storage buffer.
+    bool readsReflectanceHalf() const { return useReflectanceHalf_; }
     // Records the pass; `target` in COLOR_ATTACHMENT_OPTIMAL, left so.
     void record(VkCommandBuffer cmd, VkImageView target, VkExtent2D extent, const FlareFrameInput& input,
                 gpu::GpuTimer& timer);
@@ -170,9 +173,10 @@ private:
     FlareConfig config_;
     LensUpload upload_;
     uint32_t capacity_ = 0;
-    gpu::Buffer header_, frame_, surfaces_, iors_, reflectance_, ghosts_, items_, counters_, coarse_, vertices_,
+    gpu::Buffer header_, frame_, surfaces_, iors_, reflectance_, reflectanceHalf_, ghosts_, items_, counters_, coarse_, vertices_,
         plans_, areas_, draws_;
     gpu::Buffer splat_;                  // the splat pass's sums for the target size of the last frames
+    bool useReflectanceHalf_ = false;    // the tracer reads reflectanceHalf_ (flare_common.h kReflectanceHalf)
     // Device limits (init): what one storage buffer may bind, and the device-local memory the other flare
     // buffers leave; sums past either are not made (the triangle raster draws the beauty, said once).
     VkDeviceSize storageLimit_ = 0, memoryLeft_ = 0;

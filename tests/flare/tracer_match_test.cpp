@@ -118,5 +118,55 @@ TEST_F(FlareTracerMatch, OtusExtendedAspheres) {
 }
 TEST_F(FlareTracerMatch, DoubleGauss) { check("lenses/dgauss-50mm.lens", 5.0, {"9,5", "5,4"}); }
 
+// The throughput (the product of the coatings' R and T along the path) against the CPU tracer's exact
+// reflectance, from either table the GPU reads: the half floats of the uniform buffer (3 wavelengths of the
+// Nikon fit it) and the float storage buffer (7 do not). Both interpolate 128 samples in cos. (The narrow
+// ghost 6,5 of this lens is left out: from either table alike its throughput is up to 1.7% of its largest off
+// the CPU's, a difference not of the tables' precision, not yet explained; docs/PERFORMANCE.md.)
+TEST_F(FlareTracerMatch, ThroughputMatchesTheCpuTracerFromEitherReflectanceTable) {
+    const optics::Lens lens = repoLens("lenses/nikon-28-75mm.lens");
+    const std::vector<std::string> labels = {"3,1", "19,14", "14,9"};
+    std::vector<optics::Ghost> ghosts;
+    for (const std::string& l : labels) ghosts.push_back(ghost(lens, l));
+    for (int wavelengths : {3, 7}) {
+        flare::FlareRenderer renderer;
+        renderer.init(ctx, lens, sensorConfig(16, wavelengths, ghosts));
+        EXPECT_EQ(renderer.readsReflectanceHalf(), wavelengths == 3);
+        const glm::dvec3 light = flare::lightFromSunAngles(10.0, 0.0);
+        flare::renderSensorImage(ctx, renderer, light, 64, 0);
+        const std::vector<double> lambdas = optics::spectralSamples(wavelengths).wavelengthsNm;
+        const double entranceZ = flare::entrancePlaneZMm(renderer.lens());
+        for (size_t g = 0; g < ghosts.size(); ++g) {
+            const std::vector<optics::PathStep> path = optics::ghostPath(renderer.lens(), ghosts[g]);
+            for (int w = 0; w < wavelengths; ++w) {
+                const flare::FlareRenderer::FineGrid grid = renderer.readFineGrid(int(g), w);
+                const optics::TraceContext tc = optics::makeTraceContext(renderer.lens(), lambdas[size_t(w)]);
+                int compared = 0;
+                double worst = 0.0, peak = 0.0;
+                std::vector<std::pair<double, double>> pairs; // (GPU, CPU)
+                for (int j = 0; j < grid.n; ++j)
+                    for (int i = 0; i < grid.n; ++i) {
+                        const gpu::FlareVertex& v = grid.vertices[size_t(j * grid.n + i)];
+                        const double x = grid.box.x + (grid.box.z - grid.box.x) * i / (grid.n - 1);
+                        const double y = grid.box.y + (grid.box.w - grid.box.y) * j / (grid.n - 1);
+                        const optics::TraceResult r = optics::tracePath(tc, path, optics::Ray{{x, y, entranceZ}, light});
+                        if (!(v.sensor.w > 0.5f) || !r.ok() || r.maxRelativeRadius > 1.0 || !(r.throughput > 0.0)) continue;
+                        ++compared;
+                        pairs.emplace_back(double(v.stopB.z), r.throughput);
+                        peak = std::max(peak, r.throughput);
+                    }
+                // Against the grid's largest throughput: where a coating's R passes near zero (its design
+                // wavelength) a small absolute error of the table's linear interpolation is a large relative one.
+                for (const auto& [gpuT, cpuT] : pairs) worst = std::max(worst, std::abs(gpuT - cpuT) / peak);
+                std::printf("%d wavelengths, ghost %s w%d: %d rays, worst throughput off by %.2g of the largest\n",
+                            wavelengths, labels[g].c_str(), w, compared, worst);
+                EXPECT_GT(compared, grid.n * grid.n / 8) << labels[g] << " w" << w;
+                EXPECT_LT(worst, 2e-3) << labels[g] << " w" << w;
+            }
+        }
+        renderer.destroy();
+    }
+}
+
 } // namespace
 } // namespace fl::test
