@@ -14,6 +14,19 @@
 namespace fl::test {
 namespace {
 
+// Every vertex of a fine grid with the CPU tracer's result for the same entrance point (x, y).
+template <class F>
+void forEachGridRay(const flare::FlareRenderer::FineGrid& grid, const optics::TraceContext& tc,
+                    const std::vector<optics::PathStep>& path, const glm::dvec3& light, double entranceZ, F&& f) {
+    for (int j = 0; j < grid.n; ++j)
+        for (int i = 0; i < grid.n; ++i) {
+            const gpu::FlareVertex& v = grid.vertices[size_t(j * grid.n + i)];
+            const double x = grid.box.x + (grid.box.z - grid.box.x) * i / (grid.n - 1);
+            const double y = grid.box.y + (grid.box.w - grid.box.y) * j / (grid.n - 1);
+            f(i, j, x, y, v, optics::tracePath(tc, path, optics::Ray{{x, y, entranceZ}, light}));
+        }
+}
+
 class FlareTracerMatch : public GpuTest {
 protected:
     void check(const std::string& lensPath, double sunXDeg, const std::vector<std::string>& labels,
@@ -41,31 +54,27 @@ protected:
                 const optics::TraceContext tc = optics::makeTraceContext(renderer.lens(), lambdas[size_t(w)]);
                 int disagree = 0, disagreeOutside = 0, compared = 0;
                 double worstMm = 0.0, worstRelative = 0.0, worstInsideMm = 0.0;
-                for (int j = 0; j < grid.n; ++j)
-                    for (int i = 0; i < grid.n; ++i) {
-                        const gpu::FlareVertex& v = grid.vertices[size_t(j * grid.n + i)];
-                        const double x = grid.box.x + (grid.box.z - grid.box.x) * i / (grid.n - 1);
-                        const double y = grid.box.y + (grid.box.w - grid.box.y) * j / (grid.n - 1);
-                        const optics::TraceResult r = optics::tracePath(tc, path, optics::Ray{{x, y, entranceZ}, light});
-                        const bool gpuAlive = v.sensor.w > 0.5f;
-                        if (gpuAlive != r.ok()) {
-                            if (r.maxRelativeRadius > 1.0 && disagreeOutside < outsideSlack) {
-                                ++disagreeOutside;
-                                continue;
-                            }
-                            if (++disagree <= 3) // say which rays, for a failure's diagnosis
-                                std::printf("  ray (%d,%d) at %.4f,%.4f: GPU %s, CPU status %d at step %d, max reldist %.3f\n", i,
-                                            j, x, y, gpuAlive ? "arrives" : "lost", int(r.status), r.failedStep,
-                                            r.maxRelativeRadius);
-                            continue;
+                forEachGridRay(grid, tc, path, light, entranceZ, [&](int i, int j, double x, double y,
+                                                                     const gpu::FlareVertex& v, const optics::TraceResult& r) {
+                    const bool gpuAlive = v.sensor.w > 0.5f;
+                    if (gpuAlive != r.ok()) {
+                        if (r.maxRelativeRadius > 1.0 && disagreeOutside < outsideSlack) {
+                            ++disagreeOutside;
+                            return;
                         }
-                        if (!r.ok()) continue;
-                        ++compared;
-                        const double offsetMm = glm::length(glm::dvec2(v.sensor.x, v.sensor.y) -
-                                                            glm::dvec2(r.ray.position.x, r.ray.position.y));
-                        if (offsetMm > worstMm) worstMm = offsetMm, worstRelative = r.maxRelativeRadius;
-                        if (r.maxRelativeRadius <= 1.0) worstInsideMm = std::max(worstInsideMm, offsetMm);
+                        if (++disagree <= 3) // say which rays, for a failure's diagnosis
+                            std::printf("  ray (%d,%d) at %.4f,%.4f: GPU %s, CPU status %d at step %d, max reldist %.3f\n", i,
+                                        j, x, y, gpuAlive ? "arrives" : "lost", int(r.status), r.failedStep,
+                                        r.maxRelativeRadius);
+                        return;
                     }
+                    if (!r.ok()) return;
+                    ++compared;
+                    const double offsetMm = glm::length(glm::dvec2(v.sensor.x, v.sensor.y) -
+                                                        glm::dvec2(r.ray.position.x, r.ray.position.y));
+                    if (offsetMm > worstMm) worstMm = offsetMm, worstRelative = r.maxRelativeRadius;
+                    if (r.maxRelativeRadius <= 1.0) worstInsideMm = std::max(worstInsideMm, offsetMm);
+                });
                 std::printf("%s %g deg ghost %s w%d: %d (+%d outside an aperture) of %d rays disagree on arriving, "
                             "worst sensor offset %.2g mm (a ray of max reldist %.3f)\n",
                             lensPath.c_str(), sunXDeg, labels[g].c_str(), w, disagree, disagreeOutside, grid.n * grid.n,
@@ -144,17 +153,13 @@ TEST_F(FlareTracerMatch, ThroughputMatchesTheCpuTracerFromEitherReflectanceTable
                 int compared = 0;
                 double worst = 0.0, peak = 0.0;
                 std::vector<std::pair<double, double>> pairs; // (GPU, CPU)
-                for (int j = 0; j < grid.n; ++j)
-                    for (int i = 0; i < grid.n; ++i) {
-                        const gpu::FlareVertex& v = grid.vertices[size_t(j * grid.n + i)];
-                        const double x = grid.box.x + (grid.box.z - grid.box.x) * i / (grid.n - 1);
-                        const double y = grid.box.y + (grid.box.w - grid.box.y) * j / (grid.n - 1);
-                        const optics::TraceResult r = optics::tracePath(tc, path, optics::Ray{{x, y, entranceZ}, light});
-                        if (!(v.sensor.w > 0.5f) || !r.ok() || r.maxRelativeRadius > 1.0 || !(r.throughput > 0.0)) continue;
-                        ++compared;
-                        pairs.emplace_back(double(v.stopB.z), r.throughput);
-                        peak = std::max(peak, r.throughput);
-                    }
+                forEachGridRay(grid, tc, path, light, entranceZ, [&](int, int, double, double,
+                                                                     const gpu::FlareVertex& v, const optics::TraceResult& r) {
+                    if (!(v.sensor.w > 0.5f) || !r.ok() || r.maxRelativeRadius > 1.0 || !(r.throughput > 0.0)) return;
+                    ++compared;
+                    pairs.emplace_back(double(v.stopB.z), r.throughput);
+                    peak = std::max(peak, r.throughput);
+                });
                 // Against the grid's largest throughput: where a coating's R passes near zero (its design
                 // wavelength) a small absolute error of the table's linear interpolation is a large relative one.
                 for (const auto& [gpuT, cpuT] : pairs) worst = std::max(worst, std::abs(gpuT - cpuT) / peak);
