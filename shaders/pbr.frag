@@ -7,6 +7,24 @@
 layout(set = 0, binding = 0) uniform Frame { FrameConstants frame; };
 layout(set = 0, binding = 1) readonly buffer Materials { GpuMaterial materials[]; };
 layout(set = 0, binding = 2) readonly buffer Lights { GpuLight lights[]; };
+// The same tables as uniform buffers (their first FL_UNIFORM_MATERIALS and FL_UNIFORM_LIGHTS entries), read
+// where the scene's fit (kUniformTables, set by engine/render/renderer.cpp): llvmpipe reads a storage buffer
+// lane by lane, a uniform buffer with one load (the material index is uniform) or a gather.
+layout(std140, set = 0, binding = 9) uniform MaterialsUniform { GpuMaterial materialsU[FL_UNIFORM_MATERIALS]; };
+layout(std140, set = 0, binding = 10) uniform LightsUniform { GpuLight lightsU[FL_UNIFORM_LIGHTS]; };
+layout(constant_id = 0) const bool kUniformTables = false;
+#define MATERIAL(mi, member) (kUniformTables ? materialsU[mi].member : materials[mi].member)
+#define LIGHT(i, member) (kUniformTables ? lightsU[i].member : lights[i].member)
+// Member by member: the two blocks' structs are distinct SPIR-V types, which one variable cannot hold.
+GpuLight lightAt(int i) {
+    GpuLight l;
+    l.positionType = LIGHT(i, positionType);
+    l.directionRange = LIGHT(i, directionRange);
+    l.intensity = LIGHT(i, intensity);
+    l.cone = LIGHT(i, cone);
+    l.axisXWorld = LIGHT(i, axisXWorld);
+    return l;
+}
 layout(set = 0, binding = 3) uniform sampler2DShadow shadowMap;
 layout(set = 0, binding = 4) uniform sampler2D dfgLut;
 layout(set = 0, binding = 5) uniform sampler2D prefiltered;
@@ -28,7 +46,7 @@ vec4 sampleSlot(uint mi, float image, float samplerIndex, int slot, vec4 fallbac
     if (image < 0.0)
         return fallback;
     vec3 uv = vec3(inUv, 1.0);
-    vec2 t = vec2(dot(materials[mi].uvTransform[2 * slot].xyz, uv), dot(materials[mi].uvTransform[2 * slot + 1].xyz, uv));
+    vec2 t = vec2(dot(MATERIAL(mi, uvTransform[2 * slot]).xyz, uv), dot(MATERIAL(mi, uvTransform[2 * slot + 1]).xyz, uv));
     return texture(sampler2D(images[int(image)], samplers[int(samplerIndex)]), t);
 }
 
@@ -78,11 +96,11 @@ float iesCandelaScale(GpuLight light, vec3 toLight) {
 
 void main() {
     const uint mi = push.indices.y;
-    const vec4 baseColorFactor = materials[mi].baseColorFactor;
-    const vec4 params = materials[mi].params;
-    const vec4 params2 = materials[mi].params2;
-    const vec4 textures = materials[mi].textures;
-    const vec4 samplerIds = materials[mi].samplers;
+    const vec4 baseColorFactor = MATERIAL(mi, baseColorFactor);
+    const vec4 params = MATERIAL(mi, params);
+    const vec4 params2 = MATERIAL(mi, params2);
+    const vec4 textures = MATERIAL(mi, textures);
+    const vec4 samplerIds = MATERIAL(mi, samplers);
     vec4 base = baseColorFactor * sampleSlot(mi, textures.x, samplerIds.x, 0, vec4(1.0));
     if (int(params2.x) == FL_ALPHA_MASK && base.a < params.w)
         discard;
@@ -115,9 +133,9 @@ void main() {
     int shadowLight = int(frame.lighting.w) - 1;
     float sunVisibility = 1.0;
     if (shadowLight >= 0)
-        sunVisibility = sunShadow(inPositionWorld, normalize(inNormalWorld), -lights[shadowLight].directionRange.xyz);
+        sunVisibility = sunShadow(inPositionWorld, normalize(inNormalWorld), -LIGHT(shadowLight, directionRange).xyz);
     for (int i = 0; i < lightCount; ++i) {
-        GpuLight light = lights[i];
+        GpuLight light = lightAt(i);
         int type = int(light.positionType.w);
         vec3 l;
         float attenuation = 1.0;
@@ -172,7 +190,7 @@ void main() {
         float ao = sampleSlot(mi, textures.w, samplerIds.w, 3, vec4(1.0)).r;
         ambientTerm *= mix(1.0, ao, params2.z);
     }
-    vec3 emission = materials[mi].emissive.rgb * sampleSlot(mi, materials[mi].textures2.x, materials[mi].samplers2.x, 4, vec4(1.0)).rgb * frame.display.x;
+    vec3 emission = MATERIAL(mi, emissive).rgb * sampleSlot(mi, MATERIAL(mi, textures2).x, MATERIAL(mi, samplers2).x, 4, vec4(1.0)).rgb * frame.display.x;
 
     int layer = int(frame.display.z);
     vec3 color = directDiffuse + directSpecular + ambientTerm + emission;

@@ -88,6 +88,11 @@ struct GpuMaterial {
     vec4 uvTransform[10];        // slot s: rows 2s and 2s+1 (base, mr, normal, occlusion, emissive)
 };
 FL_CHECK_SIZE(GpuMaterial, 18 * 16);
+// The scene shader reads its materials and lights from uniform buffers of these many entries where the scene
+// has no more (36 KB and 20 KB: within the 64 KB a uniform buffer binds on lavapipe and NVIDIA), from the
+// storage buffers otherwise (pbr.frag's kUniformTables).
+#define FL_UNIFORM_MATERIALS 128
+#define FL_UNIFORM_LIGHTS 256
 
 // Per drawn primitive, in a storage buffer indexed by ScenePush.indices.x.
 struct GpuDraw {

@@ -11,6 +11,22 @@
 
 namespace fl::gpu {
 
+namespace {
+
+// 32-bit specialization constants, constant_id 0, 1, ... in order; `entries` holds the map the info points at.
+// Null when there are none.
+const VkSpecializationInfo* specializationInfo(const std::vector<uint32_t>& values,
+                                               std::vector<VkSpecializationMapEntry>& entries,
+                                               VkSpecializationInfo& info) {
+    entries.clear();
+    for (uint32_t i = 0; i < values.size(); ++i)
+        entries.push_back({i, i * uint32_t(sizeof(uint32_t)), sizeof(uint32_t)});
+    info = {uint32_t(entries.size()), entries.data(), values.size() * sizeof(uint32_t), values.data()};
+    return values.empty() ? nullptr : &info;
+}
+
+} // namespace
+
 VkShaderModule loadShaderModule(const Context& ctx, const std::string& name, std::string& error) {
     std::filesystem::path path = shaderDir() / (name + ".spv");
     std::ifstream in(path, std::ios::binary);
@@ -75,8 +91,10 @@ bool createGraphicsPipeline(const Context& ctx, const GraphicsPipelineDesc& desc
     std::array<VkPipelineShaderStageCreateInfo, 2> stages{};
     stages[0] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_VERTEX_BIT, vs,
                  "main", nullptr};
+    std::vector<VkSpecializationMapEntry> entries;
+    VkSpecializationInfo spec{};
     stages[1] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_FRAGMENT_BIT, fs,
-                 "main", nullptr};
+                 "main", specializationInfo(desc.fragmentSpecialization, entries, spec)};
     VkPipelineVertexInputStateCreateInfo vertexInput{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
     VkVertexInputBindingDescription vertexBinding{0, desc.vertexStride, VK_VERTEX_INPUT_RATE_VERTEX};
     if (desc.vertexStride) {
@@ -176,13 +194,10 @@ bool createComputePipeline(const Context& ctx, const std::string& shader,
     p.bindPoint = VK_PIPELINE_BIND_POINT_COMPUTE;
     createLayout(ctx, bindings, pushConstantBytes, VK_SHADER_STAGE_COMPUTE_BIT, p);
     std::vector<VkSpecializationMapEntry> entries;
-    for (uint32_t i = 0; i < specialization.size(); ++i)
-        entries.push_back({i, i * uint32_t(sizeof(uint32_t)), sizeof(uint32_t)});
-    VkSpecializationInfo spec{uint32_t(entries.size()), entries.data(), specialization.size() * sizeof(uint32_t),
-                              specialization.data()};
+    VkSpecializationInfo spec{};
     VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
     info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_COMPUTE_BIT, cs,
-                  "main", specialization.empty() ? nullptr : &spec};
+                  "main", specializationInfo(specialization, entries, spec)};
     info.layout = p.layout;
     VkResult result = vkCreateComputePipelines(ctx.device, VK_NULL_HANDLE, 1, &info, nullptr, &p.pipeline);
     vkDestroyShaderModule(ctx.device, cs, nullptr);

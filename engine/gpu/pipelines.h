@@ -39,6 +39,8 @@ struct GraphicsPipelineDesc {
     bool depthBias = false;                             // slope-scaled bias (shadow maps)
     bool depthClamp = false;
     bool dynamicCullMode = false;                       // vkCmdSetCullMode before each draw
+    // The fragment shader's 32-bit specialization constants, constant_id 0, 1, ...
+    std::vector<uint32_t> fragmentSpecialization;
 };
 
 // Reads <shaderDir>/<name>.spv. Returns VK_NULL_HANDLE and sets `error` when missing or invalid.

@@ -265,8 +265,12 @@ void uploadScene(const gpu::Context& ctx, const scene::Scene& scene, const Envir
         materials.push_back(toGpu(m, map));
     materials.push_back(toGpu(scene::Material{}, map));
     const uint32_t defaultMaterial = uint32_t(materials.size() - 1);
+    const VkDeviceSize uniformBytes = std::max(FL_UNIFORM_MATERIALS * sizeof(gpu::GpuMaterial), FL_UNIFORM_LIGHTS * sizeof(gpu::GpuLight));
+    out.uniformTables = materials.size() <= FL_UNIFORM_MATERIALS && scene.lights.size() <= FL_UNIFORM_LIGHTS &&
+                        ctx.properties.limits.maxUniformBufferRange >= uniformBytes;
+    materials.resize(std::max<size_t>(materials.size(), FL_UNIFORM_MATERIALS)); // the uniform binding's range
     out.materials = gpu::createDeviceBufferWithData(ctx, materials.data(), materials.size() * sizeof(gpu::GpuMaterial),
-                                                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+                                                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
 
     std::vector<gpu::GpuDraw> drawData;
     for (const scene::MeshInstance& inst : scene.instances) {
@@ -304,9 +308,10 @@ void uploadScene(const gpu::Context& ctx, const scene::Scene& scene, const Envir
             x = glm::normalize(glm::vec3(scene.nodes[l.node].worldFromNode[0]));
         out.lightAxisX.push_back(x);
     }
-    size_t lightBytes = std::max<size_t>(1, scene.lights.size()) * sizeof(gpu::GpuLight);
+    size_t lightBytes = std::max<size_t>(FL_UNIFORM_LIGHTS, scene.lights.size()) * sizeof(gpu::GpuLight);
     for (gpu::Buffer& b : out.lightBuffers)
-        b = gpu::createBuffer(ctx, lightBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, gpu::MemoryKind::HostVisible);
+        b = gpu::createBuffer(ctx, lightBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                              gpu::MemoryKind::HostVisible);
     uploadIes(ctx, scene, out);
     uploadAmbient(ctx, environment, out);
 

@@ -33,6 +33,9 @@ struct GpuScene {
     VkDescriptorSet textureSet = VK_NULL_HANDLE;
     std::vector<SceneDraw> draws;
     std::array<gpu::Buffer, gpu::FrameLoop::kFramesInFlight> lightBuffers;
+    // The materials and lights fit the scene shader's uniform buffers (FL_UNIFORM_MATERIALS, FL_UNIFORM_LIGHTS
+    // and the device's maxUniformBufferRange); both tables are padded to at least those sizes either way.
+    bool uniformTables = false;
     gpu::Image iesArray;
     gpu::Image dfgLut;
     gpu::Image prefiltered;

@@ -120,11 +120,16 @@ bool Renderer::buildPipelines(Pipelines& out, std::string& error) {
                     binding(5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT),
                     binding(6, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT),
                     binding(7, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT),
-                    binding(8, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT)};
+                    binding(8, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT),
+                    binding(9, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT),
+                    binding(10, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT)};
     pbr.extraSetLayouts = {textureSetLayout_};
+    pbr.fragmentSpecialization = {1u}; // pbr.frag's kUniformTables
     GraphicsPipelineDesc pbrBlend = pbr;
     pbrBlend.depthWrite = false;
     pbrBlend.blend = BlendMode::Alpha;
+    GraphicsPipelineDesc pbrStorage = pbr, pbrBlendStorage = pbrBlend;
+    pbrStorage.fragmentSpecialization = pbrBlendStorage.fragmentSpecialization = {0u};
     GraphicsPipelineDesc shadow;
     shadow.vertexShader = "shadow.vert";
     shadow.fragmentShader = "shadow.frag";
@@ -150,6 +155,8 @@ bool Renderer::buildPipelines(Pipelines& out, std::string& error) {
               createGraphicsPipeline(*ctx_, tonemap, p.tonemap, error) &&
               createGraphicsPipeline(*ctx_, pbr, p.pbr, error) &&
               createGraphicsPipeline(*ctx_, pbrBlend, p.pbrBlend, error) &&
+              createGraphicsPipeline(*ctx_, pbrStorage, p.pbrStorage, error) &&
+              createGraphicsPipeline(*ctx_, pbrBlendStorage, p.pbrBlendStorage, error) &&
               createGraphicsPipeline(*ctx_, shadow, p.shadow, error);
     if (!ok) {
         destroyPipelines(p);
@@ -165,6 +172,8 @@ void Renderer::destroyPipelines(Pipelines& p) {
     gpu::destroyPipeline(*ctx_, p.tonemap);
     gpu::destroyPipeline(*ctx_, p.pbr);
     gpu::destroyPipeline(*ctx_, p.pbrBlend);
+    gpu::destroyPipeline(*ctx_, p.pbrStorage);
+    gpu::destroyPipeline(*ctx_, p.pbrBlendStorage);
     gpu::destroyPipeline(*ctx_, p.shadow);
     gpu::destroyPipeline(*ctx_, p.overlay);
 }
@@ -299,6 +308,8 @@ void Renderer::recordSceneDraws(VkCommandBuffer cmd, VkDescriptorBufferInfo& ubo
     VkDescriptorBufferInfo shInfo{scene_->irradianceSh.buffer, 0, VK_WHOLE_SIZE};
     VkDescriptorImageInfo iesInfo{scene_->linearClamp, scene_->iesArray.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     VkDescriptorBufferInfo drawInfo{scene_->drawData.buffer, 0, VK_WHOLE_SIZE};
+    VkDescriptorBufferInfo materialUniform{scene_->materials.buffer, 0, FL_UNIFORM_MATERIALS * sizeof(gpu::GpuMaterial)};
+    VkDescriptorBufferInfo lightUniform{currentLights_, 0, FL_UNIFORM_LIGHTS * sizeof(gpu::GpuLight)};
     std::vector<VkWriteDescriptorSet> writes = {
         gpu::writeBuffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, &uboInfo),
         gpu::writeBuffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &materialInfo),
@@ -308,14 +319,18 @@ void Renderer::recordSceneDraws(VkCommandBuffer cmd, VkDescriptorBufferInfo& ubo
         gpu::writeImage(5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, &envInfo),
         gpu::writeBuffer(6, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, &shInfo),
         gpu::writeImage(7, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, &iesInfo),
-        gpu::writeBuffer(8, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &drawInfo)};
+        gpu::writeBuffer(8, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &drawInfo),
+        gpu::writeBuffer(9, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, &materialUniform),
+        gpu::writeBuffer(10, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, &lightUniform)};
     VkDeviceSize offset = 0;
     vkCmdBindVertexBuffers(cmd, 0, 1, &scene_->vertices.buffer, &offset);
     vkCmdBindIndexBuffer(cmd, scene_->indices.buffer, 0, VK_INDEX_TYPE_UINT32);
     // Opaque and masked first, then blended ones back to front.
     std::vector<const SceneDraw*> blended;
     for (int pass = 0; pass < 2; ++pass) {
-        const gpu::Pipeline& pipeline = pass == 0 ? pipelines_.pbr : pipelines_.pbrBlend;
+        const bool uniform = scene_->uniformTables;
+        const gpu::Pipeline& pipeline = pass == 0 ? (uniform ? pipelines_.pbr : pipelines_.pbrStorage)
+                                                  : (uniform ? pipelines_.pbrBlend : pipelines_.pbrBlendStorage);
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline.pipeline);
         gpu::pushDescriptors(*ctx_, cmd, pipeline, writes);
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline.layout, 1, 1, &scene_->textureSet, 0,

@@ -109,7 +109,9 @@ public:
 
 private:
     struct Pipelines {
-        gpu::Pipeline sky, mesh, tonemap, pbr, pbrBlend, shadow, overlay;
+        // pbr, pbrBlend: the materials and lights from uniform buffers (GpuScene::uniformTables); the *Storage
+        // pair from storage buffers, for scenes with more of them.
+        gpu::Pipeline sky, mesh, tonemap, pbr, pbrBlend, pbrStorage, pbrBlendStorage, shadow, overlay;
     };
     void recordShadows(VkCommandBuffer cmd, VkDescriptorBufferInfo& uboInfo);
     void recordSceneDraws(VkCommandBuffer cmd, VkDescriptorBufferInfo& uboInfo, const FrameSettings& settings);

@@ -30,8 +30,8 @@ std::string editedCopy(const std::string& name, const std::function<void(nlohman
     return path;
 }
 
-Rendered render(const std::string& path) {
-    return renderScene(path, 160, 120, [](render::FrameSettings& s) { s.exposure = 1.0 / (1.2 * std::exp2(15.0)); });
+Rendered render(const std::string& path, uint32_t width = 160, uint32_t height = 120) {
+    return renderScene(path, width, height, [](render::FrameSettings& s) { s.exposure = 1.0 / (1.2 * std::exp2(15.0)); });
 }
 
 bool lit(const Rendered& r, uint32_t x, uint32_t y) { return r.at(x, y, 0) + r.at(x, y, 1) + r.at(x, y, 2) > 1e-4f; }
@@ -53,10 +53,15 @@ TEST(GltfSamples, EveryOneRendersCleanly) {
 }
 
 TEST(GltfSamples, AlphaMaskCutsOutWhatTheTextureSays) {
-    Rendered masked = render(sample("01_alpha_mask"));
+    // The quad's pixels: an opaque copy without the texture, so that every pixel of the quad is lit whatever the
+    // texture's colour there (its transparent texels are black). At 320 x 240 the texture (512 texels across) is
+    // minified about 4 times, so the mip level filters the alpha only mildly; the kept fraction measured 43% at
+    // 160 x 120, 40% at 320 x 240 and 39% at 1280 x 960 (the perspective weighs the near texels more).
+    Rendered masked = render(sample("01_alpha_mask"), 320, 240);
     Rendered opaque = render(editedCopy("01_alpha_mask", [](nlohmann::json& g) {
         g["materials"][0]["alphaMode"] = "OPAQUE";
-    }));
+        g["materials"][0]["pbrMetallicRoughness"].erase("baseColorTexture");
+    }), 320, 240);
     size_t quad = 0, kept = 0;
     for (uint32_t y = 0; y < masked.height; ++y)
         for (uint32_t x = 0; x < masked.width; ++x)
@@ -71,6 +76,8 @@ TEST(GltfSamples, AlphaMaskCutsOutWhatTheTextureSays) {
         above += tex.rgba8[i] / 255.0 >= 0.42;
     double textureFraction = double(above) / (tex.rgba8.size() / 4);
     double imageFraction = double(kept) / quad;
+    std::printf("alpha mask: %zu pixels of the quad, %.3f kept; %.3f of the texels at or above the cutoff\n", quad,
+                imageFraction, textureFraction);
     ASSERT_GT(quad, 500u);
     EXPECT_LT(imageFraction, 0.9) << "the mask removed pixels";
     // The quad is seen in perspective, so the fractions agree only roughly.

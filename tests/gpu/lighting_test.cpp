@@ -4,6 +4,7 @@
 // definition and the KHR_lights_punctual formulas (engine/scene/light_units.h), not from the renderer.
 #include "gpu/scene_render.h"
 #include "scene/light_units.h"
+#include "shared.h"
 #include "support/run_cli.h"
 
 #include <gtest/gtest.h>
@@ -151,6 +152,33 @@ TEST(LightUnits, ClampedFalloffDiffersExactlyAsOneOverDPlusEpsilonSquared) {
             double expected = scene::clampedAttenuation(h.r, epsilon) / scene::rangeAttenuation(h.r, 0.0);
             ASSERT_NEAR(ratio, expected, 0.01 * expected) << "r " << h.r;
         }
+}
+
+// The scene shader reads its materials and lights from uniform buffers where the scene has at most
+// FL_UNIFORM_MATERIALS and FL_UNIFORM_LIGHTS of them, from storage buffers past that (GpuScene::uniformTables).
+// Both give the analytic irradiance: 3 directional lights of lux / 3 with one material take the uniform tables,
+// 300 lights of lux / 300 with 131 materials (the plane uses the first) the storage ones.
+TEST(LightUnits, ManyLightsAndMaterialsGiveTheSameIrradianceFromStorageTables) {
+    const double lux = 10.0;
+    for (int lights : {3, FL_UNIFORM_LIGHTS + 44}) {
+        TestScene s;
+        s.materials.push_back(lambertMaterial());
+        if (lights > FL_UNIFORM_LIGHTS)
+            for (int m = 0; m < FL_UNIFORM_MATERIALS + 2; ++m) s.materials.push_back(lambertMaterial());
+        const nlohmann::json down = lookRotation({0, -1, 0}, {0, 0, -1});
+        for (int k = 0; k < lights; ++k) {
+            s.lights.push_back({{"type", "directional"}, {"intensity", lux / lights}});
+            s.extraNodes.push_back({{"translation", {0.0, kHeight, 0.0}}, {"rotation", down},
+                                    {"extensions", {{"KHR_lights_punctual", {{"light", k}}}}}});
+        }
+        s.extraNodes.push_back({{"translation", {0.0, kHeight, 0.0}}, {"rotation", down}, {"camera", 0}});
+        std::string path = writeScene(s, "many" + std::to_string(lights));
+        Rendered img = renderScene(path, 96, 64, [](render::FrameSettings& st) { st.shadows = false; });
+        ASSERT_EQ(img.validationMessages, 0u) << lights << " lights";
+        int checked = 0;
+        expectRadiance(img, [&](const PlaneHit&) { return kAlbedo * lux / M_PI; }, 0.01, &checked);
+        EXPECT_GT(checked, 20) << lights << " lights";
+    }
 }
 
 TEST(LightUnits, SunDiscLuminanceMatchesItsIlluminance) {
