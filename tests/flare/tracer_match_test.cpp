@@ -131,7 +131,8 @@ TEST_F(FlareTracerMatch, DoubleGauss) { check("lenses/dgauss-50mm.lens", 5.0, {"
 // reflectance, from either table the GPU reads: the half floats of the uniform buffer (3 wavelengths of the
 // Nikon fit it) and the float storage buffer (7 do not). Both interpolate 128 samples in cos. (The narrow
 // ghost 6,5 of this lens is left out: from either table alike its throughput is up to 1.7% of its largest off
-// the CPU's, a difference not of the tables' precision, not yet explained; docs/PERFORMANCE.md.)
+// the CPU's, from the tables' 128 samples in cos, too few where R(cos) is steep: with 1024 it comes within
+// 1.5e-4; docs/PERFORMANCE.md.)
 TEST_F(FlareTracerMatch, ThroughputMatchesTheCpuTracerFromEitherReflectanceTable) {
     const optics::Lens lens = repoLens("lenses/nikon-28-75mm.lens");
     const std::vector<std::string> labels = {"3,1", "19,14", "14,9"};
