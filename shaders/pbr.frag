@@ -37,16 +37,18 @@ layout(push_constant) uniform Push { ScenePush push; };
 layout(location = 0) in vec3 inPositionWorld;
 layout(location = 1) in vec3 inNormalWorld;
 layout(location = 2) in vec4 inTangentWorld;
-layout(location = 3) in vec2 inUv;
+layout(location = 3) in vec4 inUvSlots01; // the slots' texture coordinates (pbr.vert)
+layout(location = 4) in vec4 inUvSlots23;
+layout(location = 5) in vec2 inUvSlot4;
 layout(location = 0) out vec4 outColor;
 
 // The material stays in its buffer (read in place): a local copy with an indexed array would live in
 // scratch memory on some drivers (llvmpipe), which made this shader several times slower.
-vec4 sampleSlot(uint mi, float image, float samplerIndex, int slot, vec4 fallback) {
+vec4 sampleSlot(float image, float samplerIndex, int slot, vec4 fallback) {
     if (image < 0.0)
         return fallback;
-    vec3 uv = vec3(inUv, 1.0);
-    vec2 t = vec2(dot(MATERIAL(mi, uvTransform[2 * slot]).xyz, uv), dot(MATERIAL(mi, uvTransform[2 * slot + 1]).xyz, uv));
+    vec2 t = slot == 0 ? inUvSlots01.xy : slot == 1 ? inUvSlots01.zw : slot == 2 ? inUvSlots23.xy
+           : slot == 3 ? inUvSlots23.zw : inUvSlot4;
     return texture(sampler2D(images[int(image)], samplers[int(samplerIndex)]), t);
 }
 
@@ -101,10 +103,10 @@ void main() {
     const vec4 params2 = MATERIAL(mi, params2);
     const vec4 textures = MATERIAL(mi, textures);
     const vec4 samplerIds = MATERIAL(mi, samplers);
-    vec4 base = baseColorFactor * sampleSlot(mi, textures.x, samplerIds.x, 0, vec4(1.0));
+    vec4 base = baseColorFactor * sampleSlot(textures.x, samplerIds.x, 0, vec4(1.0));
     if (int(params2.x) == FL_ALPHA_MASK && base.a < params.w)
         discard;
-    vec4 mr = sampleSlot(mi, textures.y, samplerIds.y, 1, vec4(1.0));
+    vec4 mr = sampleSlot(textures.y, samplerIds.y, 1, vec4(1.0));
     float roughness = clamp(params.y * mr.g, 0.0, 1.0);
     float metallic = clamp(params.x * mr.b, 0.0, 1.0);
 
@@ -114,7 +116,7 @@ void main() {
     if (textures.z >= 0.0 && dot(inTangentWorld.xyz, inTangentWorld.xyz) > 0.0) {
         vec3 t = normalize(inTangentWorld.xyz - n * dot(n, inTangentWorld.xyz));
         vec3 b = cross(n, t) * (inTangentWorld.w < 0.0 ? -1.0 : 1.0);
-        vec3 tn = sampleSlot(mi, textures.z, samplerIds.z, 2, vec4(0.5, 0.5, 1.0, 1.0)).xyz * 2.0 - 1.0;
+        vec3 tn = sampleSlot(textures.z, samplerIds.z, 2, vec4(0.5, 0.5, 1.0, 1.0)).xyz * 2.0 - 1.0;
         tn.xy *= params2.y;
         n = normalize(mat3(t, b, n) * tn);
     }
@@ -187,10 +189,10 @@ void main() {
         vec3 dielectric = (vec3(1.0) - specDielectric) * base.rgb / kPi * irr + specDielectric * radiance;
         vec3 metal = specMetal * radiance;
         ambientTerm = mix(dielectric, metal, metallic) * mix(vec3(1.0), energyCompensation, 1.0);
-        float ao = sampleSlot(mi, textures.w, samplerIds.w, 3, vec4(1.0)).r;
+        float ao = sampleSlot(textures.w, samplerIds.w, 3, vec4(1.0)).r;
         ambientTerm *= mix(1.0, ao, params2.z);
     }
-    vec3 emission = MATERIAL(mi, emissive).rgb * sampleSlot(mi, MATERIAL(mi, textures2).x, MATERIAL(mi, samplers2).x, 4, vec4(1.0)).rgb * frame.display.x;
+    vec3 emission = MATERIAL(mi, emissive).rgb * sampleSlot(MATERIAL(mi, textures2).x, MATERIAL(mi, samplers2).x, 4, vec4(1.0)).rgb * frame.display.x;
 
     int layer = int(frame.display.z);
     vec3 color = directDiffuse + directSpecular + ambientTerm + emission;

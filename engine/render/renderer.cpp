@@ -113,7 +113,7 @@ bool Renderer::buildPipelines(Pipelines& out, std::string& error) {
                             {2, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 24},
                             {3, 0, VK_FORMAT_R32G32_SFLOAT, 40}};
     pbr.bindings = {binding(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, both),
-                    binding(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT),
+                    binding(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, both), // pbr.vert: the slots' UV transforms
                     binding(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT),
                     binding(3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT),
                     binding(4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT),
@@ -308,8 +308,13 @@ void Renderer::recordSceneDraws(VkCommandBuffer cmd, VkDescriptorBufferInfo& ubo
     VkDescriptorBufferInfo shInfo{scene_->irradianceSh.buffer, 0, VK_WHOLE_SIZE};
     VkDescriptorImageInfo iesInfo{scene_->linearClamp, scene_->iesArray.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     VkDescriptorBufferInfo drawInfo{scene_->drawData.buffer, 0, VK_WHOLE_SIZE};
-    VkDescriptorBufferInfo materialUniform{scene_->materials.buffer, 0, FL_UNIFORM_MATERIALS * sizeof(gpu::GpuMaterial)};
-    VkDescriptorBufferInfo lightUniform{currentLights_, 0, FL_UNIFORM_LIGHTS * sizeof(gpu::GpuLight)};
+    // The uniform tables' ranges, within what the device binds also where the scene reads the storage buffers
+    // (GpuScene::uniformTables false: the shader then never reads them).
+    const VkDeviceSize uniformRange = ctx_->properties.limits.maxUniformBufferRange;
+    VkDescriptorBufferInfo materialUniform{scene_->materials.buffer, 0,
+                                           std::min<VkDeviceSize>(FL_UNIFORM_MATERIALS * sizeof(gpu::GpuMaterial), uniformRange)};
+    VkDescriptorBufferInfo lightUniform{currentLights_, 0,
+                                        std::min<VkDeviceSize>(FL_UNIFORM_LIGHTS * sizeof(gpu::GpuLight), uniformRange)};
     std::vector<VkWriteDescriptorSet> writes = {
         gpu::writeBuffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, &uboInfo),
         gpu::writeBuffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &materialInfo),
@@ -327,8 +332,8 @@ void Renderer::recordSceneDraws(VkCommandBuffer cmd, VkDescriptorBufferInfo& ubo
     vkCmdBindIndexBuffer(cmd, scene_->indices.buffer, 0, VK_INDEX_TYPE_UINT32);
     // Opaque and masked first, then blended ones back to front.
     std::vector<const SceneDraw*> blended;
+    const bool uniform = scene_->uniformTables;
     for (int pass = 0; pass < 2; ++pass) {
-        const bool uniform = scene_->uniformTables;
         const gpu::Pipeline& pipeline = pass == 0 ? (uniform ? pipelines_.pbr : pipelines_.pbrStorage)
                                                   : (uniform ? pipelines_.pbrBlend : pipelines_.pbrBlendStorage);
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline.pipeline);

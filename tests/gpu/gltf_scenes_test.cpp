@@ -82,6 +82,19 @@ TEST(GltfSamples, AlphaMaskCutsOutWhatTheTextureSays) {
     EXPECT_LT(imageFraction, 0.9) << "the mask removed pixels";
     // The quad is seen in perspective, so the fractions agree only roughly.
     EXPECT_NEAR(imageFraction, textureFraction, 0.12);
+    // The same scene with more materials than the scene shader's uniform table holds (FL_UNIFORM_MATERIALS), so
+    // that it reads the storage buffers: the same mask, the same level of detail.
+    Rendered storage = render(editedCopy("01_alpha_mask", [](nlohmann::json& g) {
+        for (int i = 0; i < FL_UNIFORM_MATERIALS; ++i) g["materials"].push_back(g["materials"][0]);
+    }), 320, 240);
+    size_t keptStorage = 0, differ = 0;
+    for (uint32_t y = 0; y < masked.height; ++y)
+        for (uint32_t x = 0; x < masked.width; ++x) {
+            keptStorage += lit(opaque, x, y) && lit(storage, x, y);
+            differ += lit(masked, x, y) != lit(storage, x, y);
+        }
+    std::printf("alpha mask from the storage tables: %.3f kept, %zu pixels differ\n", double(keptStorage) / quad, differ);
+    EXPECT_LE(differ, quad / 200) << "the storage tables' path keeps the pixels the uniform tables' path keeps";
 }
 
 TEST(GltfSamples, BaseColourTextureIsVisible) {
