@@ -13,6 +13,13 @@ layout(set = 0, binding = 2) readonly buffer Lights { GpuLight lights[]; };
 layout(std140, set = 0, binding = 9) uniform MaterialsUniform { GpuMaterial materialsU[FL_UNIFORM_MATERIALS]; };
 layout(std140, set = 0, binding = 10) uniform LightsUniform { GpuLight lightsU[FL_UNIFORM_LIGHTS]; };
 layout(constant_id = 0) const bool kUniformTables = false;
+// What the pipeline's draws need (engine/render/renderer.cpp builds one pipeline per set in use): bit s of
+// kTextureSlots set where the draw's material has an image in slot s (0 base colour, 1 metallic-roughness,
+// 2 normal, 3 occlusion, 4 emissive), else the slot's fallback; kIesProfiles where a light of the scene has
+// an IES profile. llvmpipe runs both sides of every branch under a mask, so a texture read skipped at run time
+// still cost its sample: the outdoor scene's pass 71 -> 48 ms with both (docs/PERFORMANCE.md).
+layout(constant_id = 1) const uint kTextureSlots = 31u;
+layout(constant_id = 2) const bool kIesProfiles = true;
 #define MATERIAL(mi, member) (kUniformTables ? materialsU[mi].member : materials[mi].member)
 #define LIGHT(i, member) (kUniformTables ? lightsU[i].member : lights[i].member)
 // Member by member: the two blocks' structs are distinct SPIR-V types, which one variable cannot hold.
@@ -45,7 +52,7 @@ layout(location = 0) out vec4 outColor;
 // The material stays in its buffer (read in place): a local copy with an indexed array would live in
 // scratch memory on some drivers (llvmpipe), which made this shader several times slower.
 vec4 sampleSlot(float image, float samplerIndex, int slot, vec4 fallback) {
-    if (image < 0.0)
+    if ((kTextureSlots & (1u << uint(slot))) == 0u || image < 0.0)
         return fallback;
     vec2 t = slot == 0 ? inUvSlots01.xy : slot == 1 ? inUvSlots01.zw : slot == 2 ? inUvSlots23.xy
            : slot == 3 ? inUvSlots23.zw : inUvSlot4;
@@ -80,7 +87,7 @@ float sunShadow(vec3 p, vec3 n, vec3 l) {
 }
 
 float iesCandelaScale(GpuLight light, vec3 toLight) {
-    if (light.intensity.w < 0.0)
+    if (!kIesProfiles || light.intensity.w < 0.0)
         return 1.0;
     // Type C: vertical angle 0 along the light's direction (nadir), horizontal angle from its +X axis.
     vec3 fromLight = -toLight;
@@ -113,7 +120,7 @@ void main() {
     vec3 n = normalize(inNormalWorld);
     if (!gl_FrontFacing && params2.w > 0.5)
         n = -n;
-    if (textures.z >= 0.0 && dot(inTangentWorld.xyz, inTangentWorld.xyz) > 0.0) {
+    if ((kTextureSlots & 4u) != 0u && textures.z >= 0.0 && dot(inTangentWorld.xyz, inTangentWorld.xyz) > 0.0) {
         vec3 t = normalize(inTangentWorld.xyz - n * dot(n, inTangentWorld.xyz));
         vec3 b = cross(n, t) * (inTangentWorld.w < 0.0 ? -1.0 : 1.0);
         vec3 tn = sampleSlot(textures.z, samplerIds.z, 2, vec4(0.5, 0.5, 1.0, 1.0)).xyz * 2.0 - 1.0;

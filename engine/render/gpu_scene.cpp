@@ -5,6 +5,7 @@
 #include "scene/dfg.h"
 #include "scene/ibl.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -284,6 +285,11 @@ void uploadScene(const gpu::Context& ctx, const scene::Scene& scene, const Envir
             d.indexCount = prim.indexCount;
             d.firstVertex = prim.firstVertex;
             d.material = prim.material >= 0 ? uint32_t(prim.material) : defaultMaterial;
+            const gpu::GpuMaterial& g = materials[d.material];
+            const float slotImages[5] = {g.textures.x, g.textures.y, g.textures.z, g.textures.w, g.textures2.x};
+            for (uint32_t k = 0; k < 5; ++k)
+                if (slotImages[k] >= 0.0f)
+                    d.textureSlots |= 1u << k;
             const scene::Material* m = prim.material >= 0 ? &scene.materials[prim.material] : nullptr;
             d.doubleSided = m && m->doubleSided;
             d.blend = m && m->alphaMode == scene::AlphaMode::Blend;
@@ -302,6 +308,7 @@ void uploadScene(const gpu::Context& ctx, const scene::Scene& scene, const Envir
                                                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
 
     out.lights = scene.lights;
+    out.iesLights = std::any_of(scene.lights.begin(), scene.lights.end(), [](const scene::Light& l) { return l.ies >= 0; });
     for (const scene::Light& l : scene.lights) {
         glm::vec3 x(1, 0, 0);
         if (l.node >= 0 && size_t(l.node) < scene.nodes.size())

@@ -21,6 +21,7 @@ struct SceneDraw {
     bool mirrored = false, doubleSided = false, blend = false;
     glm::vec3 centerWorld{0.0f};
     uint32_t drawIndex = 0; // into GpuScene::drawData
+    uint32_t textureSlots = 0; // bit s: the material has an image in slot s (pbr.frag's kTextureSlots)
 };
 
 struct GpuScene {
@@ -36,6 +37,7 @@ struct GpuScene {
     // The materials and lights fit the scene shader's uniform buffers (FL_UNIFORM_MATERIALS, FL_UNIFORM_LIGHTS
     // and the device's maxUniformBufferRange); both tables are padded to at least those sizes either way.
     bool uniformTables = false;
+    bool iesLights = false; // a light has an IES profile (pbr.frag's kIesProfiles)
     gpu::Image iesArray;
     gpu::Image dfgLut;
     gpu::Image prefiltered;

@@ -73,6 +73,57 @@ void Renderer::destroy() {
     ctx_ = nullptr;
 }
 
+uint32_t Renderer::pbrVariantKey(bool blend, bool uniformTables, uint32_t textureSlots, bool ies) {
+    return (blend ? 1u : 0u) | (uniformTables ? 2u : 0u) | (ies ? 4u : 0u) | (textureSlots & 31u) << 3;
+}
+
+gpu::GraphicsPipelineDesc Renderer::pbrPipelineDesc(uint32_t key, VkDescriptorSetLayout textureSetLayout) {
+    using namespace gpu;
+    const VkShaderStageFlags both = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+    GraphicsPipelineDesc pbr;
+    pbr.vertexShader = "pbr.vert";
+    pbr.fragmentShader = "pbr.frag";
+    pbr.colorFormats = {kHdrFormat};
+    pbr.depthFormat = kDepthFormat;
+    pbr.depthTest = true;
+    pbr.depthWrite = (key & 1u) == 0u;
+    pbr.blend = (key & 1u) != 0u ? BlendMode::Alpha : BlendMode::None;
+    pbr.dynamicCullMode = true;
+    pbr.pushConstantBytes = sizeof(ScenePush);
+    pbr.vertexStride = sizeof(scene::Vertex);
+    pbr.vertexAttributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
+                            {1, 0, VK_FORMAT_R32G32B32_SFLOAT, 12},
+                            {2, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 24},
+                            {3, 0, VK_FORMAT_R32G32_SFLOAT, 40}};
+    pbr.bindings = {binding(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, both),
+                    binding(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, both), // pbr.vert: the slots' UV transforms
+                    binding(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT),
+                    binding(3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT),
+                    binding(4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT),
+                    binding(5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT),
+                    binding(6, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT),
+                    binding(7, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT),
+                    binding(8, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT),
+                    binding(9, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT),
+                    binding(10, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT)};
+    pbr.extraSetLayouts = {textureSetLayout};
+    // pbr.frag's kUniformTables, kTextureSlots, kIesProfiles
+    pbr.fragmentSpecialization = {(key & 2u) != 0u ? 1u : 0u, (key >> 3) & 31u, (key & 4u) != 0u ? 1u : 0u};
+    return pbr;
+}
+
+const gpu::Pipeline& Renderer::pbrPipeline(uint32_t key) {
+    auto it = pipelines_.pbr.find(key);
+    if (it != pipelines_.pbr.end())
+        return it->second;
+    gpu::Pipeline p;
+    std::string error;
+    if (gpu::createGraphicsPipeline(*ctx_, pbrPipelineDesc(key, textureSetLayout_), p, error))
+        return pipelines_.pbr.emplace(key, p).first->second;
+    // The variant with every slot and IES, which buildPipelines made from the same shaders.
+    return pipelines_.pbr.at(pbrVariantKey((key & 1u) != 0u, (key & 2u) != 0u, 31u, true));
+}
+
 bool Renderer::buildPipelines(Pipelines& out, std::string& error) {
     using namespace gpu;
     const VkShaderStageFlags both = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
@@ -99,37 +150,6 @@ bool Renderer::buildPipelines(Pipelines& out, std::string& error) {
     tonemap.colorFormats = {outputFormat_};
     tonemap.bindings = {binding(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, both),
                         binding(1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT)};
-    GraphicsPipelineDesc pbr;
-    pbr.vertexShader = "pbr.vert";
-    pbr.fragmentShader = "pbr.frag";
-    pbr.colorFormats = {kHdrFormat};
-    pbr.depthFormat = kDepthFormat;
-    pbr.depthTest = pbr.depthWrite = true;
-    pbr.dynamicCullMode = true;
-    pbr.pushConstantBytes = sizeof(ScenePush);
-    pbr.vertexStride = sizeof(scene::Vertex);
-    pbr.vertexAttributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
-                            {1, 0, VK_FORMAT_R32G32B32_SFLOAT, 12},
-                            {2, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 24},
-                            {3, 0, VK_FORMAT_R32G32_SFLOAT, 40}};
-    pbr.bindings = {binding(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, both),
-                    binding(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, both), // pbr.vert: the slots' UV transforms
-                    binding(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT),
-                    binding(3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT),
-                    binding(4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT),
-                    binding(5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT),
-                    binding(6, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT),
-                    binding(7, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT),
-                    binding(8, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT),
-                    binding(9, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT),
-                    binding(10, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT)};
-    pbr.extraSetLayouts = {textureSetLayout_};
-    pbr.fragmentSpecialization = {1u}; // pbr.frag's kUniformTables
-    GraphicsPipelineDesc pbrBlend = pbr;
-    pbrBlend.depthWrite = false;
-    pbrBlend.blend = BlendMode::Alpha;
-    GraphicsPipelineDesc pbrStorage = pbr, pbrBlendStorage = pbrBlend;
-    pbrStorage.fragmentSpecialization = pbrBlendStorage.fragmentSpecialization = {0u};
     GraphicsPipelineDesc shadow;
     shadow.vertexShader = "shadow.vert";
     shadow.fragmentShader = "shadow.frag";
@@ -153,11 +173,11 @@ bool Renderer::buildPipelines(Pipelines& out, std::string& error) {
     Pipelines p;
     bool ok = createGraphicsPipeline(*ctx_, overlay, p.overlay, error) && createGraphicsPipeline(*ctx_, sky, p.sky, error) && createGraphicsPipeline(*ctx_, mesh, p.mesh, error) &&
               createGraphicsPipeline(*ctx_, tonemap, p.tonemap, error) &&
-              createGraphicsPipeline(*ctx_, pbr, p.pbr, error) &&
-              createGraphicsPipeline(*ctx_, pbrBlend, p.pbrBlend, error) &&
-              createGraphicsPipeline(*ctx_, pbrStorage, p.pbrStorage, error) &&
-              createGraphicsPipeline(*ctx_, pbrBlendStorage, p.pbrBlendStorage, error) &&
               createGraphicsPipeline(*ctx_, shadow, p.shadow, error);
+    for (uint32_t variant = 0; ok && variant < 4; ++variant) {
+        const uint32_t key = pbrVariantKey((variant & 1u) != 0u, (variant & 2u) != 0u, 31u, true);
+        ok = createGraphicsPipeline(*ctx_, pbrPipelineDesc(key, textureSetLayout_), p.pbr[key], error);
+    }
     if (!ok) {
         destroyPipelines(p);
         return false;
@@ -170,10 +190,9 @@ void Renderer::destroyPipelines(Pipelines& p) {
     gpu::destroyPipeline(*ctx_, p.sky);
     gpu::destroyPipeline(*ctx_, p.mesh);
     gpu::destroyPipeline(*ctx_, p.tonemap);
-    gpu::destroyPipeline(*ctx_, p.pbr);
-    gpu::destroyPipeline(*ctx_, p.pbrBlend);
-    gpu::destroyPipeline(*ctx_, p.pbrStorage);
-    gpu::destroyPipeline(*ctx_, p.pbrBlendStorage);
+    for (auto& [key, pipeline] : p.pbr)
+        gpu::destroyPipeline(*ctx_, pipeline);
+    p.pbr.clear();
     gpu::destroyPipeline(*ctx_, p.shadow);
     gpu::destroyPipeline(*ctx_, p.overlay);
 }
@@ -333,13 +352,8 @@ void Renderer::recordSceneDraws(VkCommandBuffer cmd, VkDescriptorBufferInfo& ubo
     // Opaque and masked first, then blended ones back to front.
     std::vector<const SceneDraw*> blended;
     const bool uniform = scene_->uniformTables;
+    const gpu::Pipeline* bound = nullptr;
     for (int pass = 0; pass < 2; ++pass) {
-        const gpu::Pipeline& pipeline = pass == 0 ? (uniform ? pipelines_.pbr : pipelines_.pbrStorage)
-                                                  : (uniform ? pipelines_.pbrBlend : pipelines_.pbrBlendStorage);
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline.pipeline);
-        gpu::pushDescriptors(*ctx_, cmd, pipeline, writes);
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline.layout, 1, 1, &scene_->textureSet, 0,
-                                nullptr);
         std::vector<const SceneDraw*> draws;
         for (const SceneDraw& d : scene_->draws)
             if (d.blend == (pass == 1))
@@ -353,6 +367,14 @@ void Renderer::recordSceneDraws(VkCommandBuffer cmd, VkDescriptorBufferInfo& ubo
         for (const SceneDraw* d : draws) {
             // Vulkan clip space flips y, so counter-clockwise glTF faces arrive clockwise; mirrored
             // instances flip again. Culling follows the material's doubleSided flag.
+            const gpu::Pipeline& pipeline = pbrPipeline(pbrVariantKey(pass == 1, uniform, d->textureSlots, scene_->iesLights));
+            if (&pipeline != bound) {
+                vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline.pipeline);
+                gpu::pushDescriptors(*ctx_, cmd, pipeline, writes);
+                vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline.layout, 1, 1,
+                                        &scene_->textureSet, 0, nullptr);
+                bound = &pipeline;
+            }
             vkCmdSetCullMode(cmd, d->doubleSided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT);
             gpu::ScenePush push{glm::uvec4(d->drawIndex, d->material, 0, 0)};
             vkCmdPushConstants(cmd, pipeline.layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,

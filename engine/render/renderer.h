@@ -13,6 +13,7 @@
 #include "shared.h"
 
 #include <array>
+#include <map>
 #include <functional>
 #include <string>
 #include <vector>
@@ -109,10 +110,18 @@ public:
 
 private:
     struct Pipelines {
-        // pbr, pbrBlend: the materials and lights from uniform buffers (GpuScene::uniformTables); the *Storage
-        // pair from storage buffers, for scenes with more of them.
-        gpu::Pipeline sky, mesh, tonemap, pbr, pbrBlend, pbrStorage, pbrBlendStorage, shadow, overlay;
+        gpu::Pipeline sky, mesh, tonemap, shadow, overlay;
+        // The scene shader's variants by pbrVariantKey: blended or not, the materials and lights from uniform
+        // buffers (GpuScene::uniformTables) or storage buffers, the texture slots the draw's material uses and
+        // whether any light has an IES profile (pbr.frag's specialization constants). buildPipelines makes the
+        // four with every slot and IES (a shader that fails to build fails there); the others are made at
+        // their first draw.
+        std::map<uint32_t, gpu::Pipeline> pbr;
     };
+    static uint32_t pbrVariantKey(bool blend, bool uniformTables, uint32_t textureSlots, bool ies);
+    static gpu::GraphicsPipelineDesc pbrPipelineDesc(uint32_t key, VkDescriptorSetLayout textureSetLayout);
+    // The variant of `key`, made now where it is new; the variant with every slot and IES where that fails.
+    const gpu::Pipeline& pbrPipeline(uint32_t key);
     void recordShadows(VkCommandBuffer cmd, VkDescriptorBufferInfo& uboInfo);
     void recordSceneDraws(VkCommandBuffer cmd, VkDescriptorBufferInfo& uboInfo, const FrameSettings& settings);
     void fillLights(const FrameSettings& settings, gpu::FrameConstants& fc);
