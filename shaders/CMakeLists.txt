@@ -21,6 +21,7 @@ set(FLARELAB_SHADERS
     flare_ghost.vert
     flare_ghost.frag
     flare_splat.comp
+    flare_level_colour.comp
     flare_resolve.frag
     flare_composite.frag)
 

@@ -26,6 +26,12 @@ uint flareLevelBase(uvec2 target, uint k, uint level) {
     return words;
 }
 
+// One pixel's sum of the splat pass (FL_FLARE_SPLAT_WORDS: lo word the fraction * 2^32, hi word the whole part)
+// as the irradiance ratio it adds.
+float flareSplatValue(uint lo, uint hi) {
+    return (float(hi) + float(lo) * (1.0 / 4294967296.0)) / FL_FLARE_SPLAT_SCALE;
+}
+
 // The aperture SDF (engine/flare/aperture.h) at stop coordinates (position / stop radius). Beyond the texture's
 // domain it grows by the distance to the domain (the SDF is 1-Lipschitz): a clamped lookup alone would stop at
 // the border's value, and a wide edge ramp (the sun's disc) would take light from far outside the stop.

@@ -2,7 +2,8 @@
 // Adds the splat pass's sums (flare_splat.comp) to the target, one fragment per pixel: each wavelength's
 // plane (fixed point) times its RGB weight, times the frame's sunScale (additive blending; fullscreen.vert).
 // Ghosts splatted at a coarser level (FL_FLARE_SPLAT_LEVELS) are interpolated bilinearly from it (edges
-// clamped); only the levels some drawn ghost uses are read (FlareCounters.misc.z).
+// clamped), from its colour image (flare_level_colour.comp, run just before); only the levels some drawn ghost
+// uses are read (FlareCounters.misc.z).
 #extension GL_GOOGLE_include_directive : require
 #include "flare_shared.h"
 #include "flare_coverage.h"
@@ -11,10 +12,13 @@ layout(std140, set = 0, binding = 0) uniform HeaderBuf { FlareLensHeader header;
 layout(std140, set = 0, binding = 1) uniform FrameBuf { FlareFrame frame; };
 layout(std430, set = 0, binding = 2) readonly buffer SplatBuf { uint splat[]; };
 layout(std140, set = 0, binding = 3) uniform CounterBuf { FlareCounters counters; };
+layout(rgba32f, set = 0, binding = 4) uniform readonly image2D level1;
+layout(rgba32f, set = 0, binding = 5) uniform readonly image2D level2;
+layout(rgba32f, set = 0, binding = 6) uniform readonly image2D level3;
 layout(location = 0) out vec4 outColour;
 
-float sumAt(uint word) {
-    return (float(splat[word + 1u]) + float(splat[word]) * (1.0 / 4294967296.0)) / FL_FLARE_SPLAT_SCALE;
+vec3 levelTexel(uint l, ivec2 p) {
+    return (l == 1u ? imageLoad(level1, p) : l == 2u ? imageLoad(level2, p) : imageLoad(level3, p)).rgb;
 }
 
 void main() {
@@ -23,27 +27,22 @@ void main() {
     uint k = header.counts.z;
     uint levels = counters.misc.z | 1u; // level 0 always (a frame with nothing drawn reads zeros)
     vec3 colour = vec3(0.0);
-    for (uint l = 0u; l < FL_FLARE_SPLAT_LEVELS; ++l) {
+    {
+        uint plane = target.x * target.y * FL_FLARE_SPLAT_WORDS;
+        uint word = (px.y * target.x + px.x) * FL_FLARE_SPLAT_WORDS; // level 0 starts the buffer
+        for (uint w = 0u; w < k; ++w, word += plane)
+            colour += flareSplatValue(splat[word], splat[word + 1u]) * header.rgbWeight[w].rgb;
+    }
+    for (uint l = 1u; l < FL_FLARE_SPLAT_LEVELS; ++l) {
         if ((levels & (1u << l)) == 0u) continue;
         uvec2 size = flareLevelSize(target, l);
-        uint base = flareLevelBase(target, k, l), plane = size.x * size.y * FL_FLARE_SPLAT_WORDS;
-        if (l == 0u) {
-            uint word = base + (px.y * size.x + px.x) * FL_FLARE_SPLAT_WORDS;
-            for (uint w = 0u; w < k; ++w, word += plane) colour += sumAt(word) * header.rgbWeight[w].rgb;
-            continue;
-        }
         // This pixel's centre in the level's pixels, and its four nearest level pixel centres.
         vec2 u = (vec2(px) + 0.5) / float(1u << l) - 0.5;
         vec2 f = fract(u);
         ivec2 i0 = ivec2(floor(u)), top = ivec2(size) - 1;
-        uvec2 a = uvec2(clamp(i0, ivec2(0), top)), b = uvec2(clamp(i0 + 1, ivec2(0), top));
-        uint w00 = base + (a.y * size.x + a.x) * FL_FLARE_SPLAT_WORDS, w10 = base + (a.y * size.x + b.x) * FL_FLARE_SPLAT_WORDS;
-        uint w01 = base + (b.y * size.x + a.x) * FL_FLARE_SPLAT_WORDS, w11 = base + (b.y * size.x + b.x) * FL_FLARE_SPLAT_WORDS;
-        for (uint w = 0u; w < k; ++w) {
-            uint o = w * plane;
-            float g = mix(mix(sumAt(w00 + o), sumAt(w10 + o), f.x), mix(sumAt(w01 + o), sumAt(w11 + o), f.x), f.y);
-            colour += g * header.rgbWeight[w].rgb;
-        }
+        ivec2 a = clamp(i0, ivec2(0), top), b = clamp(i0 + 1, ivec2(0), top);
+        colour += mix(mix(levelTexel(l, a), levelTexel(l, ivec2(b.x, a.y)), f.x),
+                      mix(levelTexel(l, ivec2(a.x, b.y)), levelTexel(l, b), f.x), f.y);
     }
     outColour = vec4(colour * frame.sunScale.rgb, 0.0);
 }

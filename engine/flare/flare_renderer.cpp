@@ -56,9 +56,15 @@ constexpr VkDescriptorType kComputeBindingTypes[kComputeBindings] = {
     VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER};
 constexpr uint32_t kApertureBinding = 13, kReflectanceHalfBinding = 14;
 constexpr VkDeviceSize kReflectanceHalfBytes = FL_FLARE_REFLECTANCE_HALF_VEC4 * 16;
-// flare_resolve.frag's bindings: header, frame, the splat sums, counters.
-constexpr VkDescriptorType kResolveBindingTypes[4] = {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
-                                                      VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER};
+// flare_resolve.frag's and flare_level_colour.comp's bindings: header, frame, the splat sums, counters, the
+// colour images of levels 1..3.
+constexpr uint32_t kResolveBindings = 7;
+constexpr VkDescriptorType kResolveBindingTypes[kResolveBindings] = {
+    VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+    VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,  VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
+    VK_DESCRIPTOR_TYPE_STORAGE_IMAGE};
+static_assert(FL_FLARE_SPLAT_LEVELS == 4u, "flare_level_colour.comp and flare_resolve.frag bind levels 1..3");
+constexpr VkFormat kLevelColourFormat = VK_FORMAT_R32G32B32A32_SFLOAT; // rgba32f in both shaders
 // flare_ghost.vert/.frag's buffers: header, frame, plans, vertices, areas (then the aperture SDF).
 constexpr VkDescriptorType kRasterBindingTypes[5] = {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
                                                      VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
@@ -279,8 +285,14 @@ void FlareRenderer::createPipelines() {
     r.fragmentShader = "flare_resolve.frag";
     r.colorFormats = {config_.targetFormat};
     r.blend = gpu::BlendMode::Additive;
-    for (uint32_t i = 0; i < 4; ++i) r.bindings.push_back(gpu::binding(i, kResolveBindingTypes[i], VK_SHADER_STAGE_FRAGMENT_BIT));
+    std::vector<VkDescriptorSetLayoutBinding> levelBindings;
+    for (uint32_t i = 0; i < kResolveBindings; ++i) {
+        r.bindings.push_back(gpu::binding(i, kResolveBindingTypes[i], VK_SHADER_STAGE_FRAGMENT_BIT));
+        levelBindings.push_back(gpu::binding(i, kResolveBindingTypes[i], VK_SHADER_STAGE_COMPUTE_BIT));
+    }
     if (!gpu::createGraphicsPipeline(ctx, r, resolve_, error)) throw std::runtime_error(std::string("flare: ") + error);
+    if (!gpu::createComputePipeline(ctx, "flare_level_colour.comp", levelBindings, 0, levelColourPass_, error))
+        throw std::runtime_error(std::string("flare: ") + error);
 }
 
 VkDeviceSize FlareRenderer::ensureSplatCapacity(VkExtent2D extent) {
@@ -320,8 +332,13 @@ void FlareRenderer::destroy() {
     if (!ctx_) return;
     const gpu::Context& ctx = *ctx_;
     for (gpu::Pipeline* p :
-         {&trace_, &pilot_, &plan_, &alloc_, &area_, &splatPass_, &splatDisc_, &rasterAdd_, &rasterGrid_, &resolve_})
+         {&trace_, &pilot_, &plan_, &alloc_, &area_, &splatPass_, &splatDisc_, &rasterAdd_, &rasterGrid_, &levelColourPass_,
+          &resolve_})
         gpu::destroyPipeline(ctx, *p);
+    for (gpu::Image& image : levelColour_) gpu::destroyImage(ctx, image);
+    for (gpu::Image& image : retiredImages_) gpu::destroyImage(ctx, image);
+    retiredImages_.clear();
+    levelExtent_ = {};
     for (gpu::Buffer* b : {&header_, &frame_, &surfaces_, &iors_, &reflectance_, &reflectanceHalf_, &ghosts_, &items_, &counters_,
                            &coarse_, &vertices_, &plans_, &areas_, &draws_, &splat_, &statsCopies_[0],
                            &statsCopies_[1]})
@@ -377,18 +394,49 @@ void FlareRenderer::dispatchCompute(VkCommandBuffer cmd, const gpu::Pipeline& p,
     if (gx) vkCmdDispatch(cmd, gx, gy, 1);
 }
 
+void FlareRenderer::ensureLevelColour(VkCommandBuffer cmd, VkExtent2D extent) {
+    if (levelColour_[0].image && levelExtent_.width == extent.width && levelExtent_.height == extent.height) return;
+    for (gpu::Image& image : levelColour_) { // an earlier recorded frame may still read them: kept until destroy()
+        if (image.image) retiredImages_.push_back(image);
+        image = {};
+    }
+    for (uint32_t l = 1; l < FL_FLARE_SPLAT_LEVELS; ++l) {
+        gpu::Image& image = levelColour_[l - 1];
+        image = gpu::createImage2D(*ctx_, {FL_FLARE_LEVEL_SIZE(extent.width, l), FL_FLARE_LEVEL_SIZE(extent.height, l)},
+                                   kLevelColourFormat, VK_IMAGE_USAGE_STORAGE_BIT);
+        gpu::transitionImage(cmd, image.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL);
+    }
+    levelExtent_ = extent;
+}
+
 void FlareRenderer::recordResolve(VkCommandBuffer cmd, VkImageView target, VkExtent2D extent, bool clear,
                                   gpu::GpuTimer& timer) {
     timer.begin(cmd, "flare.resolve");
-    gpu::beginColorRendering(cmd, target, extent, clear ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_LOAD);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, resolve_.pipeline);
+    ensureLevelColour(cmd, extent);
     VkDescriptorBufferInfo ri[4] = {{header_.buffer, 0, VK_WHOLE_SIZE},
                                     {frame_.buffer, 0, VK_WHOLE_SIZE},
                                     {splat_.buffer, 0, VK_WHOLE_SIZE},
                                     {counters_.buffer, 0, VK_WHOLE_SIZE}};
+    VkDescriptorImageInfo li[FL_FLARE_SPLAT_LEVELS - 1];
     std::vector<VkWriteDescriptorSet> writes;
     for (uint32_t i = 0; i < 4; ++i)
         writes.push_back(gpu::writeBuffer(i, kResolveBindingTypes[i], &ri[i]));
+    for (uint32_t l = 0; l + 1 < FL_FLARE_SPLAT_LEVELS; ++l) {
+        li[l] = {VK_NULL_HANDLE, levelColour_[l].view, VK_IMAGE_LAYOUT_GENERAL};
+        writes.push_back(gpu::writeImage(4 + l, kResolveBindingTypes[4 + l], &li[l]));
+    }
+    // The coarse levels' colour: the splat's sums (or the kept ones) are complete before this.
+    barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+            VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
+            VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, levelColourPass_.pipeline);
+    gpu::pushDescriptors(*ctx_, cmd, levelColourPass_, writes);
+    const VkExtent2D level1{FL_FLARE_LEVEL_SIZE(extent.width, 1), FL_FLARE_LEVEL_SIZE(extent.height, 1)};
+    vkCmdDispatch(cmd, (level1.width + 7) / 8, (level1.height + 7) / 8, FL_FLARE_SPLAT_LEVELS - 1);
+    barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+            VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+    gpu::beginColorRendering(cmd, target, extent, clear ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_LOAD);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, resolve_.pipeline);
     gpu::pushDescriptors(*ctx_, cmd, resolve_, writes);
     vkCmdDraw(cmd, 3, 1, 0, 0);
     vkCmdEndRendering(cmd);

@@ -20,6 +20,7 @@
 #include "gpu/resources.h"
 #include "gpu/timestamps.h"
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -147,6 +148,8 @@ private:
     std::vector<uint8_t> readBuffer(const gpu::Buffer& buffer) const;
     VkDeviceSize ensureSplatCapacity(VkExtent2D extent); // bytes of the sums for this extent (0: none, raster)
     void recordResolve(VkCommandBuffer cmd, VkImageView target, VkExtent2D extent, bool clear, gpu::GpuTimer& timer);
+    // The level colour images for `extent`, made (and put in VK_IMAGE_LAYOUT_GENERAL in `cmd`) where new.
+    void ensureLevelColour(VkCommandBuffer cmd, VkExtent2D extent);
     void recordPasses(VkCommandBuffer cmd, VkImageView target, VkExtent2D extent, const FlareFrameInput& input,
                       gpu::GpuTimer& timer);
     FlareStats statsFrom(const uint8_t* counters, const uint8_t* plans) const;
@@ -182,9 +185,15 @@ private:
     VkDeviceSize storageLimit_ = 0, memoryLeft_ = 0;
     bool splatTooLargeSaid_ = false;
     std::vector<gpu::Buffer> retired_;   // smaller splat buffers an earlier recorded frame may still use
+    // The coarse splat levels' colour (flare_level_colour.comp), levels 1..FL_FLARE_SPLAT_LEVELS - 1, for the
+    // target size levelExtent_; images an earlier recorded frame may still use wait in retiredImages_.
+    std::array<gpu::Image, FL_FLARE_SPLAT_LEVELS - 1> levelColour_;
+    VkExtent2D levelExtent_{};
+    std::vector<gpu::Image> retiredImages_;
     gpu::Image aperture_;
     VkSampler sampler_ = VK_NULL_HANDLE;
-    gpu::Pipeline trace_, pilot_, plan_, alloc_, area_, splatPass_, splatDisc_, rasterAdd_, rasterGrid_, resolve_;
+    gpu::Pipeline trace_, pilot_, plan_, alloc_, area_, splatPass_, splatDisc_, rasterAdd_, rasterGrid_, levelColourPass_,
+        resolve_;
 };
 
 } // namespace fl::flare
