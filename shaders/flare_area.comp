@@ -13,12 +13,7 @@ bool valid(uint v) { return vertices[v].sensor.w > 0.5; }
 void main() {
     uint v = globalInvocation();
     if (v >= counters.counts.y) return;
-    uint lo = 0u, hi = counters.counts.x - 1u;
-    while (lo < hi) {
-        uint mid = (lo + hi + 1u) / 2u;
-        if (items[mid].ids.w <= v) lo = mid; else hi = mid - 1u;
-    }
-    FlareItem it = items[lo];
+    FlareItem it = items[flareItemOfVertex(v)];
     uint n = it.ids.z, first = it.ids.w;
     int i = int((v - first) % n), j = int((v - first) / n);
     vec2 cell = (it.box.zw - it.box.xy) / float(n - 1u);

@@ -46,6 +46,17 @@ uint globalInvocation() {
     return (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * FL_FLARE_GROUP + gl_LocalInvocationIndex;
 }
 
+// The fine pass's item holding vertex v (< counters.counts.y): the last whose first vertex is at or before it
+// (the allocation lays the items out in order). The trace, area and splat passes all find it so.
+uint flareItemOfVertex(uint v) {
+    uint lo = 0u, hi = counters.counts.x - 1u;
+    while (lo < hi) {
+        uint mid = (lo + hi + 1u) / 2u;
+        if (items[mid].ids.w <= v) lo = mid; else hi = mid - 1u;
+    }
+    return lo;
+}
+
 float apertureValue(vec2 stopCoord) { return flareApertureAt(apertureSdf, stopCoord); }
 
 // The extended asphere's sum A_i x^i (derivative false) or sum i A_i x^(i-1) (true), by Horner's rule from

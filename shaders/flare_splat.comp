@@ -299,12 +299,7 @@ void splatTriangle(uint ids[3], float flux) {
 void main() {
     uint v = globalInvocation();
     if (v >= counters.counts.y) return;
-    uint lo = 0u, hi = counters.counts.x - 1u;
-    while (lo < hi) {
-        uint mid = (lo + hi + 1u) / 2u;
-        if (items[mid].ids.w <= v) lo = mid; else hi = mid - 1u;
-    }
-    FlareItem it = items[lo];
+    FlareItem it = items[flareItemOfVertex(v)];
     uint n = it.ids.z, first = it.ids.w;
     uint i = (v - first) % n, j = (v - first) / n;
     if (i + 1u >= n || j + 1u >= n) return;

@@ -59,12 +59,7 @@ void main() {
         }
     } else {
         if (v >= counters.counts.y) return;
-        uint lo = 0u, hi = counters.counts.x - 1u;
-        while (lo < hi) {
-            uint mid = (lo + hi + 1u) / 2u;
-            if (items[mid].ids.w <= v) lo = mid; else hi = mid - 1u;
-        }
-        FlareItem it = items[lo];
+        FlareItem it = items[flareItemOfVertex(v)];
         ghost = it.ids.x;
         w = it.ids.y;
         n = it.ids.z;
