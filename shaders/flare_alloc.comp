@@ -19,8 +19,8 @@ uint lowerGrid(uint n) {
 
 void main() {
     uint ghostCount = header.counts.y, K = header.counts.z;
-    bool cullOn = frame.config.z != 0u;
-    float threshold = frame.cull.x;
+    bool cullOn = frame.cullingOn != 0u;
+    float threshold = frame.cullThreshold;
     // Largest cut level c with sum(peak < c) <= threshold, by bisection.
     float cut = 0.0, culledSum = 0.0;
     if (cullOn) {
@@ -35,10 +35,10 @@ void main() {
         }
         cut = lo;
     }
-    uint capacity = uint(frame.cull.y);
+    uint capacity = frame.vertexCapacity;
     uint vertexCount = 0u, itemCount = 0u, drawn = 0u, culled = 0u, lowered = 0u, levels = 0u;
     for (uint g = 0u; g < ghostCount; ++g) {
-        bool keep = frame.select.z != 0u && (frame.select.x == kNone || frame.select.x == g);
+        bool keep = frame.sunActive != 0u && (frame.soloGhost == kNone || frame.soloGhost == g);
         bool energyless = plans[g].stats.x <= 0.0;
         if (keep && cullOn && (plans[g].stats.w < cut || energyless)) {
             keep = false;

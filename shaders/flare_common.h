@@ -32,7 +32,7 @@ const uint kNone = 0xffffffffu;
 // sides of a branch over its SIMD lanes whether or not any lane takes it, so code a lens cannot use is
 // compiled out: a lens without aspheres does not pay for the Newton iteration at every surface.
 layout(constant_id = 0) const bool kLensHasAspheres = true;
-// 1: the frame draws the sun's disc (FlareFrame.target.w > 0): the splat's disc code, compiled out of the
+// 1: the frame draws the sun's disc (FlareFrame.sunRadiusRad > 0): the splat's disc code, compiled out of the
 // point sun's pipeline (the renderer holds both).
 layout(constant_id = 1) const bool kSunDisc = true;
 // 0: the tracer leaves the throughput at 1 (no reflectance lookups: the pilot round only finds where the rays
@@ -281,14 +281,14 @@ void traceStep(inout TraceState st, uint w, uint si, bool reflectHere) {
 // The coarse grids' layout: per ghost its K wavelengths, G x G vertices each (G the pilot's grid, the most the
 // estimating round uses), then for every ghost the turned light's grid of the sun's disc (flareTurnedLight:
 // the middle wavelength at the estimating grid's even vertices, FL_FLARE_TURNED_SIDE(G) squared a ghost).
-uint coarseBase(uint ghost, uint w) { return (ghost * header.counts.z + w) * frame.config.x * frame.config.x; }
+uint coarseBase(uint ghost, uint w) { return (ghost * header.counts.z + w) * frame.pilotGrid * frame.pilotGrid; }
 uint turnedBase(uint ghost) {
-    uint side = FL_FLARE_TURNED_SIDE(frame.config.x);
-    return header.counts.y * header.counts.z * frame.config.x * frame.config.x + ghost * side * side;
+    uint side = FL_FLARE_TURNED_SIDE(frame.pilotGrid);
+    return header.counts.y * header.counts.z * frame.pilotGrid * frame.pilotGrid + ghost * side * side;
 }
 // How far the light is turned for the sun's disc (radians): the disc's radius, at least 0.2 degrees so that the
 // coarse grid's centroids move by more than their rounding.
-float flareTurnAngle() { return max(frame.target.w, 0.0035); }
+float flareTurnAngle() { return max(frame.sunRadiusRad, 0.0035); }
 // The direction perpendicular to the light in the plane of the light and the axis, away from the axis (+x
 // for a light along the axis): the light turned that way by flareTurnAngle gives the ghost's radial motion.
 vec3 flareRadialTurn(vec3 l) {
@@ -304,7 +304,7 @@ vec3 flareTurnedLight() {
 // travelling along `light`.
 FlareVertex traceGhost(uint ghost, uint w, vec2 entrance, vec3 light) {
     TraceState st;
-    st.p = vec3(entrance, header.sensor.w);
+    st.p = vec3(entrance, header.entranceZ);
     st.d = light;
     st.reldist = 0.0;
     st.throughput = 1.0;
@@ -316,7 +316,7 @@ FlareVertex traceGhost(uint ghost, uint w, vec2 entrance, vec3 light) {
     for (uint s = 0u; s <= a; ++s) traceStep(st, w, s, s == a);
     for (int s = int(a) - 1; s >= int(b); --s) traceStep(st, w, uint(s), uint(s) == b);
     for (uint s = b + 1u; s <= last; ++s) traceStep(st, w, s, false);
-    if (st.alive && st.d.z > 0.0) st.p += ((header.sensor.x - st.p.z) / st.d.z) * st.d;
+    if (st.alive && st.d.z > 0.0) st.p += ((header.sensorZ - st.p.z) / st.d.z) * st.d;
     else st.alive = false;
     if (st.crossings == 1u) st.stop[1] = st.stop[2] = st.stop[0];
     if (st.crossings == 0u) st.apertureWorst = -1.0;

@@ -26,7 +26,7 @@ layout(location = 10) flat in vec3 inSdf; // per corner: the worst aperture SDF 
 layout(location = 0) out vec4 outColour;
 
 void main() {
-    uint view = frame.config.w;
+    uint view = frame.view;
     if (view == FL_FLARE_VIEW_GRID) { // wireframe of the true triangles
         outColour = vec4(normalize(max(abs(inColour), vec3(1e-6))) * 0.125, 0.0);
         return;
@@ -58,9 +58,9 @@ void main() {
     vec2 gradR = tiny ? vec2(0.0) : flareGradient(a, b, c, a2, vec3(inRest[0].z, inRest[1].z, inRest[2].z));
     vec2 gradS = tiny ? vec2(0.0) : flareGradient(a, b, c, a2, inSdf);
     float reldist = rest.z, throughput = rest.w;
-    float insideLens = flareLensCut(reldist, flareRampWidth(frame.ndcFromSensorMm.z, gradR));
+    float insideLens = flareLensCut(reldist, flareRampWidth(frame.reldistSoftness, gradR));
     float sdf = flareStopSdf(apertureSdf, stopA, rest.xy, true);
-    float insideStop = flareStopCut(sdf, flareRampWidth(frame.ndcFromSensorMm.w, gradS));
+    float insideStop = flareStopCut(sdf, flareRampWidth(frame.apertureSoftness, gradS));
     if (covered <= 0.0 && inPoint == 0u) discard;
     float share = tiny ? 1.0 : covered / areaPx; // of the triangle's flux, in this pixel
     if (view == FL_FLARE_VIEW_BEAUTY) {

@@ -6,7 +6,7 @@
 // reach every pixel the triangle touches, the drawn triangle is a slightly larger one that contains the
 // triangle grown by half a pixel diagonal (conservative rasterisation by hand: the edges moved out, or for a
 // needle-thin triangle a right triangle around its bounding rectangle, whichever is smaller).
-// Sensor mm -> NDC by FlareFrame.ndcFromSensorMm (photograph orientation).
+// Sensor mm -> NDC by FlareFrame.ndcPerSensorMm (photograph orientation).
 #extension GL_GOOGLE_include_directive : require
 #include "flare_shared.h"
 #include "flare_coverage.h"
@@ -29,7 +29,7 @@ layout(location = 10) flat out vec3 outSdf;     // per corner: the worst apertur
 
 const float kReach = 0.7072; // half a pixel diagonal: a pixel overlapping the triangle has its centre this near
 
-vec2 toPixels(vec2 sensorMm) { return (sensorMm * frame.ndcFromSensorMm.xy * 0.5 + 0.5) * frame.target.xy; }
+vec2 toPixels(vec2 sensorMm) { return (sensorMm * frame.ndcPerSensorMm * 0.5 + 0.5) * frame.targetPx; }
 
 // The three corners of a triangle that contains the triangle p grown by kReach.
 void containingTriangle(vec2 p[3], out vec2 q[3]) {
@@ -94,7 +94,7 @@ void main() {
     }
     outTri = vec4(p[0], p[1]);
     vec2 cell = (plan.box.zw - plan.box.xy) / float(n - 1u);
-    outTri2 = vec4(p[2], 0.5 * abs(cell.x * cell.y) * frame.lightDirection.w / frame.target.z, scale);
+    outTri2 = vec4(p[2], 0.5 * abs(cell.x * cell.y) * frame.lightDirection.w / frame.pixelAreaMm2, scale);
     outColour = header.rgbWeight[gl_InstanceIndex].rgb * frame.sunScale.rgb;
     if (!alive) { // a triangle touching a missed ray, or a collapsed one: nothing to draw
         gl_Position = vec4(0.0, 0.0, 0.0, 1.0);
@@ -102,7 +102,7 @@ void main() {
     }
     outPoint = 0u;
     vec2 q[3] = p;
-    if (frame.config.w != FL_FLARE_VIEW_GRID) {
+    if (frame.view != FL_FLARE_VIEW_GRID) {
         vec2 e0 = p[1] - p[0], e1 = p[2] - p[1], e2 = p[0] - p[2];
         if (max(dot(e0, e0), max(dot(e1, e1), dot(e2, e2))) < kFlarePointEdgePx * kFlarePointEdgePx) {
             // Far smaller than a pixel: all its flux goes to the pixel of its centroid (moved by less than
@@ -110,10 +110,10 @@ void main() {
             outPoint = 1u;
             vec2 centre = floor((p[0] + p[1] + p[2]) / 3.0) + 0.5;
             vec2 speck[3] = vec2[3](vec2(-0.05, -0.05), vec2(0.1, -0.05), vec2(-0.05, 0.1));
-            gl_Position = vec4((centre + speck[corner]) / frame.target.xy * 2.0 - 1.0, 0.0, 1.0);
+            gl_Position = vec4((centre + speck[corner]) / frame.targetPx * 2.0 - 1.0, 0.0, 1.0);
             return;
         }
         containingTriangle(p, q);
     }
-    gl_Position = vec4(q[corner] / frame.target.xy * 2.0 - 1.0, 0.0, 1.0);
+    gl_Position = vec4(q[corner] / frame.targetPx * 2.0 - 1.0, 0.0, 1.0);
 }

@@ -21,7 +21,7 @@ layout(rgba32f, set = 0, binding = 6) uniform writeonly image2D level3;
 void main() {
     uint l = gl_WorkGroupID.z + 1u;
     if ((counters.misc.z & (1u << l)) == 0u) return;
-    uvec2 target = uvec2(frame.target.xy), size = flareLevelSize(target, l), px = gl_GlobalInvocationID.xy;
+    uvec2 target = uvec2(frame.targetPx), size = flareLevelSize(target, l), px = gl_GlobalInvocationID.xy;
     if (any(greaterThanEqual(px, size))) return;
     uint k = header.counts.z, plane = size.x * size.y * FL_FLARE_SPLAT_WORDS;
     uint word = flareLevelBase(target, k, l) + (px.y * size.x + px.x) * FL_FLARE_SPLAT_WORDS;

@@ -20,7 +20,7 @@ float missBy(FlareVertex v) { return v.sensor.w > 0.5 ? max(v.sensor.z - 1.0, v.
 // cell slips between the vertices, and the second coarse pass, over this box, finds it. An empty box when
 // no ray arrives at all.
 void pilot(uint g) {
-    uint G = frame.config.x, K = header.counts.z;
+    uint G = frame.pilotGrid, K = header.counts.z;
     vec4 full = frame.fullBox;
     vec2 cell = (full.zw - full.xy) / float(G - 1u);
     vec2 lo = vec2(1e30), hi = vec2(-1e30), nearest = vec2(0.0);
@@ -49,7 +49,7 @@ void pilot(uint g) {
     plans[g].box = box;
 }
 
-// The sun's disc as ghost g images it (FlareGhostPlan.disc): the disc of directions (radius FlareFrame.target.w)
+// The sun's disc as ghost g images it (FlareGhostPlan.disc): the disc of directions (radius FlareFrame.sunRadiusRad)
 // mapped to the sensor by how the ghost's light moves as the light turns, in target pixels. Radially: the
 // throughput-weighted centroids of the passing coarse vertices (every other one each way) at the middle
 // wavelength and with the light turned away from the axis (coarseBase, turnedBase). Tangentially: turning the light by d
@@ -58,9 +58,9 @@ void pilot(uint g) {
 // the axis, as far as radially. The near-axis shift (FlareGhost.image) where a centroid is missing. Returns
 // the ellipse's covariance (xx, xy, yy) and its longer half-axis; 0 for a point sun.
 vec4 discEllipse(uint g) {
-    float alpha = frame.target.w;
+    float alpha = frame.sunRadiusRad;
     if (!(alpha > 0.0)) return vec4(0.0);
-    uint G = frame.grids.x, K = header.counts.z;
+    uint G = frame.estimateGrid, K = header.counts.z;
     uint side = FL_FLARE_TURNED_SIDE(G);
     vec2 c[2] = vec2[2](vec2(0.0), vec2(0.0));
     float weight[2] = float[2](0.0, 0.0);
@@ -85,7 +85,7 @@ vec4 discEllipse(uint g) {
         float sinTheta = length(l.xy);
         jt = sinTheta > 2.0 * flareTurnAngle() ? vec2(-c0.y, c0.x) / sinTheta : vec2(-jr.y, jr.x);
     }
-    mat2 toPx = mat2(frame.ndcFromSensorMm.x * 0.5 * frame.target.x, 0.0, 0.0, frame.ndcFromSensorMm.y * 0.5 * frame.target.y);
+    mat2 toPx = mat2(frame.ndcPerSensorMm.x * 0.5 * frame.targetPx.x, 0.0, 0.0, frame.ndcPerSensorMm.y * 0.5 * frame.targetPx.y);
     mat2 p = toPx * mat2(jr, jt) * alpha;
     mat2 cov = p * transpose(p);
     vec4 e = vec4(cov[0][0], cov[0][1], cov[1][1], flareEllipseHalfAxes(cov[0][0], cov[0][1], cov[1][1]).x);
@@ -94,7 +94,7 @@ vec4 discEllipse(uint g) {
 
 // Mode 1: the estimates, over the coarse grids of each ghost's pilot box.
 void estimate(uint g) {
-    uint G = frame.grids.x, K = header.counts.z;
+    uint G = frame.estimateGrid, K = header.counts.z;
     vec4 pilotBox = plans[g].box;
     bool traced = pilotBox.x < pilotBox.z && pilotBox.y < pilotBox.w;
     vec2 cell = (pilotBox.zw - pilotBox.xy) / float(G - 1u);
@@ -104,7 +104,7 @@ void estimate(uint g) {
     float sum = 0.0, sumSq = 0.0, count = 0.0;
     vec4 disc = traced ? discEllipse(g) : vec4(0.0);
     // The ellipse's area on the sensor (mm^2), at least a target pixel.
-    float discAreaMm2 = max(3.14159265 * sqrt(max(0.0, disc.x * disc.z - disc.y * disc.y)), 1.0) * frame.target.z;
+    float discAreaMm2 = max(3.14159265 * sqrt(max(0.0, disc.x * disc.z - disc.y * disc.y)), 1.0) * frame.pixelAreaMm2;
     for (uint w = 0u; w < K && traced; ++w) {
         uint base = coarseBase(g, w);
         float peakW = 0.0, energyW = 0.0;
@@ -132,7 +132,7 @@ void estimate(uint g) {
                 // bundle narrower than a coarse cell is not underestimated. The peak is of the irradiance over
                 // at least one target pixel (a focused ghost puts its flux into one pixel, not a point).
                 float a = abs(signedQuadArea(v.sensor.xy, v10.sensor.xy, v01.sensor.xy, v11.sensor.xy));
-                float scale = min(entranceArea / max(a, frame.target.z), header.entrance.y);
+                float scale = min(entranceArea / max(a, frame.pixelAreaMm2), header.entrance.y);
                 peakW = max(peakW, scale * t);
                 sum += scale;
                 sumSq += scale * scale;
@@ -151,22 +151,22 @@ void estimate(uint g) {
 
     float spanPx = 0.0; // the ghost's size in target pixels
     if (sensorLo.x <= sensorHi.x) {
-        vec2 extent = (sensorHi - sensorLo) / sqrt(frame.target.z);
+        vec2 extent = (sensorHi - sensorLo) / sqrt(frame.pixelAreaMm2);
         spanPx = max(extent.x, extent.y);
     }
     // The ellipse's half-axes (target pixels); below FL_FLARE_DISC_MIN_PX the disc is a point.
     vec2 axes = flareEllipseHalfAxes(disc.x, disc.y, disc.z);
     bool hasDisc = axes.x >= FL_FLARE_DISC_MIN_PX;
     float discPx = hasDisc ? axes.x : 0.0;
-    float discMm = discPx * sqrt(frame.target.z);
+    float discMm = discPx * sqrt(frame.pixelAreaMm2);
     // The disc splatted whole per triangle where it is as large as half the ghost (its shape then hardly shows);
     // else the cut edges take the disc's profile, which reaches discMm beyond the edges on the sensor.
     bool discWhole = hasDisc && discPx >= FL_FLARE_DISC_WHOLE_SPAN * spanPx;
     vec4 box = frame.fullBox;
-    if (frame.cull.z > 0.5 && lo.x <= hi.x) {
+    if (frame.boxFromCoarse != 0u && lo.x <= hi.x) {
         // 1.5 cells of the pilot's grid over this box (the margin the plan had when both rounds used it), at
         // least 1.1 cells of this coarser one: the bundle's edge lies within a cell of its last passing vertex.
-        vec2 margin = max(1.1 * cell, 1.5 * (pilotBox.zw - pilotBox.xy) / float(frame.config.x - 1u));
+        vec2 margin = max(1.1 * cell, 1.5 * (pilotBox.zw - pilotBox.xy) / float(frame.pilotGrid - 1u));
         if (hasDisc && !discWhole) {
             // Rays out to the disc's reach beyond the edges: the sensor margin back in entrance units (the
             // larger of the two axes' scales, with a quarter more), at most half the box again on each side.
@@ -177,16 +177,16 @@ void estimate(uint g) {
         box.xy = max(box.xy, lo - margin);
         box.zw = min(box.zw, hi + margin);
     }
-    // The splat level: the coarsest at which the ghost, blurred by the disc, still spans frame.cull.w pixels
+    // The splat level: the coarsest at which the ghost, blurred by the disc, still spans frame.levelSpanPx pixels
     // (0: level 0 for all).
     uint level = 0u;
     float blurredSpanPx = spanPx + 2.0 * discPx;
-    if (frame.cull.w > 0.0)
-        while (level + 1u < FL_FLARE_SPLAT_LEVELS && blurredSpanPx / float(2u << level) >= frame.cull.w) level++;
-    uint n = frame.config.y;
+    if (frame.levelSpanPx > 0.0)
+        while (level + 1u < FL_FLARE_SPLAT_LEVELS && blurredSpanPx / float(2u << level) >= frame.levelSpanPx) level++;
+    uint n = frame.fixedGrid;
     if (n == 0u) {
         n = variation < 0.03 ? 8u : variation < 0.1 ? 16u : variation < 0.3 ? 32u : variation < 0.8 ? 64u : 128u;
-        n = min(max(n, frame.select.w), frame.select.y);
+        n = min(max(n, frame.minAdaptiveGrid), frame.maxAdaptiveGrid);
         // No finer than the ghost's size in the pixels of its splat level needs: about two grid cells per
         // pixel across it at level 0, one on the coarser levels (the splat integrates each triangle over its
         // pixels exactly, so finer cells only cost vertices).

@@ -22,7 +22,7 @@ vec3 levelTexel(uint l, ivec2 p) {
 }
 
 void main() {
-    uvec2 target = uvec2(frame.target.xy);
+    uvec2 target = uvec2(frame.targetPx);
     uvec2 px = uvec2(gl_FragCoord.xy);
     uint k = header.counts.z;
     uint levels = counters.misc.z | 1u; // level 0 always (a frame with nothing drawn reads zeros)

@@ -1,5 +1,7 @@
 // GPU structs of the lens-flare ghosts (engine/flare), shared by C++ and GLSL. Same rules as shared.h:
-// vec4/uvec4 members only, so std430 and C++ agree without padding; sizes checked on the C++ side.
+// members in whole 16-byte groups (a vec4 or uvec4, or a vec2 and two 32-bit scalars, or four scalars), so
+// std140, std430 and C++ agree without padding; sizes checked on the C++ side. Named scalars rather than a
+// vector's components where the components mean unrelated things.
 // Lens space: mm, z along the optical axis toward the sensor, first vertex at z = 0 (optics/lens.h).
 #ifndef FLARELAB_FLARE_SHARED_H
 #define FLARELAB_FLARE_SHARED_H
@@ -10,6 +12,8 @@
 namespace fl::gpu {
 using vec4 = glm::vec4;
 using uvec4 = glm::uvec4;
+using vec2 = glm::vec2;
+using uint = uint32_t;
 #ifndef FL_CHECK_SIZE
 #define FL_CHECK_SIZE(T, bytes) static_assert(sizeof(T) == (bytes), #T " size differs from the GLSL layout")
 #endif
@@ -34,7 +38,7 @@ using uvec4 = glm::uvec4;
 #define FL_FLARE_SPLAT_WORDS 2u
 #define FL_FLARE_SPLAT_SCALE 256.0
 // Resolution by need: a ghost is splatted at level l, pixels 2^l target pixels wide, the coarsest level at
-// which it still spans FlareFrame.cull.w pixels (0: every ghost at level 0); the resolve interpolates each
+// which it still spans FlareFrame.levelSpanPx pixels (0: every ghost at level 0); the resolve interpolates each
 // level bilinearly into the target. Level l is ceil(W / 2^l) x ceil(H / 2^l) pixels; the levels follow each
 // other in the buffer, each holding its K wavelength planes.
 #define FL_FLARE_SPLAT_LEVELS 4u
@@ -71,7 +75,7 @@ using uvec4 = glm::uvec4;
 // Terms of an extended (XASPHERE) or extended odd (XOSPHERE) asphere a surface holds (optics kMaxExtendedTerms).
 #define FL_SURFACE_MAX_TERMS 32
 
-// Debug views (FlareFrame.config.w).
+// Debug views (FlareFrame.view).
 #define FL_FLARE_VIEW_BEAUTY 0   // physical light (also `flare` and `ghost:A,B`, which differ in what is drawn)
 #define FL_FLARE_VIEW_RELDIST 1
 #define FL_FLARE_VIEW_AREA 2
@@ -92,7 +96,9 @@ FL_CHECK_SIZE(FlareSurface, 64 + 16 + 16 * (FL_SURFACE_MAX_TERMS / 4));
 
 struct FlareLensHeader {
     uvec4 counts;            // x: surfaces, y: ghosts, z: wavelengths, w: stop index (0xffffffff: none)
-    vec4 sensor;             // x: sensor plane z, y: width mm, z: height mm, w: entrance plane z
+    float sensorZ;           // the sensor plane's z (mm)
+    float sensorWidthMm, sensorHeightMm;
+    float entranceZ;         // the entrance plane's z, where every ray starts (mm)
     vec4 entrance;           // x: half size of the full entrance box (mm), y: max irradiance scale (fold clamp)
     uvec4 gridN[2];          // the grid sizes a ghost may get (0: unused)
     vec4 wavelengthNm[FL_FLARE_MAX_WAVELENGTHS / 4];
@@ -113,17 +119,27 @@ struct FlareFrame {
     vec4 lightDirection;     // xyz: direction the sun's light travels, lens space (unit); w: its z (cos)
     vec4 fullBox;            // entrance box every ray reaching the front aperture starts in: x0, y0, x1, y1
     vec4 sunScale;           // rgb: value of a unit irradiance ratio in the target (1 for sensor images)
-    vec4 ndcFromSensorMm;    // x, y: NDC per sensor mm (x flips: photograph orientation); z: reldist edge
-                             // softness; w: aperture edge softness (SDF units)
-    uvec4 config;            // x: coarse grid, y: fixed grid (0: adaptive), z: culling on, w: view
-    vec4 cull;               // x: threshold (display units), y: fine vertex capacity, z: box from coarse (1),
-                             // w: the smallest span in pixels of a ghost at a coarser splat level (0: off)
-    uvec4 select;            // x: solo ghost index (0xffffffff: all), y: max adaptive grid, z: active (0: skip),
-                             // w: min adaptive grid (a ghost few pixels wide may still get less)
-    vec4 target;             // x, y: target size (pixels), z: sensor area of one target pixel (mm^2), w: angular
-                             // radius of the sun's disc (radians; 0: a point)
-    uvec4 grids;             // x: the estimating round's grid over each pilot box (<= config.x, the pilot's),
-                             // y: 1 where the splat may sample pixel centres (FL_FLARE_CENTRE_CELL_PX)
+    vec2 ndcPerSensorMm;     // NDC per sensor mm (x flips: photograph orientation)
+    float reldistSoftness;   // the clear apertures' edge softness (relative radius)
+    float apertureSoftness;  // the stop's edge softness (SDF units)
+    uint pilotGrid;          // the pilot round's grid over the full entrance box (the coarse grids' size)
+    uint fixedGrid;          // every ghost's fine grid (0: adaptive)
+    uint cullingOn;          // 1: ghosts below cullThreshold are culled
+    uint view;               // FL_FLARE_VIEW_*
+    float cullThreshold;     // display units
+    uint vertexCapacity;     // fine vertices the vertex buffer holds
+    uint boxFromCoarse;      // 1: the fine box from the estimating round's passing rays
+    float levelSpanPx;       // the smallest span in pixels of a ghost at a coarser splat level (0: off)
+    uint soloGhost;          // the one ghost drawn (0xffffffff: all)
+    uint maxAdaptiveGrid;
+    uint sunActive;          // 0: nothing is traced (the allocation empties the dispatches and draws)
+    uint minAdaptiveGrid;    // (a ghost few pixels wide may still get less)
+    vec2 targetPx;           // the target's size (pixels)
+    float pixelAreaMm2;      // sensor area of one target pixel
+    float sunRadiusRad;      // angular radius of the sun's disc (0: a point)
+    uint estimateGrid;       // the estimating round's grid over each pilot box (<= pilotGrid)
+    uint centreSampling;     // 1: the splat may sample pixel centres (FL_FLARE_CENTRE_CELL_PX)
+    uint unused0, unused1;
 };
 FL_CHECK_SIZE(FlareFrame, 9 * 16);
 

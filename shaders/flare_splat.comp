@@ -36,7 +36,7 @@ float gDiscLonger, gDiscShorter;
 float gStopPerPx; // stop radii per pixel of the level across the ghost (its stop image's scale; 0: unknown)
 
 vec2 toPixels(vec2 sensorMm) {
-    return (sensorMm * frame.ndcFromSensorMm.xy * 0.5 + 0.5) * frame.target.xy / float(1u << gLevel);
+    return (sensorMm * frame.ndcPerSensorMm * 0.5 + 0.5) * frame.targetPx / float(1u << gLevel);
 }
 
 // Adds g (>= 0) to a pixel: lo word its fraction * 2^32, hi word its whole part plus the lo word's carry.
@@ -122,7 +122,7 @@ void splatAtCentroid(vec2 p[3], vec4 stop[3], vec2 stopC[3], vec3 relCorner, vec
         spanR = length(flareGradient(p[0], p[1], p[2], a2, relCorner)) * edgePx;
         spanS = length(flareGradient(p[0], p[1], p[2], a2, sdfCorner)) * edgePx;
     }
-    float softR = frame.ndcFromSensorMm.z, softS = frame.ndcFromSensorMm.w;
+    float softR = frame.reldistSoftness, softS = frame.apertureSoftness;
     float rel = (relCorner.x + relCorner.y + relCorner.z) / 3.0;
     float sdf = flareStopSdf(apertureSdf, s, sc, gThrice);
     float w = (thrCorner.x + thrCorner.y + thrCorner.z) / 3.0 *
@@ -159,7 +159,7 @@ void splatTriangle(uint ids[3], float flux) {
     float areaPx = 0.5 * abs(a2);
     vec2 e0 = p[1] - p[0], e1 = p[2] - p[1], e2 = p[0] - p[2];
     float longest2 = max(dot(e0, e0), max(dot(e1, e1), dot(e2, e2)));
-    float softR = frame.ndcFromSensorMm.z, softS = frame.ndcFromSensorMm.w;
+    float softR = frame.reldistSoftness, softS = frame.apertureSoftness;
     // How the triangle lands: walking its pixels, or at its centroid (as the disc or as a point) with the cuts'
     // half-widths centreR, centreS (splatAtCentroid, called once below).
     bool atCentroid = false, spread = false;
@@ -305,11 +305,11 @@ void main() {
     if (i + 1u >= n || j + 1u >= n) return;
     FlareGhostPlan plan = plans[it.ids.x];
     gLevel = plan.misc.w;
-    gSize = ivec2(flareLevelSize(uvec2(frame.target.xy), gLevel));
-    gPlane = flareLevelBase(uvec2(frame.target.xy), header.counts.z, gLevel) +
+    gSize = ivec2(flareLevelSize(uvec2(frame.targetPx), gLevel));
+    gPlane = flareLevelBase(uvec2(frame.targetPx), header.counts.z, gLevel) +
              it.ids.y * uint(gSize.x) * uint(gSize.y) * FL_FLARE_SPLAT_WORDS;
     gThrice = ghosts[it.ids.x].ids.z != 0u;
-    gCentre = frame.grids.y != 0u && plan.extent.x / float(1u << gLevel) / float(n - 1u) >= FL_FLARE_CENTRE_CELL_PX &&
+    gCentre = frame.centreSampling != 0u && plan.extent.x / float(1u << gLevel) / float(n - 1u) >= FL_FLARE_CENTRE_CELL_PX &&
               plan.grid.w == 0u;
     vec4 disc = plan.disc / vec4(vec3(float(1u << (2u * gLevel))), float(1u << gLevel));
     gDisc = kSunDisc && disc.x + disc.z > 0.0;
@@ -332,7 +332,7 @@ void main() {
     gDiscWide = gDisc && !(gStopPerPx > 0.0 && gDiscLonger * gStopPerPx <= FL_FLARE_DISC_WIDE_RAMP);
     vec2 cell = (it.box.zw - it.box.xy) / float(n - 1u);
     // Entrance area * cos of one triangle over the sensor area of one pixel of the level.
-    float flux = 0.5 * abs(cell.x * cell.y) * frame.lightDirection.w / (frame.target.z * float(1u << (2u * gLevel)));
+    float flux = 0.5 * abs(cell.x * cell.y) * frame.lightDirection.w / (frame.pixelAreaMm2 * float(1u << (2u * gLevel)));
     vec2 scale = areas[v].value.xy; // 0: the triangle touches a missed ray
     if (scale.x > 0.0) splatTriangle(uint[3](v, v + 1u, v + n), flux);
     if (scale.y > 0.0) splatTriangle(uint[3](v + 1u, v + n + 1u, v + n), flux);

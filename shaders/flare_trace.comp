@@ -1,7 +1,7 @@
 #version 460
 // Trace pass: one invocation per grid vertex. Mode 0 (pilot): every ghost at its middle wavelength on a G x G
 // grid over the full entrance box. Mode 2 (coarse): every (ghost, wavelength) on a G x G grid over the ghost's
-// pilot box (the estimating grid, FlareFrame.grids.x), and with the sun's disc (FlareFrame.target.w > 0) the
+// pilot box (the estimating grid, FlareFrame.estimateGrid), and with the sun's disc (FlareFrame.sunRadiusRad > 0) the
 // middle wavelength again with the light turned away from the axis at its even vertices (turnedBase). Mode 1 (fine): the compacted items of the plan pass, each on its own box and grid,
 // found by binary search on their first vertex.
 #extension GL_GOOGLE_include_directive : require
@@ -18,7 +18,7 @@ void main() {
     vec3 light = frame.lightDirection.xyz;
     float steps = 0.0; // > 0: the grid's steps across its box (the turned light's: half its estimating grid's)
     if (push.args.x != 1u) { // the coarse grids: 0 over the full entrance box, 2 over each ghost's pilot box
-        n = push.args.x == 0u ? frame.config.x : frame.grids.x;
+        n = push.args.x == 0u ? frame.pilotGrid : frame.estimateGrid;
         uint perItem = n * n;
         uint item = v / perItem;
         uint K = header.counts.z;
@@ -43,7 +43,7 @@ void main() {
                 // spacing), the middle wavelength.
                 uint side = FL_FLARE_TURNED_SIDE(n), u = v - grids;
                 ghost = u / (side * side);
-                if (frame.target.w <= 0.0 || ghost >= header.counts.y) return;
+                if (frame.sunRadiusRad <= 0.0 || ghost >= header.counts.y) return;
                 w = K / 2u;
                 first = v - u % (side * side);
                 out_ = turnedBase(ghost) + u % (side * side);

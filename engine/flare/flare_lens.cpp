@@ -135,8 +135,10 @@ LensUpload buildLensUpload(const optics::Lens& lens, const std::vector<optics::G
     h.counts = glm::uvec4(uint32_t(count), uint32_t(ghosts.size()), uint32_t(wavelengths),
                           stop < 0 ? 0xffffffffu : uint32_t(stop));
     const double entranceZ = entrancePlaneZMm(lens);
-    h.sensor = glm::vec4(float(z.back() + lens.sensorGapMm()), float(lens.sensorWidthMm), float(lens.sensorHeightMm),
-                         float(entranceZ));
+    h.sensorZ = float(z.back() + lens.sensorGapMm());
+    h.sensorWidthMm = float(lens.sensorWidthMm);
+    h.sensorHeightMm = float(lens.sensorHeightMm);
+    h.entranceZ = float(entranceZ);
     h.entrance = glm::vec4(float(lens.surfaces.front().semiApertureMm * 1.02 + 0.01), float(maxAreaScale), 0.0f, 0.0f);
     for (size_t k = 0; k < gridSizes.size(); ++k) {
         const uint32_t n = uint32_t(gridSizes[k]);

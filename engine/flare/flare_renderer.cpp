@@ -492,24 +492,33 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
     gpu::FlareFrame f{};
     const glm::dvec3 l = active ? light : glm::dvec3(0.0, 0.0, 1.0);
     f.lightDirection = glm::vec4(glm::vec3(l), float(l.z));
-    f.fullBox = glm::vec4(fullEntranceBox(lens_, upload_.header.sensor.w, l));
+    f.fullBox = glm::vec4(fullEntranceBox(lens_, upload_.header.entranceZ, l));
     f.sunScale = glm::vec4(glm::vec3(in.sunScale), 0.0f);
-    f.ndcFromSensorMm = glm::vec4(float(-2.0 / in.frameWidthMm), float(2.0 / in.frameHeightMm),
-                                  float(config_.reldistSoftness), float(config_.aperture.softness));
-    f.config = glm::uvec4(uint32_t(config_.coarseGrid), uint32_t(std::max(0, config_.fixedGrid)),
-                          config_.cullThreshold > 0.0 ? 1u : 0u, view);
+    f.ndcPerSensorMm = glm::vec2(float(-2.0 / in.frameWidthMm), float(2.0 / in.frameHeightMm));
+    f.reldistSoftness = float(config_.reldistSoftness);
+    f.apertureSoftness = float(config_.aperture.softness);
+    f.pilotGrid = uint32_t(config_.coarseGrid);
+    f.fixedGrid = uint32_t(std::max(0, config_.fixedGrid));
+    f.cullingOn = config_.cullThreshold > 0.0 ? 1u : 0u;
+    f.view = view;
     // The coarse grid underestimates peaks (caustics between its vertices): cull against half the
     // threshold so that the promise holds on the fine image (measured by the culling test).
     constexpr double kPeakSafety = 2.0;
-    f.cull = glm::vec4(float(std::max(0.0, config_.cullThreshold) / kPeakSafety), float(capacity_),
-                       config_.boxFromCoarse ? 1.0f : 0.0f, float(config_.splatLevelSpanPx));
+    f.cullThreshold = float(std::max(0.0, config_.cullThreshold) / kPeakSafety);
+    f.vertexCapacity = capacity_;
+    f.boxFromCoarse = config_.boxFromCoarse ? 1u : 0u;
+    f.levelSpanPx = float(config_.splatLevelSpanPx);
     const double pixelAreaMm2 = (in.frameWidthMm / std::max(1u, extent.width)) * (in.frameHeightMm / std::max(1u, extent.height));
     const double sunRadiusRad = std::clamp(in.sunDiameterDeg, 0.0, 20.0) * 0.5 * std::numbers::pi / 180.0;
-    f.target = glm::vec4(float(extent.width), float(extent.height), float(pixelAreaMm2), float(sunRadiusRad));
-    f.grids = glm::uvec4(uint32_t(config_.estimateGrid > 0 ? config_.estimateGrid : config_.coarseGrid),
-                         config_.centreSampling ? 1u : 0u, 0u, 0u);
-    f.select = glm::uvec4(in.soloGhost >= 0 ? uint32_t(in.soloGhost) : 0xffffffffu,
-                          uint32_t(config_.maxAdaptiveGrid), active ? 1u : 0u, uint32_t(config_.minAdaptiveGrid));
+    f.targetPx = glm::vec2(float(extent.width), float(extent.height));
+    f.pixelAreaMm2 = float(pixelAreaMm2);
+    f.sunRadiusRad = float(sunRadiusRad);
+    f.estimateGrid = uint32_t(config_.estimateGrid > 0 ? config_.estimateGrid : config_.coarseGrid);
+    f.centreSampling = config_.centreSampling ? 1u : 0u;
+    f.soloGhost = in.soloGhost >= 0 ? uint32_t(in.soloGhost) : 0xffffffffu;
+    f.maxAdaptiveGrid = uint32_t(config_.maxAdaptiveGrid);
+    f.sunActive = active ? 1u : 0u;
+    f.minAdaptiveGrid = uint32_t(config_.minAdaptiveGrid);
 
     // The previous frame's draws and reads are done before this frame's writes (one queue, in order).
     barrier(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT,
@@ -544,9 +553,9 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
         if (active) {
             dispatchCompute(cmd, plan_, 0, groupsFor(ghostCount), coarse_, false);
             barrier(cmd, cs, rw, cs, rw);
-            // With the sun's disc (f.target.w > 0) the middle wavelength again at a turned light (flare_trace.comp).
-            const uint64_t g2 = f.grids.x, side = FL_FLARE_TURNED_SIDE(g2);
-            const uint64_t turned = f.target.w > 0.0f ? uint64_t(ghostCount) * side * side : 0;
+            // With the sun's disc (f.sunRadiusRad > 0) the middle wavelength again at a turned light (flare_trace.comp).
+            const uint64_t g2 = f.estimateGrid, side = FL_FLARE_TURNED_SIDE(g2);
+            const uint64_t turned = f.sunRadiusRad > 0.0f ? uint64_t(ghostCount) * side * side : 0;
             dispatchCompute(cmd, trace_, 2, groupsFor(uint64_t(ghostCount) * k * g2 * g2 + turned), coarse_, false);
             barrier(cmd, cs, rw, cs, rw);
             dispatchCompute(cmd, plan_, 1, groupsFor(ghostCount), coarse_, false);
@@ -580,7 +589,7 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
         timer.begin(cmd, "flare.splat");
         vkCmdFillBuffer(cmd, splat_.buffer, 0, splatBytes, 0); // this target's planes only
         barrier(cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, cs, rw);
-        if (active) dispatchCompute(cmd, f.target.w > 0.0f ? splatDisc_ : splatPass_, 0, 0, vertices_, true);
+        if (active) dispatchCompute(cmd, f.sunRadiusRad > 0.0f ? splatDisc_ : splatPass_, 0, 0, vertices_, true);
         barrier(cmd, cs, rw, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_UNIFORM_READ_BIT);
         timer.end(cmd);
