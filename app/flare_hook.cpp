@@ -194,9 +194,10 @@ void FlareHook::printReuse() const {
     if (!enabled)
         return;
     auto line = [](const char* what, const flare::FlareStats& s) {
-        std::printf("flare: %s: %llu frames, %llu plans made, %llu traces, %llu frames re-traced nothing\n", what,
-                    (unsigned long long)s.frames, (unsigned long long)s.plansMade, (unsigned long long)s.traces,
-                    (unsigned long long)s.resolvesOnly);
+        std::printf("flare: %s: %llu frames, %llu plans made (%llu with a pilot round), %llu traces, %llu frames "
+                    "re-traced nothing\n",
+                    what, (unsigned long long)s.frames, (unsigned long long)s.plansMade, (unsigned long long)s.pilots,
+                    (unsigned long long)s.traces, (unsigned long long)s.resolvesOnly);
     };
     line("reuse", renderer.reuseStats());
     if (draft.initialised())

@@ -47,6 +47,7 @@ void pilot(uint g) {
     else if (best < 1e29) box = vec4(nearest - 1.5 * cell, nearest + 1.5 * cell);
     if (box.x < box.z) box = vec4(max(full.xy, box.xy), min(full.zw, box.zw));
     plans[g].box = box;
+    plans[g].pilotBox = box;
 }
 
 // The sun's disc as ghost g images it (FlareGhostPlan.disc): the disc of directions (radius FlareFrame.sunRadiusRad)
@@ -213,5 +214,6 @@ void main() {
     uint g = globalInvocation();
     if (g >= header.counts.y) return;
     if (push.args.x == 0u) pilot(g);
+    else if (push.args.x == 3u) plans[g].box = plans[g].pilotBox; // the last pilot's box (FlareConfig::pilotReuseDeg)
     else estimate(g);
 }

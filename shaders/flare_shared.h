@@ -182,8 +182,9 @@ struct FlareGhostPlan {
                              // point sun
     vec4 extent;             // x: the ghost's size in target pixels (the larger side of its passing rays' sensor
                              // box; 0: none passed), yzw: 0
+    vec4 pilotBox;           // the last pilot round's box (flare_plan.comp mode 0), kept for plans that reuse it
 };
-FL_CHECK_SIZE(FlareGhostPlan, 96);
+FL_CHECK_SIZE(FlareGhostPlan, 112);
 
 struct FlareCounters {
     uvec4 counts;            // x: items, y: vertices, z: ghosts drawn, w: ghosts culled

@@ -166,7 +166,13 @@ void runTraced(const gpu::Context& ctx, const optics::Lens& lens, const BenchMet
     renderer.init(ctx, lens, config);
     const glm::dvec3 scale(scene.sunScale);
     // A method that keeps its plan over replanDeg of sun motion is measured at its worst: the plan made for a
-    // sun that far back (toward the axis), the image drawn for the scene's sun with that plan.
+    // sun that far back (toward the axis), the image drawn for the scene's sun with that plan. One that starts
+    // its plans from the last pilot round's boxes (pilotReuseDeg) made that plan from a pilot traced for a sun
+    // pilotReuseDeg further back still.
+    if (config.replanDeg > 0.0 && config.pilotReuseDeg > config.replanDeg)
+        flare::renderSensorImage(ctx, renderer,
+                                 flare::tiltLightDirection(scene.lightDirection, -0.99 * (config.replanDeg + config.pilotReuseDeg)),
+                                 scene.compareWidth, scene.compareHeight, -1, scale);
     if (config.replanDeg > 0.0)
         flare::renderSensorImage(ctx, renderer, flare::tiltLightDirection(scene.lightDirection, -0.99 * config.replanDeg),
                                  scene.compareWidth, scene.compareHeight, -1, scale);

@@ -27,6 +27,7 @@ struct Preset {
     int wavelengths, coarseGrid, estimateGrid, minAdaptiveGrid, maxAdaptiveGrid;
     double replanDeg, splatLevelSpanPx;
     bool centreSampling;
+    double pilotReuseDeg;
 };
 
 // Where the lens disperses, 3 wavelengths at least: 1 misses most of the colour (23% L1 on the Nikon at 10
@@ -44,9 +45,9 @@ struct Preset {
 // 182 -> 125 ms for 3.72% -> 3.77% L1, the quality's 2.37% -> 2.49% (docs/PERFORMANCE.md, 2026-12-18).
 // The estimating round over each pilot box on 16 x 16 grids but for the quality preset: a re-planned default
 // frame's coarse pass 534 -> 226 ms, 3.54% -> 3.72% L1 (docs/PERFORMANCE.md, 2026-12-18).
-constexpr Preset kDraft{0, 16, 16, 8, 8, 1.0, 16.0, true};
-constexpr Preset kDefault{0, 32, 16, 16, 16, 0.5, 32.0, true};
-constexpr Preset kQuality{7, 32, 32, 16, 32, 0.5, 48.0, false};
+constexpr Preset kDraft{0, 16, 16, 8, 8, 1.0, 16.0, true, 1.5};
+constexpr Preset kDefault{0, 32, 16, 16, 16, 0.5, 32.0, true, 1.5};
+constexpr Preset kQuality{7, 32, 32, 16, 32, 0.5, 48.0, false, 1.5};
 
 } // namespace
 
@@ -58,6 +59,7 @@ FlareConfig withFlareQuality(FlareConfig c, FlareQuality q) {
     c.minAdaptiveGrid = p.minAdaptiveGrid;
     c.maxAdaptiveGrid = p.maxAdaptiveGrid;
     c.replanDeg = p.replanDeg;
+    c.pilotReuseDeg = p.pilotReuseDeg;
     c.splatLevelSpanPx = p.splatLevelSpanPx;
     c.centreSampling = p.centreSampling;
     return c;

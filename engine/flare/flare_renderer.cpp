@@ -93,12 +93,14 @@ void FlareRenderer::init(const gpu::Context& ctx, const optics::Lens& lens, cons
     if (!(config.cullThreshold < 1e6)) throwUserError("--cull-threshold must be a finite number");
     if (!(config.splatLevelSpanPx >= 0.0 && config.splatLevelSpanPx < 1e6)) throwUserError("the splat level span must be >= 0");
     if (!(config.replanDeg >= 0.0 && config.replanDeg <= 45.0)) throwUserError("the re-plan angle must be 0..45 degrees");
+    if (!(config.pilotReuseDeg >= 0.0 && config.pilotReuseDeg <= 45.0))
+        throwUserError("the pilot reuse angle must be 0..45 degrees");
     if (config.fNumber != 0.0 && !(config.fNumber >= 0.5 && config.fNumber <= 256.0))
         throwUserError("--f-number must be 0.5..256");
     ctx_ = &ctx;
     config_ = config;
-    planKey_ = traceKey_ = imageKey_ = FrameKey{};
-    frames_ = plansMade_ = traces_ = resolvesOnly_ = 0;
+    planKey_ = traceKey_ = imageKey_ = pilotKey_ = FrameKey{};
+    frames_ = plansMade_ = traces_ = resolvesOnly_ = pilots_ = 0;
     lens_ = lensAtFNumber(lens, config.fNumber);
     std::vector<optics::Ghost> ghosts = config.ghosts.empty() ? optics::enumerateGhosts(lens_) : config.ghosts;
     if (ghosts.empty()) throwUserError(lens.name + ": the lens has no two-reflection ghosts");
@@ -488,6 +490,9 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
                            !brighter(in.sunScale, traceKey_.sunScale);
     const bool keepPlan = sameTrace || (config_.replanDeg > 0.0 && sameSetting(key, planKey_) &&
                                         turnedDeg <= config_.replanDeg && !brighter(in.sunScale, planKey_.sunScale));
+    const double pilotTurnedDeg = glm::degrees(std::acos(std::clamp(glm::dot(light, pilotKey_.light), -1.0, 1.0)));
+    const bool reusePilot = !keepPlan && active && config_.pilotReuseDeg > 0.0 && sameSetting(key, pilotKey_) &&
+                            pilotTurnedDeg <= config_.pilotReuseDeg;
 
     gpu::FlareFrame f{};
     const glm::dvec3 l = active ? light : glm::dvec3(0.0, 0.0, 1.0);
@@ -543,15 +548,17 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
     // Both, and the allocation, only when the plan is made anew.
     const uint64_t g = uint64_t(config_.coarseGrid);
     timer.begin(cmd, "flare.pilot");
-    if (!keepPlan && active) {
+    if (!keepPlan && active && !reusePilot) {
         dispatchCompute(cmd, pilot_, 0, groupsFor(uint64_t(ghostCount) * g * g), coarse_, false);
         barrier(cmd, cs, rw, cs, rw);
+        ++pilots_;
+        pilotKey_ = key;
     }
     timer.end(cmd);
     timer.begin(cmd, "flare.coarse");
     if (!keepPlan) {
         if (active) {
-            dispatchCompute(cmd, plan_, 0, groupsFor(ghostCount), coarse_, false);
+            dispatchCompute(cmd, plan_, reusePilot ? 3 : 0, groupsFor(ghostCount), coarse_, false); // the pilot boxes
             barrier(cmd, cs, rw, cs, rw);
             // With the sun's disc (f.sunRadiusRad > 0) the middle wavelength again at a turned light (flare_trace.comp).
             const uint64_t g2 = f.estimateGrid, side = FL_FLARE_TURNED_SIDE(g2);
@@ -660,6 +667,7 @@ FlareStats FlareRenderer::statsFrom(const uint8_t* c, const uint8_t* p) const {
 FlareStats FlareRenderer::reuseStats() const {
     FlareStats s;
     s.frames = frames_, s.plansMade = plansMade_, s.traces = traces_, s.resolvesOnly = resolvesOnly_;
+    s.pilots = pilots_;
     s.sunActive = lastActive_;
     return s;
 }

@@ -61,6 +61,12 @@ struct FlareConfig {
     // only resolved again with the new sun scale (exposure), while that scale stays within 2x of the traced
     // one upward (a much brighter sun could show ghosts culled for the dimmer one).
     double replanDeg = 0.0;
+    // A new plan within pilotReuseDeg of the sun of the last pilot round (and with the same settings) starts
+    // from that round's boxes instead of tracing the pilot again: each box holds the passing rays with 1.5
+    // cells of the pilot's grid around them, and over a few degrees a ghost's bundle moves by less on the
+    // entrance plane. 0: a pilot round for every plan. A ghost that had no ray near passing then is found by
+    // the next full pilot.
+    double pilotReuseDeg = 0.0;
     // Resolution by need: each ghost splatted at the coarsest of FL_FLARE_SPLAT_LEVELS levels (pixels of 1,
     // 2, 4, 8 target pixels) at which it still spans this many pixels; 0: every ghost at the target's own.
     double splatLevelSpanPx = 0.0;
@@ -95,6 +101,7 @@ struct FlareStats {
     // Since init: frames recorded, plans made (coarse passes), fine traces, frames that only resolved the
     // kept splat sums again (nothing traced).
     uint64_t frames = 0, plansMade = 0, traces = 0, resolvesOnly = 0;
+    uint64_t pilots = 0; // plans that traced the pilot round (the others reused the last one's boxes)
     bool sunActive = false;  // the last frame had a sun in front of the lens (else nothing was traced)
     double cutLevel = 0.0, culledPeakSum = 0.0;
     std::vector<GhostPlanInfo> ghosts;
@@ -164,8 +171,8 @@ private:
         uint32_t view = 0;
         double frameWidthMm = 0.0, frameHeightMm = 0.0, sunDiameterDeg = 0.0;
     };
-    FrameKey planKey_, traceKey_, imageKey_;
-    uint64_t frames_ = 0, plansMade_ = 0, traces_ = 0, resolvesOnly_ = 0;
+    FrameKey planKey_, traceKey_, imageKey_, pilotKey_;
+    uint64_t frames_ = 0, plansMade_ = 0, traces_ = 0, resolvesOnly_ = 0, pilots_ = 0;
     bool lastActive_ = false;
     gpu::Buffer statsCopies_[2];         // host-visible copies of counters_ and plans_ (lateStats)
     uint64_t statsCopied_[2] = {0, 0};   // frames_ when each was recorded (0: never)

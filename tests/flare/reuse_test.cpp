@@ -69,7 +69,7 @@ TEST_F(FlareReuse, PlanKeptWithinTheAngle) {
     flare::FlareConfig config = flare::withFlareQuality(sensorConfig(0, 3), flare::FlareQuality::Default);
     ASSERT_GT(config.replanDeg, 0.0);
     flare::FlareConfig fresh = config;
-    fresh.replanDeg = 0.0;
+    fresh.replanDeg = fresh.pilotReuseDeg = 0.0;
     flare::FlareRenderer kept, every;
     kept.init(ctx, lens, config);
     every.init(ctx, lens, fresh);
@@ -91,6 +91,42 @@ TEST_F(FlareReuse, PlanKeptWithinTheAngle) {
     flare::renderSensorImage(ctx, kept, flare::tiltLightDirection(light, 1.5 * config.replanDeg), 96, 0, -1, scale);
     EXPECT_EQ(kept.reuseStats().plansMade, 2u);
     kept.destroy();
+    every.destroy();
+}
+
+// A new plan within pilotReuseDeg of the last pilot round starts from that round's boxes (no pilot traced),
+// within the error budget of a plan with its own pilot; past that angle the pilot is traced again.
+TEST_F(FlareReuse, PilotBoxesReusedWithinTheirAngle) {
+    const optics::Lens lens = repoLens("lenses/nikon-28-75mm.lens");
+    flare::FlareConfig config = flare::withFlareQuality(sensorConfig(0, 3), flare::FlareQuality::Default);
+    ASSERT_GT(config.pilotReuseDeg, config.replanDeg);
+    flare::FlareConfig fresh = config;
+    fresh.replanDeg = fresh.pilotReuseDeg = 0.0;
+    flare::FlareRenderer reusing, every;
+    reusing.init(ctx, lens, config);
+    every.init(ctx, lens, fresh);
+    const glm::dvec3 scale(40.0);
+    for (double fromDeg : {10.0, 25.0}) {
+        const glm::dvec3 light = flare::lightFromSunAngles(fromDeg, 0.0);
+        const uint64_t pilots = reusing.reuseStats().pilots, plans = reusing.reuseStats().plansMade;
+        flare::renderSensorImage(ctx, reusing, light, 96, 0, -1, scale);
+        // Turned by just under the pilot's angle: past the re-plan angle, so a new plan, from the old pilot boxes.
+        const glm::dvec3 turned = flare::tiltLightDirection(light, 0.99 * config.pilotReuseDeg);
+        const flare::SensorImage reused = flare::renderSensorImage(ctx, reusing, turned, 96, 0, -1, scale);
+        EXPECT_EQ(reusing.reuseStats().plansMade, plans + 2);
+        EXPECT_EQ(reusing.reuseStats().pilots, pilots + 1);
+        const flare::SensorImage planned = flare::renderSensorImage(ctx, every, turned, 96, 0, -1, scale);
+        const double l1 = relativeL1(reused, planned), energy = channelSum(reused) / channelSum(planned) - 1.0;
+        std::printf("sun %.0f deg, pilot boxes %.2f deg old: L1 %.3f%%, energy %+.3f%% against a fresh pilot\n",
+                    fromDeg, 0.99 * config.pilotReuseDeg, 100.0 * l1, 100.0 * energy);
+        EXPECT_LT(l1, 0.02);
+        EXPECT_LT(std::abs(energy), 0.01);
+    }
+    // Past the angle (from the last pilot): the pilot traced again.
+    const uint64_t pilots = reusing.reuseStats().pilots;
+    flare::renderSensorImage(ctx, reusing, flare::lightFromSunAngles(25.0 + 1.5 * config.pilotReuseDeg, 0.0), 96, 0, -1, scale);
+    EXPECT_EQ(reusing.reuseStats().pilots, pilots + 1);
+    reusing.destroy();
     every.destroy();
 }
 
