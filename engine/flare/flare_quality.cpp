@@ -45,11 +45,13 @@ struct Preset {
 // 182 -> 125 ms for 3.72% -> 3.77% L1, the quality's 2.37% -> 2.49% (docs/PERFORMANCE.md, 2026-12-18).
 // The estimating round over each pilot box on 16 x 16 grids but for the quality preset: a re-planned default
 // frame's coarse pass 534 -> 226 ms, 3.54% -> 3.72% L1 (docs/PERFORMANCE.md, 2026-12-18).
+// The draft's on 12 x 12: its coarse pass 74 -> 42 ms, the viewer's sun turned by 1-degree keys 208 -> 188-191
+// ms a frame, its L1 at its worst 6.99% -> 7.32% (8 x 8 made its splat slower: 64 -> 100 ms; 2026-12-22).
 // A new plan from the last pilot round's boxes within 1.5 degrees of its sun (FlareConfig::pilotReuseDeg; at 2
 // degrees a 25-degree sun lost 1.4% of its energy), 3 for the draft, whose plans are a degree apart: the
 // viewer's sun turned by 1-degree keys otherwise re-plans 2 degrees from the last pilot every time (draft
 // 6.72% -> 6.99% L1 at its worst, the pilot 3.96 degrees old; docs/PERFORMANCE.md, 2026-12-22).
-constexpr Preset kDraft{0, 16, 16, 8, 8, 1.0, 16.0, true, 3.0};
+constexpr Preset kDraft{0, 16, 12, 8, 8, 1.0, 16.0, true, 3.0};
 constexpr Preset kDefault{0, 32, 16, 16, 16, 0.5, 32.0, true, 1.5};
 constexpr Preset kQuality{7, 32, 32, 16, 32, 0.5, 48.0, false, 1.5};
 
