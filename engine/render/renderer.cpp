@@ -73,8 +73,14 @@ void Renderer::destroy() {
     ctx_ = nullptr;
 }
 
+namespace {
+// The scene shader's variant key (Renderer::pbrVariantKey): flag bits, then pbr.frag's kTextureSlots.
+constexpr uint32_t kPbrBlend = 1u, kPbrUniformTables = 2u, kPbrIes = 4u, kPbrSlotsShift = 3u, kPbrAllSlots = 31u;
+} // namespace
+
 uint32_t Renderer::pbrVariantKey(bool blend, bool uniformTables, uint32_t textureSlots, bool ies) {
-    return (blend ? 1u : 0u) | (uniformTables ? 2u : 0u) | (ies ? 4u : 0u) | (textureSlots & 31u) << 3;
+    return (blend ? kPbrBlend : 0u) | (uniformTables ? kPbrUniformTables : 0u) | (ies ? kPbrIes : 0u) |
+           (textureSlots & kPbrAllSlots) << kPbrSlotsShift;
 }
 
 gpu::GraphicsPipelineDesc Renderer::pbrPipelineDesc(uint32_t key, VkDescriptorSetLayout textureSetLayout) {
@@ -86,8 +92,8 @@ gpu::GraphicsPipelineDesc Renderer::pbrPipelineDesc(uint32_t key, VkDescriptorSe
     pbr.colorFormats = {kHdrFormat};
     pbr.depthFormat = kDepthFormat;
     pbr.depthTest = true;
-    pbr.depthWrite = (key & 1u) == 0u;
-    pbr.blend = (key & 1u) != 0u ? BlendMode::Alpha : BlendMode::None;
+    pbr.depthWrite = (key & kPbrBlend) == 0u;
+    pbr.blend = (key & kPbrBlend) != 0u ? BlendMode::Alpha : BlendMode::None;
     pbr.dynamicCullMode = true;
     pbr.pushConstantBytes = sizeof(ScenePush);
     pbr.vertexStride = sizeof(scene::Vertex);
@@ -108,7 +114,8 @@ gpu::GraphicsPipelineDesc Renderer::pbrPipelineDesc(uint32_t key, VkDescriptorSe
                     binding(10, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT)};
     pbr.extraSetLayouts = {textureSetLayout};
     // pbr.frag's kUniformTables, kTextureSlots, kIesProfiles
-    pbr.fragmentSpecialization = {(key & 2u) != 0u ? 1u : 0u, (key >> 3) & 31u, (key & 4u) != 0u ? 1u : 0u};
+    pbr.fragmentSpecialization = {(key & kPbrUniformTables) != 0u ? 1u : 0u, (key >> kPbrSlotsShift) & kPbrAllSlots,
+                                  (key & kPbrIes) != 0u ? 1u : 0u};
     return pbr;
 }
 
@@ -121,7 +128,7 @@ const gpu::Pipeline& Renderer::pbrPipeline(uint32_t key) {
     if (gpu::createGraphicsPipeline(*ctx_, pbrPipelineDesc(key, textureSetLayout_), p, error))
         return pipelines_.pbr.emplace(key, p).first->second;
     // The variant with every slot and IES, which buildPipelines made from the same shaders.
-    return pipelines_.pbr.at(pbrVariantKey((key & 1u) != 0u, (key & 2u) != 0u, 31u, true));
+    return pipelines_.pbr.at(pbrVariantKey((key & kPbrBlend) != 0u, (key & kPbrUniformTables) != 0u, kPbrAllSlots, true));
 }
 
 bool Renderer::buildPipelines(Pipelines& out, std::string& error) {
@@ -175,7 +182,7 @@ bool Renderer::buildPipelines(Pipelines& out, std::string& error) {
               createGraphicsPipeline(*ctx_, tonemap, p.tonemap, error) &&
               createGraphicsPipeline(*ctx_, shadow, p.shadow, error);
     for (uint32_t variant = 0; ok && variant < 4; ++variant) {
-        const uint32_t key = pbrVariantKey((variant & 1u) != 0u, (variant & 2u) != 0u, 31u, true);
+        const uint32_t key = pbrVariantKey((variant & 1u) != 0u, (variant & 2u) != 0u, kPbrAllSlots, true);
         ok = createGraphicsPipeline(*ctx_, pbrPipelineDesc(key, textureSetLayout_), p.pbr[key], error);
     }
     if (!ok) {
