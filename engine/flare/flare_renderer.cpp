@@ -397,18 +397,21 @@ void FlareRenderer::dispatchCompute(VkCommandBuffer cmd, const gpu::Pipeline& p,
 }
 
 void FlareRenderer::ensureLevelColour(VkCommandBuffer cmd, VkExtent2D extent) {
-    if (levelColour_[0].image && levelExtent_.width == extent.width && levelExtent_.height == extent.height) return;
+    // Made for the largest target yet (both shaders use the top-left part a smaller one needs), so a window
+    // resized back and forth makes them again only when it grows past every earlier size.
+    if (levelColour_[0].image && extent.width <= levelExtent_.width && extent.height <= levelExtent_.height) return;
+    const VkExtent2D size{std::max(extent.width, levelExtent_.width), std::max(extent.height, levelExtent_.height)};
     for (gpu::Image& image : levelColour_) { // an earlier recorded frame may still read them: kept until destroy()
         if (image.image) retiredImages_.push_back(image);
         image = {};
     }
     for (uint32_t l = 1; l < FL_FLARE_SPLAT_LEVELS; ++l) {
         gpu::Image& image = levelColour_[l - 1];
-        image = gpu::createImage2D(*ctx_, {FL_FLARE_LEVEL_SIZE(extent.width, l), FL_FLARE_LEVEL_SIZE(extent.height, l)},
+        image = gpu::createImage2D(*ctx_, {FL_FLARE_LEVEL_SIZE(size.width, l), FL_FLARE_LEVEL_SIZE(size.height, l)},
                                    kLevelColourFormat, VK_IMAGE_USAGE_STORAGE_BIT);
         gpu::transitionImage(cmd, image.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL);
     }
-    levelExtent_ = extent;
+    levelExtent_ = size;
 }
 
 void FlareRenderer::recordResolve(VkCommandBuffer cmd, VkImageView target, VkExtent2D extent, bool clear,
@@ -658,6 +661,7 @@ FlareStats FlareRenderer::statsFrom(const uint8_t* c, const uint8_t* p) const {
         g.drawn = plan.grid.z != 0;
         g.folds = plan.grid.w;
         g.lowered = plan.misc.z != 0;
+        g.splatLevel = plan.misc.w;
         g.energyMm2 = plan.stats.x, g.peakRatio = plan.stats.y, g.variation = plan.stats.z, g.peakDisplay = plan.stats.w;
         s.ghosts.push_back(g);
     }

@@ -94,6 +94,7 @@ struct GhostPlanInfo {
     int grid = 0;
     bool drawn = false, lowered = false;
     uint32_t folds = 0;
+    uint32_t splatLevel = 0; // pixels 2^level target pixels wide (FL_FLARE_SPLAT_LEVELS)
     double energyMm2 = 0.0, peakRatio = 0.0, variation = 0.0, peakDisplay = 0.0;
 };
 struct FlareStats {
@@ -192,8 +193,8 @@ private:
     VkDeviceSize storageLimit_ = 0, memoryLeft_ = 0;
     bool splatTooLargeSaid_ = false;
     std::vector<gpu::Buffer> retired_;   // smaller splat buffers an earlier recorded frame may still use
-    // The coarse splat levels' colour (flare_level_colour.comp), levels 1..FL_FLARE_SPLAT_LEVELS - 1, for the
-    // target size levelExtent_; images an earlier recorded frame may still use wait in retiredImages_.
+    // The coarse splat levels' colour (flare_level_colour.comp), levels 1..FL_FLARE_SPLAT_LEVELS - 1, for
+    // targets up to levelExtent_; smaller images an earlier recorded frame may still use wait in retiredImages_.
     std::array<gpu::Image, FL_FLARE_SPLAT_LEVELS - 1> levelColour_;
     VkExtent2D levelExtent_{};
     std::vector<gpu::Image> retiredImages_;

@@ -94,6 +94,31 @@ TEST_F(FlareReuse, PlanKeptWithinTheAngle) {
     every.destroy();
 }
 
+// The coarse splat levels' colour images are made for the largest target yet: a smaller target after a larger
+// one draws the same image as a renderer that only ever drew the smaller one, and ghosts do land on the coarse
+// levels at these sizes.
+TEST_F(FlareReuse, ASmallerTargetAfterALargerOneDrawsTheSameImage) {
+    const optics::Lens lens = repoLens("lenses/nikon-28-75mm.lens");
+    const flare::FlareConfig config = flare::withFlareQuality(sensorConfig(0, 3), flare::FlareQuality::Default);
+    flare::FlareRenderer grown, small;
+    grown.init(ctx, lens, config);
+    small.init(ctx, lens, config);
+    const glm::dvec3 light = flare::lightFromSunAngles(10.0, 0.0), scale(40.0);
+    flare::renderSensorImage(ctx, grown, light, 320, 0, -1, scale);
+    const flare::SensorImage after = flare::renderSensorImage(ctx, grown, light, 200, 0, -1, scale);
+    const flare::SensorImage alone = flare::renderSensorImage(ctx, small, light, 200, 0, -1, scale);
+    uint32_t coarse = 0;
+    for (const flare::GhostPlanInfo& g : small.readStats().ghosts) coarse += g.drawn && g.splatLevel > 0 ? 1u : 0u;
+    EXPECT_GT(coarse, 0u) << "no ghost on a coarse splat level: the case is not exercised";
+    ASSERT_EQ(after.rgba.size(), alone.rgba.size());
+    ASSERT_GT(channelSum(alone), 0.0);
+    size_t differ = 0;
+    for (size_t i = 0; i < alone.rgba.size(); ++i) differ += after.rgba[i] != alone.rgba[i] ? 1 : 0;
+    EXPECT_EQ(differ, 0u);
+    grown.destroy();
+    small.destroy();
+}
+
 // A new plan within pilotReuseDeg of the last pilot round starts from that round's boxes (no pilot traced),
 // within the error budget of a plan with its own pilot; past that angle the pilot is traced again.
 TEST_F(FlareReuse, PilotBoxesReusedWithinTheirAngle) {
