@@ -6,14 +6,9 @@
 // One workgroup layer (z) per coarse level; a level no drawn ghost uses (FlareCounters.misc.z) is left as it is
 // (the resolve does not read it).
 #extension GL_GOOGLE_include_directive : require
-#include "flare_shared.h"
-#include "flare_coverage.h"
+#include "flare_resolve_common.h"
 
 layout(local_size_x = 8, local_size_y = 8) in;
-layout(std140, set = 0, binding = 0) uniform HeaderBuf { FlareLensHeader header; };
-layout(std140, set = 0, binding = 1) uniform FrameBuf { FlareFrame frame; };
-layout(std430, set = 0, binding = 2) readonly buffer SplatBuf { uint splat[]; };
-layout(std140, set = 0, binding = 3) uniform CounterBuf { FlareCounters counters; };
 layout(rgba32f, set = 0, binding = 4) uniform writeonly image2D level1;
 layout(rgba32f, set = 0, binding = 5) uniform writeonly image2D level2;
 layout(rgba32f, set = 0, binding = 6) uniform writeonly image2D level3;
@@ -23,11 +18,8 @@ void main() {
     if ((counters.misc.z & (1u << l)) == 0u) return;
     uvec2 target = uvec2(frame.targetPx), size = flareLevelSize(target, l), px = gl_GlobalInvocationID.xy;
     if (any(greaterThanEqual(px, size))) return;
-    uint k = header.counts.z, plane = size.x * size.y * FL_FLARE_SPLAT_WORDS;
-    uint word = flareLevelBase(target, k, l) + (px.y * size.x + px.x) * FL_FLARE_SPLAT_WORDS;
-    vec3 colour = vec3(0.0);
-    for (uint w = 0u; w < k; ++w, word += plane) colour += flareSplatValue(splat[word], splat[word + 1u]) * header.rgbWeight[w].rgb;
-    vec4 texel = vec4(colour, 0.0);
+    uint word = flareLevelBase(target, header.counts.z, l) + (px.y * size.x + px.x) * FL_FLARE_SPLAT_WORDS;
+    vec4 texel = vec4(flareSplatColour(word, size.x * size.y * FL_FLARE_SPLAT_WORDS), 0.0);
     if (l == 1u) imageStore(level1, ivec2(px), texel);
     else if (l == 2u) imageStore(level2, ivec2(px), texel);
     else imageStore(level3, ivec2(px), texel);

@@ -5,13 +5,8 @@
 // clamped), from its colour image (flare_level_colour.comp, run just before); only the levels some drawn ghost
 // uses are read (FlareCounters.misc.z).
 #extension GL_GOOGLE_include_directive : require
-#include "flare_shared.h"
-#include "flare_coverage.h"
+#include "flare_resolve_common.h"
 
-layout(std140, set = 0, binding = 0) uniform HeaderBuf { FlareLensHeader header; };
-layout(std140, set = 0, binding = 1) uniform FrameBuf { FlareFrame frame; };
-layout(std430, set = 0, binding = 2) readonly buffer SplatBuf { uint splat[]; };
-layout(std140, set = 0, binding = 3) uniform CounterBuf { FlareCounters counters; };
 layout(rgba32f, set = 0, binding = 4) uniform readonly image2D level1;
 layout(rgba32f, set = 0, binding = 5) uniform readonly image2D level2;
 layout(rgba32f, set = 0, binding = 6) uniform readonly image2D level3;
@@ -24,15 +19,10 @@ vec3 levelTexel(uint l, ivec2 p) {
 void main() {
     uvec2 target = uvec2(frame.targetPx);
     uvec2 px = uvec2(gl_FragCoord.xy);
-    uint k = header.counts.z;
-    uint levels = counters.misc.z | 1u; // level 0 always (a frame with nothing drawn reads zeros)
+    uint levels = counters.misc.z; // the coarse levels in use (level 0 is always read)
     vec3 colour = vec3(0.0);
-    {
-        uint plane = target.x * target.y * FL_FLARE_SPLAT_WORDS;
-        uint word = (px.y * target.x + px.x) * FL_FLARE_SPLAT_WORDS; // level 0 starts the buffer
-        for (uint w = 0u; w < k; ++w, word += plane)
-            colour += flareSplatValue(splat[word], splat[word + 1u]) * header.rgbWeight[w].rgb;
-    }
+    // Level 0 starts the buffer.
+    colour += flareSplatColour((px.y * target.x + px.x) * FL_FLARE_SPLAT_WORDS, target.x * target.y * FL_FLARE_SPLAT_WORDS);
     for (uint l = 1u; l < FL_FLARE_SPLAT_LEVELS; ++l) {
         if ((levels & (1u << l)) == 0u) continue;
         uvec2 size = flareLevelSize(target, l);

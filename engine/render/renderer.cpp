@@ -119,16 +119,30 @@ gpu::GraphicsPipelineDesc Renderer::pbrPipelineDesc(uint32_t key, VkDescriptorSe
     return pbr;
 }
 
-const gpu::Pipeline& Renderer::pbrPipeline(uint32_t key) {
-    auto it = pipelines_.pbr.find(key);
-    if (it != pipelines_.pbr.end())
-        return it->second;
-    gpu::Pipeline p;
+uint32_t Renderer::pbrVariantKey(const SceneDraw& draw) const {
+    return pbrVariantKey(draw.blend, scene_->uniformTables, draw.textureSlots, scene_->iesLights);
+}
+
+bool Renderer::buildScenePipelines(Pipelines& p, std::string& error) {
+    if (!scene_)
+        return true;
+    for (const SceneDraw& d : scene_->draws) {
+        const uint32_t key = pbrVariantKey(d);
+        if (p.pbr.count(key))
+            continue;
+        gpu::Pipeline pipeline;
+        if (!gpu::createGraphicsPipeline(*ctx_, pbrPipelineDesc(key, textureSetLayout_), pipeline, error))
+            return false;
+        p.pbr.emplace(key, pipeline);
+    }
+    return true;
+}
+
+void Renderer::setScene(GpuScene* scene) {
+    scene_ = scene;
     std::string error;
-    if (gpu::createGraphicsPipeline(*ctx_, pbrPipelineDesc(key, textureSetLayout_), p, error))
-        return pipelines_.pbr.emplace(key, p).first->second;
-    // The variant with every slot and IES, which buildPipelines made from the same shaders.
-    return pipelines_.pbr.at(pbrVariantKey((key & kPbrBlend) != 0u, (key & kPbrUniformTables) != 0u, kPbrAllSlots, true));
+    if (!buildScenePipelines(pipelines_, error))
+        throw std::runtime_error(error);
 }
 
 bool Renderer::buildPipelines(Pipelines& out, std::string& error) {
@@ -180,11 +194,7 @@ bool Renderer::buildPipelines(Pipelines& out, std::string& error) {
     Pipelines p;
     bool ok = createGraphicsPipeline(*ctx_, overlay, p.overlay, error) && createGraphicsPipeline(*ctx_, sky, p.sky, error) && createGraphicsPipeline(*ctx_, mesh, p.mesh, error) &&
               createGraphicsPipeline(*ctx_, tonemap, p.tonemap, error) &&
-              createGraphicsPipeline(*ctx_, shadow, p.shadow, error);
-    for (uint32_t variant = 0; ok && variant < 4; ++variant) {
-        const uint32_t key = pbrVariantKey((variant & 1u) != 0u, (variant & 2u) != 0u, kPbrAllSlots, true);
-        ok = createGraphicsPipeline(*ctx_, pbrPipelineDesc(key, textureSetLayout_), p.pbr[key], error);
-    }
+              createGraphicsPipeline(*ctx_, shadow, p.shadow, error) && buildScenePipelines(p, error);
     if (!ok) {
         destroyPipelines(p);
         return false;
@@ -358,7 +368,6 @@ void Renderer::recordSceneDraws(VkCommandBuffer cmd, VkDescriptorBufferInfo& ubo
     vkCmdBindIndexBuffer(cmd, scene_->indices.buffer, 0, VK_INDEX_TYPE_UINT32);
     // Opaque and masked first, then blended ones back to front.
     std::vector<const SceneDraw*> blended;
-    const bool uniform = scene_->uniformTables;
     const gpu::Pipeline* bound = nullptr;
     for (int pass = 0; pass < 2; ++pass) {
         std::vector<const SceneDraw*> draws;
@@ -374,7 +383,7 @@ void Renderer::recordSceneDraws(VkCommandBuffer cmd, VkDescriptorBufferInfo& ubo
         for (const SceneDraw* d : draws) {
             // Vulkan clip space flips y, so counter-clockwise glTF faces arrive clockwise; mirrored
             // instances flip again. Culling follows the material's doubleSided flag.
-            const gpu::Pipeline& pipeline = pbrPipeline(pbrVariantKey(pass == 1, uniform, d->textureSlots, scene_->iesLights));
+            const gpu::Pipeline& pipeline = pipelines_.pbr.at(pbrVariantKey(*d)); // setScene made it
             if (&pipeline != bound) {
                 vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline.pipeline);
                 gpu::pushDescriptors(*ctx_, cmd, pipeline, writes);

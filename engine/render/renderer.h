@@ -91,8 +91,9 @@ public:
     bool reloadPipelines(std::string& error);
 
     std::vector<GpuMesh>& meshes() { return meshes_; }
-    // The glTF scene to draw (not owned; nullptr: only the demo meshes).
-    void setScene(GpuScene* scene) { scene_ = scene; }
+    // The glTF scene to draw (not owned; nullptr: only the demo meshes). Makes the scene shader's variants its
+    // draws use; throws std::runtime_error where one fails to build.
+    void setScene(GpuScene* scene);
     VkDescriptorSetLayout textureSetLayout() const { return textureSetLayout_; }
     // Drawn over the tone-mapped frame (not owned; nullptr or empty: no overlay).
     void setOverlay(const overlay::OverlayBuilder* overlay) { overlay_ = overlay; }
@@ -113,15 +114,16 @@ private:
         gpu::Pipeline sky, mesh, tonemap, shadow, overlay;
         // The scene shader's variants by pbrVariantKey: blended or not, the materials and lights from uniform
         // buffers (GpuScene::uniformTables) or storage buffers, the texture slots the draw's material uses and
-        // whether any light has an IES profile (pbr.frag's specialization constants). buildPipelines makes the
-        // four with every slot and IES (a shader that fails to build fails there); the others are made at
-        // their first draw.
+        // whether any light has an IES profile (pbr.frag's specialization constants). Those the scene's draws
+        // use, made when the scene is set and again with every pipeline (buildScenePipelines), never while a
+        // frame is recorded.
         std::map<uint32_t, gpu::Pipeline> pbr;
     };
     static uint32_t pbrVariantKey(bool blend, bool uniformTables, uint32_t textureSlots, bool ies);
     static gpu::GraphicsPipelineDesc pbrPipelineDesc(uint32_t key, VkDescriptorSetLayout textureSetLayout);
-    // The variant of `key`, made now where it is new; the variant with every slot and IES where that fails.
-    const gpu::Pipeline& pbrPipeline(uint32_t key);
+    uint32_t pbrVariantKey(const SceneDraw& draw) const;
+    // Adds to p.pbr the variants scene_'s draws use that it lacks; false and `error` where one fails to build.
+    bool buildScenePipelines(Pipelines& p, std::string& error);
     void recordShadows(VkCommandBuffer cmd, VkDescriptorBufferInfo& uboInfo);
     void recordSceneDraws(VkCommandBuffer cmd, VkDescriptorBufferInfo& uboInfo, const FrameSettings& settings);
     void fillLights(const FrameSettings& settings, gpu::FrameConstants& fc);
