@@ -17,6 +17,14 @@ uint lowerGrid(uint n) {
     return best;
 }
 
+// Workgroups over `vertices` invocations (globalInvocation's 2D layout past 65535 groups).
+uvec4 dispatchOver(uint vertices) {
+    uint groups = (vertices + FL_FLARE_GROUP - 1u) / FL_FLARE_GROUP;
+    uint gx = min(groups, 65535u);
+    uint gy = gx == 0u ? 0u : (groups + gx - 1u) / gx;
+    return uvec4(gx, gy, 1u, 0u);
+}
+
 void main() {
     uint ghostCount = header.counts.y, K = header.counts.z;
     bool cullOn = frame.cullingOn != 0u;
@@ -36,46 +44,54 @@ void main() {
         cut = lo;
     }
     uint capacity = frame.vertexCapacity;
-    uint vertexCount = 0u, itemCount = 0u, drawn = 0u, culled = 0u, lowered = 0u, levels = 0u;
-    for (uint g = 0u; g < ghostCount; ++g) {
-        bool keep = frame.sunActive != 0u && (frame.soloGhost == kNone || frame.soloGhost == g);
-        bool energyless = plans[g].stats.x <= 0.0;
-        if (keep && cullOn && (plans[g].stats.w < cut || energyless)) {
-            keep = false;
-            culledSum += plans[g].stats.w;
-            culled++;
+    uint vertexCount = 0u, itemCount = 0u, drawn = 0u, culled = 0u, lowered = 0u, levels = 0u, onePath = 0u;
+    uint onePathVertices = 0u;
+    // The one-path ghosts first (their vertices a range of their own for the spectral trace), then the others.
+    for (uint round = 0u; round < 2u; ++round) {
+        if (round == 1u) onePathVertices = vertexCount;
+        for (uint g = 0u; g < ghostCount; ++g) {
+            uint paths = plans[g].paths.x; // K, or 1: the middle wavelength's grid carries them all
+            if ((paths < K) != (round == 0u)) continue;
+            bool keep = frame.sunActive != 0u && (frame.soloGhost == kNone || frame.soloGhost == g);
+            bool energyless = plans[g].stats.x <= 0.0;
+            if (keep && cullOn && (plans[g].stats.w < cut || energyless)) {
+                keep = false;
+                culledSum += plans[g].stats.w;
+                culled++;
+            }
+            uint n = plans[g].grid.x;
+            while (keep && vertexCount + n * n * paths > capacity) {
+                n = lowerGrid(n);
+                plans[g].misc.z = 1u;
+                if (n == 0u) keep = false;
+            }
+            if (plans[g].misc.z != 0u) lowered++;
+            uint drawVertices = keep ? 6u * (n - 1u) * (n - 1u) : 0u;
+            plans[g].grid = uvec4(n, vertexCount, keep ? 1u : 0u, 0u);
+            plans[g].misc.x = drawVertices;
+            // VkDrawIndirectCommand (non-indexed: the raster pass pulls each triangle's corners), 5-uint stride.
+            draws[g * 5u + 0u] = drawVertices;
+            draws[g * 5u + 1u] = keep ? K : 0u;
+            draws[g * 5u + 2u] = 0u;
+            draws[g * 5u + 3u] = 0u;
+            draws[g * 5u + 4u] = 0u;
+            if (!keep) continue;
+            for (uint w = 0u; w < paths; ++w) {
+                items[itemCount].ids = uvec4(g, paths == K ? w : K / 2u, n, vertexCount);
+                items[itemCount].box = plans[g].box;
+                itemCount++;
+                vertexCount += n * n;
+            }
+            drawn++;
+            if (paths < K) onePath++;
+            levels |= 1u << plans[g].misc.w;
         }
-        uint n = plans[g].grid.x;
-        while (keep && vertexCount + n * n * K > capacity) {
-            n = lowerGrid(n);
-            plans[g].misc.z = 1u;
-            if (n == 0u) keep = false;
-        }
-        if (plans[g].misc.z != 0u) lowered++;
-        uint drawVertices = keep ? 6u * (n - 1u) * (n - 1u) : 0u;
-        plans[g].grid = uvec4(n, vertexCount, keep ? 1u : 0u, 0u);
-        plans[g].misc.x = drawVertices;
-        // VkDrawIndirectCommand (non-indexed: the raster pass pulls each triangle's corners), 5-uint stride.
-        draws[g * 5u + 0u] = drawVertices;
-        draws[g * 5u + 1u] = keep ? K : 0u;
-        draws[g * 5u + 2u] = 0u;
-        draws[g * 5u + 3u] = 0u;
-        draws[g * 5u + 4u] = 0u;
-        if (!keep) continue;
-        for (uint w = 0u; w < K; ++w) {
-            items[itemCount].ids = uvec4(g, w, n, vertexCount);
-            items[itemCount].box = plans[g].box;
-            itemCount++;
-            vertexCount += n * n;
-        }
-        drawn++;
-        levels |= 1u << plans[g].misc.w;
     }
-    uint groups = (vertexCount + FL_FLARE_GROUP - 1u) / FL_FLARE_GROUP;
-    uint gx = min(groups, 65535u);
-    uint gy = gx == 0u ? 0u : (groups + gx - 1u) / gx;
     counters.counts = uvec4(itemCount, vertexCount, drawn, culled);
-    counters.dispatch = uvec4(gx, gy, 1u, 0u);
-    counters.misc = uvec4(lowered, 0u, levels, 0u);
+    counters.dispatch = dispatchOver(vertexCount);
+    counters.dispatchOnePath = dispatchOver(onePathVertices);
+    counters.dispatchRest = dispatchOver(vertexCount - onePathVertices);
+    counters.ranges = uvec4(onePathVertices, 0u, 0u, 0u);
+    counters.misc = uvec4(lowered, 0u, levels, onePath);
     counters.cull = vec4(cut, culledSum, 0.0, 0.0);
 }

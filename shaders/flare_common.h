@@ -25,6 +25,9 @@ layout(std430, set = 0, binding = 12) buffer SplatBuf { uint splat[]; };   // fl
 layout(set = 0, binding = 13) uniform sampler2D apertureSdf;
 // The same table as packed half floats (entry e: half e % 2 of uint e / 2), read where kReflectanceHalf.
 layout(std140, set = 0, binding = 14) uniform ReflHalfBuf { uvec4 reflectanceHalf[FL_FLARE_REFLECTANCE_HALF_VEC4]; };
+// The one-path ghosts' fine vertices: each wavelength's throughput along the middle wavelength's path,
+// [v * K + w] (the fine trace's kSpectral pipeline writes it; the splat and the raster read it).
+layout(std430, set = 0, binding = 15) buffer SpectralBuf { float spectral[]; };
 
 const uint kNone = 0xffffffffu;
 
@@ -41,6 +44,11 @@ layout(constant_id = 2) const bool kThroughput = true;
 // 1: the reflectance table is read from the half-float uniform buffer (it fits FL_FLARE_REFLECTANCE_HALF_VEC4 and
 // the device binds 64 KiB of uniforms): a gather on llvmpipe instead of the storage buffer's lane-by-lane loads.
 layout(constant_id = 3) const bool kReflectanceHalf = false;
+// The lens's wavelength count (header.counts.z), so that loops over the wavelengths unroll.
+layout(constant_id = 4) const uint kWavelengths = 1u;
+// 1: the fine trace of the one-path ghosts (FlareGhostPlan.paths): every wavelength's throughput carried along
+// the middle wavelength's path (spectral[]), over the vertices [0, FlareCounters.ranges.x); 0: the others'.
+layout(constant_id = 5) const bool kSpectral = false;
 
 uint globalInvocation() {
     return (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * FL_FLARE_GROUP + gl_LocalInvocationIndex;
@@ -241,6 +249,7 @@ float surfaceReflectance(uint w, uint s, bool fromImageSide, float cosI) {
 struct TraceState {
     vec3 p, d;
     float reldist, throughput, apertureWorst;
+    float spectralThroughput[FL_FLARE_MAX_WAVELENGTHS]; // kSpectral: every wavelength's along this path
     vec2 stop[3];
     uint crossings;
     bool alive;
@@ -267,6 +276,11 @@ void traceStep(inout TraceState st, uint w, uint si, bool reflectHere) {
     float cosI = abs(dot(n, st.d));
     if (!reflectHere && n1 == n2 && s.kind.y == 0.0) return;
     float r = kThroughput ? surfaceReflectance(w, si, !forward, cosI) : 0.0; // one table lookup for either branch
+    if (kSpectral)
+        for (uint k = 0u; k < kWavelengths; ++k) {
+            float rk = surfaceReflectance(k, si, !forward, cosI);
+            st.spectralThroughput[k] *= reflectHere ? rk : 1.0 - rk;
+        }
     if (reflectHere) {
         st.throughput *= r;
         st.d = normalize(reflect(st.d, n));
@@ -302,12 +316,15 @@ vec3 flareTurnedLight() {
 
 // Traces the ghost's path 0..a (reflect at a), a-1..b (reflect at b), b+1..last, then to the sensor, the light
 // travelling along `light`.
-FlareVertex traceGhost(uint ghost, uint w, vec2 entrance, vec3 light) {
+// kSpectral: every wavelength's throughput is written to spectral[] from spectralOut on (0 where the ray failed).
+FlareVertex traceGhost(uint ghost, uint w, vec2 entrance, vec3 light, uint spectralOut) {
     TraceState st;
     st.p = vec3(entrance, header.entranceZ);
     st.d = light;
     st.reldist = 0.0;
     st.throughput = 1.0;
+    if (kSpectral)
+        for (uint k = 0u; k < kWavelengths; ++k) st.spectralThroughput[k] = 1.0;
     st.apertureWorst = -1e3;
     st.stop[0] = st.stop[1] = st.stop[2] = vec2(0.0);
     st.crossings = 0u;
@@ -327,6 +344,11 @@ FlareVertex traceGhost(uint ghost, uint w, vec2 entrance, vec3 light) {
     v.sensor = ok ? vec4(st.p.xy, st.reldist, 1.0) : vec4(0.0);
     v.stopA = ok ? vec4(st.stop[0], st.stop[1]) : vec4(0.0);
     v.stopB = ok ? vec4(st.stop[2], st.throughput, st.apertureWorst) : vec4(0.0, 0.0, 0.0, 1e3);
+    if (kSpectral)
+        for (uint k = 0u; k < kWavelengths; ++k) {
+            float t = st.spectralThroughput[k];
+            spectral[spectralOut + k] = ok && !isnan(t) ? t : 0.0;
+        }
     return v;
 }
 

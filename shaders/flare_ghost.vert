@@ -16,6 +16,8 @@ layout(std140, set = 0, binding = 1) uniform FrameBuf { FlareFrame frame; };
 layout(std430, set = 0, binding = 2) readonly buffer PlanBuf { FlareGhostPlan plans[]; };
 layout(std430, set = 0, binding = 3) readonly buffer VertexBuf { FlareVertex vertices[]; };
 layout(std430, set = 0, binding = 4) readonly buffer AreaBuf { FlareAreaOut areas[]; };
+// The one-path ghosts' spectral throughputs, [v * K + w] (flare_common.h's binding 15).
+layout(std430, set = 0, binding = 6) readonly buffer SpectralBuf { float spectral[]; };
 layout(push_constant) uniform Push { FlarePush push; };
 
 layout(location = 0) flat out vec4 outTri;      // xy: corner 0, zw: corner 1 (target pixels)
@@ -79,7 +81,9 @@ void main() {
     uint n = plan.grid.x;
     uint t = uint(gl_VertexIndex) / 3u, corner = uint(gl_VertexIndex) % 3u;
     uint quad = t / 2u, side = t % 2u;
-    uint v00 = plan.grid.y + uint(gl_InstanceIndex) * n * n + (quad / (n - 1u)) * n + quad % (n - 1u);
+    uint w = uint(gl_InstanceIndex);
+    bool onePath = plan.paths.x < header.counts.z; // the middle wavelength's grid for every instance
+    uint v00 = plan.grid.y + (onePath ? 0u : w) * n * n + (quad / (n - 1u)) * n + quad % (n - 1u);
     uint ids[3] = side == 0u ? uint[3](v00, v00 + 1u, v00 + n) : uint[3](v00 + 1u, v00 + n + 1u, v00 + n);
     float scale = areas[v00].value[side];
     vec2 p[3];
@@ -89,13 +93,14 @@ void main() {
         alive = alive && fv.sensor.w > 0.5;
         p[k] = toPixels(fv.sensor.xy);
         outStop[k] = fv.stopA;
-        outRest[k] = vec4(fv.stopB.xy, fv.sensor.z, fv.stopB.z);
+        float throughput = onePath ? spectral[ids[k] * header.counts.z + w] : fv.stopB.z;
+        outRest[k] = vec4(fv.stopB.xy, fv.sensor.z, throughput);
         outSdf[k] = fv.stopB.w;
     }
     outTri = vec4(p[0], p[1]);
     vec2 cell = (plan.box.zw - plan.box.xy) / float(n - 1u);
     outTri2 = vec4(p[2], 0.5 * abs(cell.x * cell.y) * frame.lightDirection.w / frame.pixelAreaMm2, scale);
-    outColour = header.rgbWeight[gl_InstanceIndex].rgb * frame.sunScale.rgb;
+    outColour = header.rgbWeight[w].rgb * frame.sunScale.rgb;
     if (!alive) { // a triangle touching a missed ray, or a collapsed one: nothing to draw
         gl_Position = vec4(0.0, 0.0, 0.0, 1.0);
         return;

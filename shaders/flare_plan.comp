@@ -106,9 +106,22 @@ void estimate(uint g) {
     vec4 disc = traced ? discEllipse(g) : vec4(0.0);
     // The ellipse's area on the sensor (mm^2), at least a target pixel.
     float discAreaMm2 = max(3.14159265 * sqrt(max(0.0, disc.x * disc.z - disc.y * disc.y)), 1.0) * frame.pixelAreaMm2;
+    // Dispersion: how far a ray's landing moves between each wavelength and the middle one, over the rays that
+    // pass at both (FlareGhostPlan.paths); measured only where some ray passes at both for every wavelength.
+    float spreadMm = 0.0;
+    bool spreadKnown = true;
+    // And how far the quads' corners move between the wavelengths over the quads' own size on the sensor (the
+    // throughput-weighted mean): a thin or focused ghost (a crescent, a caustic) changes its shape with a move
+    // far below a pixel, which the wavelengths side by side widen and one path would not.
+    float cellMoves = 0.0, cellWeight = 0.0;
+    // A bundle that folds (a caustic) stays off one path: where and how sharply it focuses changes with the
+    // wavelength, and the wavelengths' caustics side by side soften its peak as one path would not.
+    bool positiveQuads = false, negativeQuads = false;
+    uint middle = coarseBase(g, K / 2u);
     for (uint w = 0u; w < K && traced; ++w) {
         uint base = coarseBase(g, w);
         float peakW = 0.0, energyW = 0.0;
+        bool bothPass = false;
         for (uint j = 0u; j < G; ++j)
             for (uint i = 0u; i < G; ++i) {
                 FlareVertex v = vertices[base + j * G + i];
@@ -118,6 +131,11 @@ void estimate(uint g) {
                     hi = max(hi, e);
                     sensorLo = min(sensorLo, v.sensor.xy);
                     sensorHi = max(sensorHi, v.sensor.xy);
+                    FlareVertex m = vertices[middle + j * G + i];
+                    if (vertexPasses(m)) {
+                        spreadMm = max(spreadMm, length(v.sensor.xy - m.sensor.xy));
+                        bothPass = true;
+                    }
                 }
                 if (i + 1u >= G || j + 1u >= G) continue;
                 FlareVertex v10 = vertices[base + j * G + i + 1u];
@@ -132,14 +150,32 @@ void estimate(uint g) {
                 // Quads only partly inside still carry the local irradiance: they count for the peak, so a
                 // bundle narrower than a coarse cell is not underestimated. The peak is of the irradiance over
                 // at least one target pixel (a focused ghost puts its flux into one pixel, not a point).
-                float a = abs(signedQuadArea(v.sensor.xy, v10.sensor.xy, v01.sensor.xy, v11.sensor.xy));
+                float signedA = signedQuadArea(v.sensor.xy, v10.sensor.xy, v01.sensor.xy, v11.sensor.xy);
+                float a = abs(signedA);
+                if (w == K / 2u) { // the bundle folds where its quads take both orientations
+                    if (signedA > 0.0) positiveQuads = true;
+                    if (signedA < 0.0) negativeQuads = true;
+                }
                 float scale = min(entranceArea / max(a, frame.pixelAreaMm2), header.entrance.y);
                 peakW = max(peakW, scale * t);
+                if (w != K / 2u) { // how far the quad's corners move from the middle wavelength's, over its size
+                    uint m = middle + j * G + i;
+                    FlareVertex m00 = vertices[m], m10 = vertices[m + 1u], m01 = vertices[m + G], m11 = vertices[m + G + 1u];
+                    if (m00.sensor.w > 0.5 && m10.sensor.w > 0.5 && m01.sensor.w > 0.5 && m11.sensor.w > 0.5) {
+                        float am = abs(signedQuadArea(m00.sensor.xy, m10.sensor.xy, m01.sensor.xy, m11.sensor.xy));
+                        float moved = 0.25 * (length(v.sensor.xy - m00.sensor.xy) + length(v10.sensor.xy - m10.sensor.xy) +
+                                              length(v01.sensor.xy - m01.sensor.xy) + length(v11.sensor.xy - m11.sensor.xy));
+                        float weight = t * passing;
+                        cellMoves += weight * min(moved / max(sqrt(am), 1e-9), 1e3);
+                        cellWeight += weight;
+                    }
+                }
                 sum += scale;
                 sumSq += scale * scale;
                 count += 1.0;
             }
         energy += energyW / float(K);
+        spreadKnown = spreadKnown && bothPass;
         // Blurred by the disc, no pixel holds more than the ghost's energy over the disc's area: the point
         // image's peak bounded by that (still an upper bound, so the culling keeps its promise).
         if (disc.w > 0.0) peakW = min(peakW, energyW / discAreaMm2);
@@ -202,6 +238,14 @@ void estimate(uint g) {
     // Where the disc hides the ghost's shape a 16 x 16 grid carries its energy (also under a fixed grid: each
     // triangle then lands as a whole disc, and more of them would only cost time).
     if (discWhole) n = min(n, 16u);
+    // One path for all the wavelengths where the dispersion moves no landing by more than frame.sharedPathPx
+    // pixels of the ghost's level: the middle wavelength's grid, carrying every wavelength's throughput.
+    float spreadPx = spreadMm / sqrt(frame.pixelAreaMm2) / float(1u << level);
+    float cellSpread = cellWeight > 0.0 ? cellMoves / cellWeight : 1e30;
+    bool onePath = K > 1u && traced && spreadKnown && frame.sharedPathPx > 0.0 && spreadPx <= frame.sharedPathPx &&
+                   cellSpread <= frame.sharedPathCells && (frame.sharedPathFolds != 0u || !(positiveQuads && negativeQuads));
+    plans[g].paths = uvec4(onePath ? 1u : K, 0u, 0u, 0u);
+    plans[g].dispersion = vec4(spreadPx, min(cellSpread, 1e3), 0.0, 0.0);
     plans[g].grid = uvec4(n, 0u, 0u, 0u);
     plans[g].box = box;
     plans[g].stats = vec4(energy, peakRatio, variation, peakDisplay);

@@ -139,9 +139,15 @@ struct FlareFrame {
     float sunRadiusRad;      // angular radius of the sun's disc (0: a point)
     uint estimateGrid;       // the estimating round's grid over each pilot box (<= pilotGrid)
     uint centreSampling;     // 1: the splat may sample pixel centres (FL_FLARE_CENTRE_CELL_PX)
-    uint unused0, unused1;
+    // One path for every wavelength of a ghost whose dispersion is this small (FlareConfig::sharedPathPx,
+    // sharedPathCells): the largest move of a ray's landing between a wavelength and the middle one, in pixels
+    // of the ghost's splat level (0: off), and the mean move of the grid quads' corners over the quads' size.
+    float sharedPathPx;
+    float sharedPathCells;
+    uint sharedPathFolds;    // 1: a bundle that folds may go on one path too (FlareConfig::sharedPathFolds)
+    uint unused0, unused1, unused2;
 };
-FL_CHECK_SIZE(FlareFrame, 9 * 16);
+FL_CHECK_SIZE(FlareFrame, 10 * 16);
 
 // One traced grid vertex.
 struct FlareVertex {
@@ -161,7 +167,7 @@ struct FlareAreaOut {
 };
 FL_CHECK_SIZE(FlareAreaOut, 16);
 
-// A (ghost, wavelength) grid of the fine pass.
+// A (ghost, wavelength) grid of the fine pass (a ghost on one path: its middle wavelength's, for all of them).
 struct FlareItem {
     uvec4 ids;               // x: ghost, y: wavelength, z: grid N, w: first vertex
     vec4 box;                // entrance box x0, y0, x1, y1
@@ -183,17 +189,27 @@ struct FlareGhostPlan {
     vec4 extent;             // x: the ghost's size in target pixels (the larger side of its passing rays' sensor
                              // box; 0: none passed), yzw: 0
     vec4 pilotBox;           // the last pilot round's box (flare_plan.comp mode 0), kept for plans that reuse it
+    uvec4 paths;             // x: the wavelength grids traced, K or 1 (the middle wavelength's path carries every
+                             // wavelength's throughput: FlareFrame.sharedPathPx, flare_common.h spectral[]), yzw: 0
+    vec4 dispersion;         // from the estimating round: x the largest move of a ray's landing between a
+                             // wavelength and the middle one (pixels of the splat level), y the throughput-weighted
+                             // mean relative difference of their quads' sensor areas, zw: 0
 };
-FL_CHECK_SIZE(FlareGhostPlan, 112);
+FL_CHECK_SIZE(FlareGhostPlan, 144);
 
 struct FlareCounters {
     uvec4 counts;            // x: items, y: vertices, z: ghosts drawn, w: ghosts culled
-    uvec4 dispatch;          // xyz: workgroups of the fine trace and area passes (vkCmdDispatchIndirect)
+    uvec4 dispatch;          // xyz: workgroups of the area and splat passes over every vertex (vkCmdDispatchIndirect)
+    // The fine trace in two dispatches: the one-path ghosts' vertices (first in the buffer, their trace carries
+    // every wavelength's throughput: flare_trace.comp's kSpectral pipeline), then the others'.
+    uvec4 dispatchOnePath;   // xyz: workgroups over vertices [0, ranges.x)
+    uvec4 dispatchRest;      // xyz: workgroups over vertices [ranges.x, counts.y)
+    uvec4 ranges;            // x: vertices of the one-path ghosts, yzw: 0
     uvec4 misc;              // x: grids lowered to fit the vertex capacity, y: folds, z: bit l set when a drawn
-                             // ghost is splatted at level l
+                             // ghost is splatted at level l, w: drawn ghosts on one path (FlareGhostPlan.paths)
     vec4 cull;               // x: cut level (display units), y: sum of the culled ghosts' peaks
 };
-FL_CHECK_SIZE(FlareCounters, 64);
+FL_CHECK_SIZE(FlareCounters, 112);
 
 struct FlarePush {
     uvec4 args;              // compute: x mode (0 coarse, 1 fine); draw: x ghost index

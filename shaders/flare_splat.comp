@@ -21,7 +21,14 @@ layout(local_size_x = FL_FLARE_GROUP) in;
 
 uint gLevel;   // the ghost's splat level (FL_FLARE_SPLAT_LEVELS): pixels 2^level target pixels wide
 ivec2 gSize;   // that level's size in its pixels
-uint gPlane;   // first word of this invocation's wavelength plane at that level
+uint gPlane;   // first word of this invocation's first wavelength plane at that level
+// The wavelength planes the item lands in: its own, or all K for a ghost on one path (FlareGhostPlan.paths),
+// each taking the middle wavelength's light times the triangle's throughput ratio of that wavelength (its
+// corners' spectral throughputs summed over their middle-wavelength ones: the colour is constant across a
+// triangle, as it varies across the ghost).
+bool gOnePath;
+uint gPlaneWords;
+float gRatio[FL_FLARE_MAX_WAVELENGTHS];
 bool gThrice;  // the ghost crosses the stop three times (else the three stop coordinates are one)
 bool gCentre;  // the item's triangles sample pixel centres (else each is clipped to its pixels exactly)
 // The sun's disc as the ghost images it, in pixels of its level (FlareGhostPlan.disc): the ellipse's covariance
@@ -39,17 +46,21 @@ vec2 toPixels(vec2 sensorMm) {
     return (sensorMm * frame.ndcPerSensorMm * 0.5 + 0.5) * frame.targetPx / float(1u << gLevel);
 }
 
-// Adds g (>= 0) to a pixel: lo word its fraction * 2^32, hi word its whole part plus the lo word's carry.
+// Adds g (>= 0) to a pixel of each of the item's planes: lo word its fraction * 2^32, hi word its whole part
+// plus the lo word's carry.
 void deposit(ivec2 px, float g) {
-    float s = g * FL_FLARE_SPLAT_SCALE;
-    if (!(s > 0.0) || isinf(s)) return;
     uint word = gPlane + (uint(px.y) * uint(gSize.x) + uint(px.x)) * FL_FLARE_SPLAT_WORDS;
-    float whole = floor(s);
-    uint lo = uint(min((s - whole) * 4294967296.0, 4294967040.0));
-    uint hiAdd = uint(min(whole, 4294967040.0));
-    uint old = atomicAdd(splat[word], lo);
-    if (old + lo < old) hiAdd += 1u; // the lo word wrapped
-    if (hiAdd != 0u) atomicAdd(splat[word + 1u], hiAdd);
+    for (uint k = 0u; k < kWavelengths; ++k, word += gPlaneWords) { // unrolled: kWavelengths is a constant
+        if (k > 0u && !gOnePath) break;
+        float s = g * (gOnePath ? gRatio[k] : 1.0) * FL_FLARE_SPLAT_SCALE;
+        if (!(s > 0.0) || isinf(s)) continue;
+        float whole = floor(s);
+        uint lo = uint(min((s - whole) * 4294967296.0, 4294967040.0));
+        uint hiAdd = uint(min(whole, 4294967040.0));
+        uint old = atomicAdd(splat[word], lo);
+        if (old + lo < old) hiAdd += 1u; // the lo word wrapped
+        if (hiAdd != 0u) atomicAdd(splat[word + 1u], hiAdd);
+    }
 }
 
 // The weight of the pixel centred d pixels from the ellipse's centre: 1 inside, 0 beyond, ramping over 2 soft
@@ -150,6 +161,14 @@ void splatTriangle(uint ids[3], float flux) {
         relCorner[k] = fv.sensor.z;
         thrCorner[k] = fv.stopB.z;
         sdfCorner[k] = fv.stopB.w;
+    }
+    if (gOnePath) { // each wavelength's throughput over the middle one's, over the triangle's corners
+        float middle = thrCorner.x + thrCorner.y + thrCorner.z;
+        for (uint k = 0u; k < kWavelengths; ++k) {
+            float sum = spectral[ids[0] * kWavelengths + k] + spectral[ids[1] * kWavelengths + k] +
+                        spectral[ids[2] * kWavelengths + k];
+            gRatio[k] = middle > 0.0 ? sum / middle : 0.0;
+        }
     }
     ivec2 size = gSize;
     vec2 lo = min(p[0], min(p[1], p[2])), hi = max(p[0], max(p[1], p[2]));
@@ -306,8 +325,10 @@ void main() {
     FlareGhostPlan plan = plans[it.ids.x];
     gLevel = plan.misc.w;
     gSize = ivec2(flareLevelSize(uvec2(frame.targetPx), gLevel));
-    gPlane = flareLevelBase(uvec2(frame.targetPx), header.counts.z, gLevel) +
-             it.ids.y * uint(gSize.x) * uint(gSize.y) * FL_FLARE_SPLAT_WORDS;
+    gPlaneWords = uint(gSize.x) * uint(gSize.y) * FL_FLARE_SPLAT_WORDS;
+    gPlane = flareLevelBase(uvec2(frame.targetPx), header.counts.z, gLevel);
+    gOnePath = plan.paths.x < kWavelengths; // every plane, by the triangle's ratios (splatTriangle)
+    if (!gOnePath) gPlane += it.ids.y * gPlaneWords;
     gThrice = ghosts[it.ids.x].ids.z != 0u;
     gCentre = frame.centreSampling != 0u && plan.extent.x / float(1u << gLevel) / float(n - 1u) >= FL_FLARE_CENTRE_CELL_PX &&
               plan.grid.w == 0u;

@@ -3,7 +3,7 @@
 // grid over the full entrance box. Mode 2 (coarse): every (ghost, wavelength) on a G x G grid over the ghost's
 // pilot box (the estimating grid, FlareFrame.estimateGrid), and with the sun's disc (FlareFrame.sunRadiusRad > 0) the
 // middle wavelength again with the light turned away from the axis at its even vertices (turnedBase). Mode 1 (fine): the compacted items of the plan pass, each on its own box and grid,
-// found by binary search on their first vertex.
+// found by binary search on their first vertex, in two dispatches: the one-path ghosts' (kSpectral) and the others'.
 #extension GL_GOOGLE_include_directive : require
 #include "flare_common.h"
 
@@ -58,7 +58,10 @@ void main() {
             return;
         }
     } else {
-        if (v >= counters.counts.y) return;
+        // The spectral pipeline traces the one-path ghosts' vertices, the other the rest (FlareCounters.ranges).
+        if (!kSpectral) v += counters.ranges.x;
+        if (v >= (kSpectral ? counters.ranges.x : counters.counts.y)) return;
+        out_ = v;
         FlareItem it = items[flareItemOfVertex(v)];
         ghost = it.ids.x;
         w = it.ids.y;
@@ -70,5 +73,5 @@ void main() {
     uint i = local % n, j = local / n;
     vec2 f = vec2(float(i), float(j)) / (steps > 0.0 ? steps : float(n - 1u));
     vec2 entrance = mix(box.xy, box.zw, f);
-    vertices[out_] = traceGhost(ghost, w, entrance, light); // the one call: llvmpipe would pay for two
+    vertices[out_] = traceGhost(ghost, w, entrance, light, v * kWavelengths); // the one call: llvmpipe would pay for two
 }

@@ -380,6 +380,17 @@ std::vector<BenchMethod> benchMethods(const MethodListOptions& o, size_t ghostCo
         m.isDefault = q == flare::FlareQuality::Default;
         out.push_back(m);
     }
+    // The presets that trace ghosts of little dispersion on one path, with every wavelength traced instead:
+    // what the one path (FlareConfig::sharedPathPx) buys and costs (not in the quick sweep).
+    for (flare::FlareQuality q : {flare::FlareQuality::Draft, flare::FlareQuality::Default}) {
+        if (o.quick) break;
+        BenchMethod m;
+        m.series = "presets, every wavelength traced";
+        m.name = std::string("preset-") + flare::flareQualityName(q) + "-every-wavelength";
+        m.config = flare::withFlareQuality(flare::FlareConfig{}, q);
+        m.config.sharedPathPx = 0.0;
+        out.push_back(m);
+    }
     const std::vector<double> paraxialCulls = o.quick ? std::vector<double>{1e-3} : std::vector<double>{1e-2, 1e-3, 1e-4, 0.0};
     for (double c : paraxialCulls) {
         BenchMethod m;

@@ -27,7 +27,7 @@ struct Preset {
     int wavelengths, coarseGrid, estimateGrid, minAdaptiveGrid, maxAdaptiveGrid;
     double replanDeg, splatLevelSpanPx;
     bool centreSampling;
-    double pilotReuseDeg;
+    double pilotReuseDeg, sharedPathPx, sharedPathCells;
 };
 
 // Where the lens disperses, 3 wavelengths at least: 1 misses most of the colour (23% L1 on the Nikon at 10
@@ -51,9 +51,16 @@ struct Preset {
 // degrees a 25-degree sun lost 1.4% of its energy), 3 for the draft, whose plans are a degree apart: the
 // viewer's sun turned by 1-degree keys otherwise re-plans 2 degrees from the last pilot every time (draft
 // 6.72% -> 6.99% L1 at its worst, the pilot 3.96 degrees old; docs/PERFORMANCE.md, 2026-12-22).
-constexpr Preset kDraft{0, 16, 12, 8, 8, 1.0, 16.0, true, 3.0};
-constexpr Preset kDefault{0, 32, 16, 16, 16, 0.5, 32.0, true, 1.5};
-constexpr Preset kQuality{7, 32, 32, 16, 32, 0.5, 48.0, false, 1.5};
+// Wavelengths by need (FlareConfig::sharedPathPx, sharedPathCells): a ghost whose landings move by at most 4
+// pixels of its level and its grid quads by at most 0.2 of their size (0.3 for the draft) between the
+// wavelengths, and whose bundle does not fold, is traced on one path carrying every wavelength's throughput. On
+// the Nikon at 10 degrees (reference 3.1e7 rays, noise 2.7%): the default's plan-kept frame 177 -> 88 ms for
+// 4.05% -> 4.12% L1, the draft's 62 -> 28 ms for 7.48% -> 7.48%; at 25 degrees the default 4.48% -> 4.59%.
+// Thresholds of 2 pixels and 0.1 cells gave 106 ms and 4.10%; the quality preset at 4 and 0.2: 1466 -> 515 ms for
+// 3.10% -> 3.27%, so it traces every wavelength (docs/PERFORMANCE.md, 2026-12-24).
+constexpr Preset kDraft{0, 16, 12, 8, 8, 1.0, 16.0, true, 3.0, 4.0, 0.3};
+constexpr Preset kDefault{0, 32, 16, 16, 16, 0.5, 32.0, true, 1.5, 4.0, 0.2};
+constexpr Preset kQuality{7, 32, 32, 16, 32, 0.5, 48.0, false, 1.5, 0.0, 0.0};
 
 } // namespace
 
@@ -68,6 +75,8 @@ FlareConfig withFlareQuality(FlareConfig c, FlareQuality q) {
     c.pilotReuseDeg = p.pilotReuseDeg;
     c.splatLevelSpanPx = p.splatLevelSpanPx;
     c.centreSampling = p.centreSampling;
+    c.sharedPathPx = p.sharedPathPx;
+    c.sharedPathCells = p.sharedPathCells;
     return c;
 }
 

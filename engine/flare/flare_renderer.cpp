@@ -43,18 +43,20 @@ const char* flareViewName(FlareView v) {
 
 namespace {
 
-constexpr uint32_t kComputeBindings = 15; // 0..12 buffers (12: the splat sums), 13 the aperture SDF, 14 the half table
+constexpr uint32_t kComputeBindings = 16; // 0..12 buffers (12: the splat sums), 13 the aperture SDF, 14 the half table,
+                                          // 15 the one-path ghosts' spectral throughputs
 // The descriptor type of each of flare_common.h's bindings, for the layout and the writes alike: header,
 // frame, surfaces and indices are uniform buffers (llvmpipe reads a storage buffer lane by lane, a uniform
 // buffer with one load or a gather), the rest storage buffers, then the aperture SDF and the reflectance table as
-// half floats (a uniform buffer).
+// half floats (a uniform buffer), then the spectral throughputs (storage).
 constexpr VkDescriptorType kComputeBindingTypes[kComputeBindings] = {
     VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
     VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
     VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
     VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-    VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER};
-constexpr uint32_t kApertureBinding = 13, kReflectanceHalfBinding = 14;
+    VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
+    VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
+constexpr uint32_t kApertureBinding = 13, kReflectanceHalfBinding = 14, kSpectralBinding = 15;
 constexpr VkDeviceSize kReflectanceHalfBytes = FL_FLARE_REFLECTANCE_HALF_VEC4 * 16;
 // flare_resolve.frag's and flare_level_colour.comp's bindings: header, frame, the splat sums, counters, the
 // colour images of levels 1..3.
@@ -65,10 +67,12 @@ constexpr VkDescriptorType kResolveBindingTypes[kResolveBindings] = {
     VK_DESCRIPTOR_TYPE_STORAGE_IMAGE};
 static_assert(FL_FLARE_SPLAT_LEVELS == 4u, "flare_level_colour.comp and flare_resolve.frag bind levels 1..3");
 constexpr VkFormat kLevelColourFormat = VK_FORMAT_R32G32B32A32_SFLOAT; // rgba32f in both shaders
-// flare_ghost.vert/.frag's buffers: header, frame, plans, vertices, areas (then the aperture SDF).
+// flare_ghost.vert/.frag's buffers: header, frame, plans, vertices, areas (then 5 the aperture SDF, 6 the
+// spectral throughputs).
 constexpr VkDescriptorType kRasterBindingTypes[5] = {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
                                                      VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                                      VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
+constexpr uint32_t kRasterSpectralBinding = 6;
 constexpr VkBufferUsageFlags kStorage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT;
 
 template <class T> gpu::Buffer uploadBuffer(const gpu::Context& ctx, const std::vector<T>& data, VkBufferUsageFlags usage) {
@@ -95,6 +99,10 @@ void FlareRenderer::init(const gpu::Context& ctx, const optics::Lens& lens, cons
     if (!(config.replanDeg >= 0.0 && config.replanDeg <= 45.0)) throwUserError("the re-plan angle must be 0..45 degrees");
     if (!(config.pilotReuseDeg >= 0.0 && config.pilotReuseDeg <= 45.0))
         throwUserError("the pilot reuse angle must be 0..45 degrees");
+    if (!(config.sharedPathPx >= 0.0 && config.sharedPathPx <= 64.0))
+        throwUserError("the one-path dispersion must be 0..64 pixels");
+    if (!(config.sharedPathCells >= 0.0 && config.sharedPathCells <= 1e3))
+        throwUserError("the one-path dispersion must be 0..1000 grid cells");
     if (config.fNumber != 0.0 && !(config.fNumber >= 0.5 && config.fNumber <= 256.0))
         throwUserError("--f-number must be 0.5..256");
     ctx_ = &ctx;
@@ -116,8 +124,11 @@ void FlareRenderer::init(const gpu::Context& ctx, const optics::Lens& lens, cons
     upload_ = buildLensUpload(lens_, ghosts, wavelengths, sizes, config.maxAreaScale);
     const uint64_t maxGrid = uint64_t(config.fixedGrid > 0 ? config.fixedGrid : config.maxAdaptiveGrid);
     const uint64_t worst = uint64_t(ghosts.size()) * uint64_t(wavelengths) * maxGrid * maxGrid;
-    // One storage-buffer binding holds all fine vertices: stay within maxStorageBufferRange.
-    const uint64_t bindable = ctx.properties.limits.maxStorageBufferRange / sizeof(gpu::FlareVertex);
+    // One storage-buffer binding holds all fine vertices (and one their spectral throughputs, K floats a vertex,
+    // where ghosts may go on one path): stay within maxStorageBufferRange.
+    const bool onePath = config.sharedPathPx > 0.0 && wavelengths > 1;
+    const uint64_t bindable = ctx.properties.limits.maxStorageBufferRange /
+                              std::max<uint64_t>(sizeof(gpu::FlareVertex), onePath ? wavelengths * sizeof(float) : 0);
     capacity_ = uint32_t(std::min<uint64_t>({worst, config.maxVertices, bindable}));
     checkDeviceLimits(ctx, ghosts.size(), size_t(wavelengths));
     useReflectanceHalf_ = upload_.reflectance.size() <= size_t(FL_FLARE_REFLECTANCE_HALF_VEC4) * 8 &&
@@ -149,6 +160,7 @@ void FlareRenderer::checkDeviceLimits(const gpu::Context& ctx, size_t ghosts, si
     const uint64_t turned = coarseVertexCount(ghosts, 0, g) * sizeof(gpu::FlareVertex);
     const uint64_t coarse = coarseVertexCount(ghosts, wavelengths, g) * sizeof(gpu::FlareVertex);
     const uint64_t others = coarse + uint64_t(capacity_) * (sizeof(gpu::FlareVertex) + sizeof(gpu::FlareAreaOut)) +
+                            spectralBytes() +
                             uint64_t(ghosts) * wavelengths * sizeof(gpu::FlareItem) +
                             uint64_t(ghosts) * (sizeof(gpu::FlareGhostPlan) + 5 * sizeof(uint32_t));
     char text[512];
@@ -210,6 +222,7 @@ void FlareRenderer::createBuffers() {
     coarse_ = storage(coarseVertexCount(ghosts, k, g) * sizeof(gpu::FlareVertex));
     vertices_ = storage(uint64_t(capacity_) * sizeof(gpu::FlareVertex));
     areas_ = storage(uint64_t(capacity_) * sizeof(gpu::FlareAreaOut));
+    spectral_ = storage(spectralBytes());
     plans_ = storage(ghosts * sizeof(gpu::FlareGhostPlan));
     draws_ = storage(ghosts * 5 * sizeof(uint32_t), VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT);
     for (int i = 0; i < 2; ++i) {
@@ -220,7 +233,7 @@ void FlareRenderer::createBuffers() {
     late_ = FlareStats{};
     // Cleared once so that a read before the first full frame sees zeros, never garbage.
     gpu::submitNow(ctx, [&](VkCommandBuffer cmd) {
-        for (gpu::Buffer* b : {&frame_, &items_, &counters_, &coarse_, &vertices_, &areas_, &plans_, &draws_})
+        for (gpu::Buffer* b : {&frame_, &items_, &counters_, &coarse_, &vertices_, &areas_, &spectral_, &plans_, &draws_})
             vkCmdFillBuffer(cmd, b->buffer, 0, VK_WHOLE_SIZE, 0);
     });
 
@@ -245,16 +258,20 @@ void FlareRenderer::createPipelines() {
     // flare_common.h's specialization constants: 0 the lens has aspheres, 1 the sun's disc is drawn (the splat
     // only: a point-sun pipeline and a disc one), 2 the tracer carries the throughput (all but the pilot round,
     // which only finds where the rays pass), 3 the reflectance table is read as half floats from its uniform
-    // buffer (where it fits).
+    // buffer (where it fits), 4 the wavelength count, 5 the fine trace of the one-path ghosts (every wavelength's
+    // throughput along one path).
     bool aspheres = false;
     for (const gpu::FlareSurface& s : upload_.surfaces) aspheres = aspheres || uint32_t(s.kind.x) == FL_SURFACE_ASPHERE;
-    auto compute = [&](const char* name, gpu::Pipeline& out, bool disc = false, bool throughput = true) {
+    const uint32_t wavelengths = uint32_t(upload_.wavelengthsNm.size());
+    auto compute = [&](const char* name, gpu::Pipeline& out, bool disc = false, bool throughput = true,
+                       bool spectral = false) {
         const std::vector<uint32_t> specialization = {aspheres ? 1u : 0u, disc ? 1u : 0u, throughput ? 1u : 0u,
-                                                      useReflectanceHalf_ ? 1u : 0u};
+                                                      useReflectanceHalf_ ? 1u : 0u, wavelengths, spectral ? 1u : 0u};
         if (!gpu::createComputePipeline(ctx, name, cb, sizeof(gpu::FlarePush), out, error, specialization))
             throw std::runtime_error(std::string("flare: ") + error);
     };
     compute("flare_trace.comp", trace_);
+    compute("flare_trace.comp", traceSpectral_, false, true, true);
     compute("flare_trace.comp", pilot_, false, false);
     compute("flare_plan.comp", plan_);
     compute("flare_alloc.comp", alloc_);
@@ -273,7 +290,8 @@ void FlareRenderer::createPipelines() {
                   gpu::binding(2, kRasterBindingTypes[2], VK_SHADER_STAGE_VERTEX_BIT),
                   gpu::binding(3, kRasterBindingTypes[3], VK_SHADER_STAGE_VERTEX_BIT),
                   gpu::binding(4, kRasterBindingTypes[4], VK_SHADER_STAGE_VERTEX_BIT),
-                  gpu::binding(5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT)};
+                  gpu::binding(5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT),
+                  gpu::binding(kRasterSpectralBinding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT)};
     auto graphics = [&](gpu::BlendMode blend, VkPolygonMode mode, gpu::Pipeline& out) {
         d.blend = blend;
         d.polygonMode = mode;
@@ -334,7 +352,7 @@ void FlareRenderer::destroy() {
     if (!ctx_) return;
     const gpu::Context& ctx = *ctx_;
     for (gpu::Pipeline* p :
-         {&trace_, &pilot_, &plan_, &alloc_, &area_, &splatPass_, &splatDisc_, &rasterAdd_, &rasterGrid_, &levelColourPass_,
+         {&trace_, &traceSpectral_, &pilot_, &plan_, &alloc_, &area_, &splatPass_, &splatDisc_, &rasterAdd_, &rasterGrid_, &levelColourPass_,
           &resolve_})
         gpu::destroyPipeline(ctx, *p);
     for (gpu::Image& image : levelColour_) gpu::destroyImage(ctx, image);
@@ -342,7 +360,7 @@ void FlareRenderer::destroy() {
     retiredImages_.clear();
     levelExtent_ = {};
     for (gpu::Buffer* b : {&header_, &frame_, &surfaces_, &iors_, &reflectance_, &reflectanceHalf_, &ghosts_, &items_, &counters_,
-                           &coarse_, &vertices_, &plans_, &areas_, &draws_, &splat_, &statsCopies_[0],
+                           &coarse_, &vertices_, &plans_, &areas_, &spectral_, &draws_, &splat_, &statsCopies_[0],
                            &statsCopies_[1]})
         gpu::destroyBuffer(ctx, *b);
     for (gpu::Buffer& b : retired_) gpu::destroyBuffer(ctx, b);
@@ -367,7 +385,7 @@ void FlareRenderer::barrier(VkCommandBuffer cmd, VkPipelineStageFlags2 src, VkAc
 }
 
 void FlareRenderer::dispatchCompute(VkCommandBuffer cmd, const gpu::Pipeline& p, uint32_t mode, uint32_t groups,
-                                    const gpu::Buffer& vertexBuffer, bool indirect) {
+                                    const gpu::Buffer& vertexBuffer, bool indirect, VkDeviceSize indirectOffset) {
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
     const gpu::Buffer* buffers[kApertureBinding] = {&header_, &frame_, &surfaces_, &iors_,        &reflectance_,
                                                     &ghosts_, &items_, &counters_, &vertexBuffer, &plans_,
@@ -385,11 +403,13 @@ void FlareRenderer::dispatchCompute(VkCommandBuffer cmd, const gpu::Pipeline& p,
                                std::min<VkDeviceSize>(kReflectanceHalfBytes, ctx_->properties.limits.maxUniformBufferRange)};
     writes.push_back(gpu::writeBuffer(kReflectanceHalfBinding, kComputeBindingTypes[kReflectanceHalfBinding],
                                       &infos[kApertureBinding]));
+    const VkDescriptorBufferInfo spectral{spectral_.buffer, 0, VK_WHOLE_SIZE};
+    writes.push_back(gpu::writeBuffer(kSpectralBinding, kComputeBindingTypes[kSpectralBinding], &spectral));
     gpu::pushDescriptors(*ctx_, cmd, p, writes);
     gpu::FlarePush push{glm::uvec4(mode, 0u, 0u, 0u)};
     vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
     if (indirect) {
-        vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(gpu::FlareCounters, dispatch));
+        vkCmdDispatchIndirect(cmd, counters_.buffer, indirectOffset);
         return;
     }
     const uint32_t gx = std::min(groups, 65535u), gy = gx ? (groups + gx - 1) / gx : 0;
@@ -523,6 +543,9 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
     f.sunRadiusRad = float(sunRadiusRad);
     f.estimateGrid = uint32_t(config_.estimateGrid > 0 ? config_.estimateGrid : config_.coarseGrid);
     f.centreSampling = config_.centreSampling ? 1u : 0u;
+    f.sharedPathPx = float(config_.sharedPathPx);
+    f.sharedPathCells = float(config_.sharedPathCells);
+    f.sharedPathFolds = config_.sharedPathFolds ? 1u : 0u;
     f.soloGhost = in.soloGhost >= 0 ? uint32_t(in.soloGhost) : 0xffffffffu;
     f.maxAdaptiveGrid = uint32_t(config_.maxAdaptiveGrid);
     f.sunActive = active ? 1u : 0u;
@@ -581,7 +604,9 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
     imageKey_ = splat ? key : FrameKey{};
     timer.begin(cmd, "flare.trace");
     if (!sameTrace) {
-        dispatchCompute(cmd, trace_, 1, 0, vertices_, true);
+        // The one-path ghosts' vertices (first) with every wavelength's throughput, then the others'.
+        dispatchCompute(cmd, traceSpectral_, 1, 0, vertices_, true, offsetof(gpu::FlareCounters, dispatchOnePath));
+        dispatchCompute(cmd, trace_, 1, 0, vertices_, true, offsetof(gpu::FlareCounters, dispatchRest));
         barrier(cmd, cs, rw, cs, rw);
     }
     timer.end(cmd);
@@ -620,6 +645,8 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
         writes.push_back(gpu::writeBuffer(i, kRasterBindingTypes[i], &bi[i]));
     VkDescriptorImageInfo image{sampler_, aperture_.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     writes.push_back(gpu::writeImage(5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, &image));
+    const VkDescriptorBufferInfo spectral{spectral_.buffer, 0, VK_WHOLE_SIZE};
+    writes.push_back(gpu::writeBuffer(kRasterSpectralBinding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &spectral));
     gpu::pushDescriptors(*ctx_, cmd, p, writes);
     if (active)
         for (uint32_t gi = 0; gi < ghostCount; ++gi) {
@@ -651,6 +678,7 @@ FlareStats FlareRenderer::statsFrom(const uint8_t* c, const uint8_t* p) const {
     std::memcpy(&counters, c, sizeof(counters));
     s.items = counters.counts.x, s.vertices = counters.counts.y, s.drawn = counters.counts.z;
     s.culled = counters.counts.w, s.lowered = counters.misc.x, s.folds = counters.misc.y;
+    s.sharedPaths = counters.misc.w;
     s.cutLevel = counters.cull.x, s.culledPeakSum = counters.cull.y;
     for (size_t i = 0; i < upload_.ghostList.size(); ++i) {
         gpu::FlareGhostPlan plan;
@@ -662,6 +690,9 @@ FlareStats FlareRenderer::statsFrom(const uint8_t* c, const uint8_t* p) const {
         g.folds = plan.grid.w;
         g.lowered = plan.misc.z != 0;
         g.splatLevel = plan.misc.w;
+        g.sharedPath = plan.paths.x < uint32_t(wavelengthCount());
+        g.dispersionPx = plan.dispersion.x;
+        g.cellDispersion = plan.dispersion.y;
         g.energyMm2 = plan.stats.x, g.peakRatio = plan.stats.y, g.variation = plan.stats.z, g.peakDisplay = plan.stats.w;
         s.ghosts.push_back(g);
     }
@@ -712,7 +743,8 @@ FlareRenderer::FineGrid FlareRenderer::readFineGrid(int ghost, int wavelength) c
     out.box = glm::dvec4(plan.box);
     const std::vector<uint8_t> v = readBuffer(vertices_);
     const size_t count = size_t(out.n) * size_t(out.n);
-    const size_t first = size_t(plan.grid.y) + size_t(wavelength) * count;
+    out.sharedPath = plan.paths.x < uint32_t(wavelengthCount());
+    const size_t first = size_t(plan.grid.y) + (out.sharedPath ? 0 : size_t(wavelength) * count);
     if ((first + count) * sizeof(gpu::FlareVertex) > v.size()) return FineGrid{};
     out.vertices.resize(count);
     std::memcpy(out.vertices.data(), v.data() + first * sizeof(gpu::FlareVertex), count * sizeof(gpu::FlareVertex));

@@ -21,6 +21,7 @@
 #include "gpu/timestamps.h"
 
 #include <array>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -70,6 +71,18 @@ struct FlareConfig {
     // Resolution by need: each ghost splatted at the coarsest of FL_FLARE_SPLAT_LEVELS levels (pixels of 1,
     // 2, 4, 8 target pixels) at which it still spans this many pixels; 0: every ghost at the target's own.
     double splatLevelSpanPx = 0.0;
+    // Wavelengths by need: a ghost whose dispersion is small is traced on one path, the middle wavelength's,
+    // carrying every wavelength's throughput along it (the coatings' colour across the ghost is kept; only the
+    // wavelengths' different landings are not). Small means, on the estimating round's grids (every wavelength
+    // against the middle one): no ray's landing moves by more than sharedPathPx pixels of the ghost's splat
+    // level, and the grid quads' corners move by at most sharedPathCells of the quads' own size on the sensor
+    // (throughput-weighted mean; a thin crescent or a caustic changes shape with a move far below a pixel).
+    // A bundle that folds (a caustic) stays off one path unless sharedPathFolds: where and how sharply it focuses
+    // changes with the wavelength, and the wavelengths' caustics side by side soften its peak as one would not.
+    // sharedPathPx 0: every wavelength traced.
+    double sharedPathPx = 0.0;
+    double sharedPathCells = 0.0;
+    bool sharedPathFolds = false;
     bool reuseImage = true;
 };
 
@@ -95,10 +108,14 @@ struct GhostPlanInfo {
     bool drawn = false, lowered = false;
     uint32_t folds = 0;
     uint32_t splatLevel = 0; // pixels 2^level target pixels wide (FL_FLARE_SPLAT_LEVELS)
+    bool sharedPath = false; // the middle wavelength's grid carries every wavelength (FlareConfig::sharedPathPx)
+    double dispersionPx = 0.0; // the largest move of a ray's landing between wavelengths (pixels of its level)
+    double cellDispersion = 0.0; // the mean relative difference of the wavelengths' quad areas
     double energyMm2 = 0.0, peakRatio = 0.0, variation = 0.0, peakDisplay = 0.0;
 };
 struct FlareStats {
     uint32_t items = 0, vertices = 0, drawn = 0, culled = 0, lowered = 0, folds = 0;
+    uint32_t sharedPaths = 0; // drawn ghosts on one path for every wavelength (FlareConfig::sharedPathPx)
     // Since init: frames recorded, plans made (coarse passes), fine traces, frames that only resolved the
     // kept splat sums again (nothing traced).
     uint64_t frames = 0, plansMade = 0, traces = 0, resolvesOnly = 0;
@@ -135,6 +152,7 @@ public:
         int n = 0;
         glm::dvec4 box{0.0};
         std::vector<gpu::FlareVertex> vertices;
+        bool sharedPath = false; // the ghost's one grid, traced at the middle wavelength, for every wavelength
     };
     FineGrid readFineGrid(int ghost, int wavelength) const;
     // Every output buffer of the last frame as floats (vertices, areas, plans, counters), for NaN checks.
@@ -151,8 +169,17 @@ private:
     void createPipelines();
     void barrier(VkCommandBuffer cmd, VkPipelineStageFlags2 src, VkAccessFlags2 srcAccess, VkPipelineStageFlags2 dst,
                  VkAccessFlags2 dstAccess);
+    // indirect: the workgroups from counters_ at indirectOffset (FlareCounters' dispatch, the default: every
+    // fine vertex), else `groups`.
     void dispatchCompute(VkCommandBuffer cmd, const gpu::Pipeline& p, uint32_t mode, uint32_t groups,
-                         const gpu::Buffer& vertexBuffer, bool indirect);
+                         const gpu::Buffer& vertexBuffer, bool indirect,
+                         VkDeviceSize indirectOffset = offsetof(gpu::FlareCounters, dispatch));
+    // The spectral throughputs' buffer: K floats per fine vertex where ghosts may go on one path
+    // (FlareConfig::sharedPathPx, more than one wavelength), else one small buffer bound but never read.
+    uint64_t spectralBytes() const {
+        const uint64_t k = upload_.wavelengthsNm.size();
+        return config_.sharedPathPx > 0.0 && k > 1 ? uint64_t(capacity_) * k * sizeof(float) : 64;
+    }
     std::vector<uint8_t> readBuffer(const gpu::Buffer& buffer) const;
     VkDeviceSize ensureSplatCapacity(VkExtent2D extent); // bytes of the sums for this extent (0: none, raster)
     void recordResolve(VkCommandBuffer cmd, VkImageView target, VkExtent2D extent, bool clear, gpu::GpuTimer& timer);
@@ -185,7 +212,7 @@ private:
     LensUpload upload_;
     uint32_t capacity_ = 0;
     gpu::Buffer header_, frame_, surfaces_, iors_, reflectance_, reflectanceHalf_, ghosts_, items_, counters_, coarse_, vertices_,
-        plans_, areas_, draws_;
+        plans_, areas_, draws_, spectral_;
     gpu::Buffer splat_;                  // the splat pass's sums for the target size of the last frames
     bool useReflectanceHalf_ = false;    // the tracer reads reflectanceHalf_ (flare_common.h kReflectanceHalf)
     // Device limits (init): what one storage buffer may bind, and the device-local memory the other flare
@@ -200,7 +227,7 @@ private:
     std::vector<gpu::Image> retiredImages_;
     gpu::Image aperture_;
     VkSampler sampler_ = VK_NULL_HANDLE;
-    gpu::Pipeline trace_, pilot_, plan_, alloc_, area_, splatPass_, splatDisc_, rasterAdd_, rasterGrid_, levelColourPass_,
+    gpu::Pipeline trace_, traceSpectral_, pilot_, plan_, alloc_, area_, splatPass_, splatDisc_, rasterAdd_, rasterGrid_, levelColourPass_,
         resolve_;
 };
 

@@ -1,6 +1,7 @@
 // At CI size: GPU ghosts (sensor images) against the brute-force reference of the optics
 // core for the Nikon 28-75mm at 5 degrees: total energy within 5% at grid 64, relative L1 within 10% above
 // the reference's own noise, and both errors larger at grid 16. The full matrix: `flarelab flare compare`.
+#include "flare/flare_quality.h"
 #include "flare_test_util.h"
 #include "support/gpu_test.h"
 
@@ -167,6 +168,84 @@ TEST_F(FlareReference, SunDiscMatchesTheReferenceForEveryLens) {
     std::printf("L1 summed over every lens's ghosts: disc %.3f, point %.3f; %d of %d ghosts within 1.5 x the "
                 "reference's noise + 2 points\n", allDisc, allPoint, withinNoise, count);
     EXPECT_LT(allDisc, allPoint - 0.005 * count);
+}
+
+// One path for the wavelengths of a ghost of little dispersion (FlareConfig::sharedPathPx, sharedPathCells, the
+// default preset's thresholds) against the reference with true dispersion, for the Nikon's ten brightest ghosts at
+// 10 degrees and ghost 3,1 (a thin crescent there): every ghost the plan puts on one path within 5% of the
+// reference's energy in each colour channel (the spectral throughputs along the path), and its L1 no more than
+// 2 points above every wavelength traced. The criterion is needed: forced onto one path, a ghost may lose
+// more than 5 points of L1 (the crescent); every such ghost stays off one path under the thresholds.
+TEST_F(FlareReference, OnePathGhostsMatchTheReference) {
+    const optics::Lens lens = repoLens("lenses/nikon-28-75mm.lens");
+    const double sunDeg = 10.0;
+    const int wavelengths = 4, width = 128;
+    flare::CompareSettings select;
+    select.sunXDeg = sunDeg;
+    select.selectionRays = 3000;
+    select.wavelengths = wavelengths;
+    std::vector<optics::Ghost> ghosts = flare::brightestGhosts(lens, select, 10);
+    const optics::Ghost crescent = ghost(lens, "3,1");
+    if (std::find(ghosts.begin(), ghosts.end(), crescent) == ghosts.end()) ghosts.push_back(crescent);
+    const optics::ReferenceImage ref = ghostReference(lens, ghosts, sunDeg, 60000, width, wavelengths, 1);
+    const optics::ReferenceImage ref2 = ghostReference(lens, ghosts, sunDeg, 60000, width, wavelengths, 2);
+    const glm::dvec3 light = flare::lightFromSunAngles(sunDeg, 0.0);
+    const double pixelArea = ref.pixelWidthMm * ref.pixelHeightMm;
+    const flare::FlareConfig every = sensorConfig(64, wavelengths, ghosts);
+    flare::FlareConfig thresholds = every, forced = every;
+    const flare::FlareConfig preset = flare::withFlareQuality(flare::FlareConfig{}, flare::FlareQuality::Default);
+    thresholds.sharedPathPx = preset.sharedPathPx;
+    thresholds.sharedPathCells = preset.sharedPathCells;
+    ASSERT_GT(thresholds.sharedPathPx, 0.0);
+    forced.sharedPathPx = 64.0;
+    forced.sharedPathCells = 1e3;
+    forced.sharedPathFolds = true;
+    flare::FlareRenderer renderers[3];
+    const flare::FlareConfig* configs[3] = {&every, &thresholds, &forced};
+    for (int r = 0; r < 3; ++r) renderers[r].init(ctx, lens, *configs[r]);
+    auto channels = [&](const std::vector<float>& rgba) {
+        glm::dvec3 sum(0.0);
+        for (size_t p = 0; p + 3 < rgba.size(); p += 4) sum += glm::dvec3(rgba[p], rgba[p + 1], rgba[p + 2]) * pixelArea;
+        return sum;
+    };
+    int onePath = 0, forcedWorse = 0;
+    for (size_t i = 0; i < ghosts.size(); ++i) {
+        std::vector<float> mean = ref.pathRgba[i];
+        for (size_t p = 0; p < mean.size(); ++p) mean[p] = 0.5f * (mean[p] + ref2.pathRgba[i][p]);
+        const glm::dvec3 refChannels = channels(mean);
+        double l1[3];
+        glm::dvec3 gpuChannels[3];
+        bool shared[3];
+        for (int r = 0; r < 3; ++r) {
+            const flare::SensorImage image = flare::renderSensorImage(ctx, renderers[r], light, ref.width, ref.height, int(i));
+            EXPECT_TRUE(allFinite(image.rgba));
+            l1[r] = flare::relativeL1(image.rgba, mean);
+            gpuChannels[r] = channels(image.rgba);
+            shared[r] = renderers[r].readStats().ghosts.at(i).sharedPath;
+        }
+        const std::string label = optics::ghostLabel(ghosts[i]);
+        const glm::dvec3 channelError = glm::abs(gpuChannels[1] / refChannels - 1.0);
+        std::printf("ghost %s: L1 every wavelength %.2f%%, thresholds %.2f%% (%s), forced onto one path %.2f%%; "
+                    "channel energy errors %.2f%% %.2f%% %.2f%%\n",
+                    label.c_str(), 100.0 * l1[0], 100.0 * l1[1], shared[1] ? "one path" : "every wavelength",
+                    100.0 * l1[2], 100.0 * channelError.x, 100.0 * channelError.y, 100.0 * channelError.z);
+        EXPECT_FALSE(shared[0]) << label;
+        EXPECT_TRUE(shared[2]) << label << ": forced onto one path";
+        if (shared[1]) {
+            ++onePath;
+            EXPECT_LT(std::max(channelError.x, std::max(channelError.y, channelError.z)), 0.05) << label;
+            EXPECT_LT(l1[1], l1[0] + 0.02) << label;
+        }
+        if (l1[2] > l1[0] + 0.05) {
+            ++forcedWorse;
+            EXPECT_FALSE(shared[1]) << label << ": loses " << 100.0 * (l1[2] - l1[0]) << " points of L1 on one path";
+        }
+    }
+    for (flare::FlareRenderer& r : renderers) r.destroy();
+    std::printf("%d of %zu ghosts on one path under the thresholds; %d lose more than 5 points forced onto it\n",
+                onePath, ghosts.size(), forcedWorse);
+    EXPECT_GE(onePath, 3) << "too few ghosts on one path to check it";
+    EXPECT_GE(forcedWorse, 1) << "no ghost shows what the thresholds guard against";
 }
 
 } // namespace

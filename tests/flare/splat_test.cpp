@@ -82,5 +82,30 @@ TEST_F(FlareSplat, CentreSamplingMatchesTheExactClipWhereCellsSpanPixels) {
     EXPECT_GT(a.l1, 1e-5) << "no ghost took the centre path";
 }
 
+// One path for every wavelength (each ghost forced onto it): the splat's per-triangle colour (its corners'
+// spectral throughputs over their middle-wavelength ones) against the raster's per-corner throughputs, the same
+// image within 0.2% L1; and the one path ran for every ghost drawn.
+TEST_F(FlareSplat, OnePathMatchesTheTriangleRaster) {
+    const SplatScene scene;
+    flare::FlareConfig config = scene.config(48);
+    config.sharedPathPx = 64.0;
+    config.sharedPathCells = 1e3;
+    config.sharedPathFolds = true;
+    flare::SensorImage images[2];
+    for (int splat = 0; splat < 2; ++splat) {
+        config.splat = splat == 1;
+        flare::FlareRenderer renderer;
+        renderer.init(ctx, scene.lens, config);
+        images[splat] = flare::renderSensorImage(ctx, renderer, scene.light, 96, 0);
+        const flare::FlareStats stats = renderer.readStats();
+        EXPECT_GT(stats.drawn, 0u);
+        EXPECT_GE(stats.sharedPaths + 1, stats.drawn); // a ghost with no quad whole at every wavelength stays off it
+        renderer.destroy();
+    }
+    const Agreement a = compare(images[1], images[0], "one path: splat vs triangles");
+    EXPECT_NEAR(a.powerRatio, 1.0, 1e-3);
+    EXPECT_LT(a.l1, 2e-3);
+}
+
 } // namespace
 } // namespace fl::test
