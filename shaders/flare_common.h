@@ -293,9 +293,8 @@ void traceStep(inout TraceState st, uint w, uint si, bool reflectHere) {
 }
 
 // The coarse grids' layout: per ghost its K wavelengths, G x G vertices each (G the pilot's grid, the most the
-// estimating round uses; the estimating round's grid of n x n at j * n + i), then for every ghost the turned
-// light's grid of the sun's disc (flareTurnedLight: the middle wavelength at the estimating grid's even vertices,
-// FL_FLARE_TURNED_SIDE(G) squared a ghost).
+// estimating round uses), then for every ghost the turned light's grid of the sun's disc (flareTurnedLight:
+// the middle wavelength at the estimating grid's even vertices, FL_FLARE_TURNED_SIDE(G) squared a ghost).
 uint coarseBase(uint ghost, uint w) { return (ghost * header.counts.z + w) * frame.pilotGrid * frame.pilotGrid; }
 uint turnedBase(uint ghost) {
     uint side = FL_FLARE_TURNED_SIDE(frame.pilotGrid);
@@ -317,8 +316,8 @@ vec3 flareTurnedLight() {
 
 // Traces the ghost's path 0..a (reflect at a), a-1..b (reflect at b), b+1..last, then to the sensor, the light
 // travelling along `light`.
-// kSpectral: every wavelength's throughput along the path in `throughput` (0 where the ray failed).
-FlareVertex traceGhost(uint ghost, uint w, vec2 entrance, vec3 light, out float throughput[FL_FLARE_MAX_WAVELENGTHS]) {
+// kSpectral: every wavelength's throughput is written to spectral[] from spectralOut on (0 where the ray failed).
+FlareVertex traceGhost(uint ghost, uint w, vec2 entrance, vec3 light, uint spectralOut) {
     TraceState st;
     st.p = vec3(entrance, header.entranceZ);
     st.d = light;
@@ -348,7 +347,7 @@ FlareVertex traceGhost(uint ghost, uint w, vec2 entrance, vec3 light, out float 
     if (kSpectral)
         for (uint k = 0u; k < kWavelengths; ++k) {
             float t = st.spectralThroughput[k];
-            throughput[k] = ok && !isnan(t) ? t : 0.0;
+            spectral[spectralOut + k] = ok && !isnan(t) ? t : 0.0;
         }
     return v;
 }

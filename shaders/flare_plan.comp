@@ -111,9 +111,8 @@ void estimate(uint g) {
     float spreadMm = 0.0;
     bool spreadKnown = true;
     // And how far the quads' corners move between the wavelengths over the quads' own size on the sensor (the
-    // throughput-weighted mean, on the even vertices' quads): a thin or focused ghost (a crescent, a caustic)
-    // changes its shape with a move far below a pixel, which the wavelengths side by side widen and one path
-    // would not.
+    // throughput-weighted mean): a thin or focused ghost (a crescent, a caustic) changes its shape with a move
+    // far below a pixel, which the wavelengths side by side widen and one path would not.
     float cellMoves = 0.0, cellWeight = 0.0;
     // A bundle that folds (a caustic) stays off one path: where and how sharply it focuses changes with the
     // wavelength, and the wavelengths' caustics side by side soften its peak as one path would not.
@@ -133,9 +132,7 @@ void estimate(uint g) {
                     sensorLo = min(sensorLo, v.sensor.xy);
                     sensorHi = max(sensorHi, v.sensor.xy);
                     FlareVertex m = vertices[middle + j * G + i];
-                    // At the even vertices, where the other wavelengths are traced (elsewhere they are the
-                    // middle one's geometry, flare_trace.comp mode 2).
-                    if (((i | j) & 1u) == 0u && vertexPasses(m)) {
+                    if (vertexPasses(m)) {
                         spreadMm = max(spreadMm, length(v.sensor.xy - m.sensor.xy));
                         bothPass = true;
                     }
@@ -161,36 +158,24 @@ void estimate(uint g) {
                 }
                 float scale = min(entranceArea / max(a, frame.pixelAreaMm2), header.entrance.y);
                 peakW = max(peakW, scale * t);
+                if (w != K / 2u) { // how far the quad's corners move from the middle wavelength's, over its size
+                    uint m = middle + j * G + i;
+                    FlareVertex m00 = vertices[m], m10 = vertices[m + 1u], m01 = vertices[m + G], m11 = vertices[m + G + 1u];
+                    if (m00.sensor.w > 0.5 && m10.sensor.w > 0.5 && m01.sensor.w > 0.5 && m11.sensor.w > 0.5) {
+                        float am = abs(signedQuadArea(m00.sensor.xy, m10.sensor.xy, m01.sensor.xy, m11.sensor.xy));
+                        float moved = 0.25 * (length(v.sensor.xy - m00.sensor.xy) + length(v10.sensor.xy - m10.sensor.xy) +
+                                              length(v01.sensor.xy - m01.sensor.xy) + length(v11.sensor.xy - m11.sensor.xy));
+                        float weight = t * passing;
+                        cellMoves += weight * min(moved / max(sqrt(am), 1e-9), 1e3);
+                        cellWeight += weight;
+                    }
+                }
                 sum += scale;
                 sumSq += scale * scale;
                 count += 1.0;
             }
         energy += energyW / float(K);
         spreadKnown = spreadKnown && bothPass;
-        // How far the corners of the even vertices' quads (two cells a side: the other wavelengths are traced at
-        // the even vertices, flare_trace.comp mode 4) move from the middle wavelength's, over the quad's size.
-        uint side = FL_FLARE_TURNED_SIDE(G);
-        for (uint je = 0u; je + 1u < side && w != K / 2u; ++je)
-            for (uint ie = 0u; ie + 1u < side; ++ie) {
-                uint q = (2u * je) * G + 2u * ie;
-                uint c[4] = uint[4](q, q + 2u, q + 2u * G, q + 2u * G + 2u);
-                FlareVertex a[4], m[4];
-                bool valid = true;
-                float moved = 0.0, t = 0.0, passing = 0.0;
-                for (uint k = 0u; k < 4u; ++k) {
-                    a[k] = vertices[base + c[k]];
-                    m[k] = vertices[middle + c[k]];
-                    valid = valid && a[k].sensor.w > 0.5 && m[k].sensor.w > 0.5;
-                    moved += 0.25 * length(a[k].sensor.xy - m[k].sensor.xy);
-                    t += 0.25 * a[k].stopB.z;
-                    passing += vertexPasses(a[k]) ? 1.0 : 0.0;
-                }
-                if (!valid || passing == 0.0) continue;
-                float am = abs(signedQuadArea(m[0].sensor.xy, m[1].sensor.xy, m[2].sensor.xy, m[3].sensor.xy));
-                // In cells of the estimating grid: the quad is two a side.
-                cellMoves += t * passing * min(moved / max(0.5 * sqrt(am), 1e-9), 1e3);
-                cellWeight += t * passing;
-            }
         // Blurred by the disc, no pixel holds more than the ghost's energy over the disc's area: the point
         // image's peak bounded by that (still an upper bound, so the culling keeps its promise).
         if (disc.w > 0.0) peakW = min(peakW, energyW / discAreaMm2);

@@ -212,7 +212,7 @@ struct FlareCounters {
 FL_CHECK_SIZE(FlareCounters, 112);
 
 struct FlarePush {
-    uvec4 args;              // compute: x mode (flare_trace.comp: 0 pilot, 2 and 4 estimating, 1 fine; flare_plan.comp: 0 pilot, 1 estimate, 3 the last pilot's boxes); draw: x ghost index
+    uvec4 args;              // compute: x mode (0 coarse, 1 fine); draw: x ghost index
 };
 FL_CHECK_SIZE(FlarePush, 16);
 

@@ -586,13 +586,10 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
         if (active) {
             dispatchCompute(cmd, plan_, reusePilot ? 3 : 0, groupsFor(ghostCount), coarse_, false); // the pilot boxes
             barrier(cmd, cs, rw, cs, rw);
-            // The estimating round (flare_trace.comp): the middle wavelength at every vertex with every
-            // wavelength's throughput (mode 2), then the other wavelengths at the even vertices and, with the sun's
-            // disc (f.sunRadiusRad > 0), the middle wavelength again at a turned light (mode 4).
+            // With the sun's disc (f.sunRadiusRad > 0) the middle wavelength again at a turned light (flare_trace.comp).
             const uint64_t g2 = f.estimateGrid, side = FL_FLARE_TURNED_SIDE(g2);
             const uint64_t turned = f.sunRadiusRad > 0.0f ? uint64_t(ghostCount) * side * side : 0;
-            dispatchCompute(cmd, traceSpectral_, 2, groupsFor(uint64_t(ghostCount) * g2 * g2), coarse_, false);
-            dispatchCompute(cmd, trace_, 4, groupsFor(uint64_t(ghostCount) * (k - 1) * side * side + turned), coarse_, false);
+            dispatchCompute(cmd, trace_, 2, groupsFor(uint64_t(ghostCount) * k * g2 * g2 + turned), coarse_, false);
             barrier(cmd, cs, rw, cs, rw);
             dispatchCompute(cmd, plan_, 1, groupsFor(ghostCount), coarse_, false);
             barrier(cmd, cs, rw, cs, rw);
