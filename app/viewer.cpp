@@ -19,6 +19,7 @@
 #include <GLFW/glfw3.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -85,6 +86,33 @@ struct ViewArgs {
 
 // Sets the flare up again from `o` (a new lens, or changed options); on a mistake (a lens file being edited,
 // an f-number the lens cannot reach) says so in the overlay and goes back to `previous` (or no flare).
+// The mean wall time between the last 16 frames (the overlay's frame line).
+class FrameWallClock {
+public:
+    void tick() {
+        const auto now = std::chrono::steady_clock::now();
+        if (started_) {
+            intervalsMs_[next_ % kFrames] = std::chrono::duration<double, std::milli>(now - last_).count();
+            ++next_;
+        }
+        started_ = true;
+        last_ = now;
+    }
+    double meanMs() const {
+        const size_t n = std::min(next_, kFrames);
+        double sum = 0.0;
+        for (size_t i = 0; i < n; ++i) sum += intervalsMs_[i];
+        return n > 0 ? sum / double(n) : 0.0;
+    }
+
+private:
+    static constexpr size_t kFrames = 16;
+    std::array<double, kFrames> intervalsMs_{};
+    size_t next_ = 0;
+    bool started_ = false;
+    std::chrono::steady_clock::time_point last_;
+};
+
 void setUpFlare(FrameOptions& o, const FrameOptions& previous, bool sameLens, ViewState& st, render::Session& session,
                 render::FrameSettings& settings, FlareHook& flare) {
     const flare::FlareView view = flare.view;
@@ -265,6 +293,7 @@ void runView(const ViewArgs& args) {
     }
     installCallbacks(session.window(), &state);
     overlay::OverlayBuilder overlayBuilder;
+    FrameWallClock frameWall;
     session.renderer().setOverlay(&overlayBuilder);
 
     std::vector<std::string> timingOrder; // --timings: every pass's GPU times, for medians at the end
@@ -338,7 +367,9 @@ void runView(const ViewArgs& args) {
         content.compare = state.hasReference ? &state.compare : nullptr;
         content.message = state.message;
         content.shaderError = state.shaderError;
+        content.frameWallMs = frameWall.meanMs();
         buildViewerOverlay(overlayBuilder, content, settings, flareHook, session.frameLoop().lastTimings(), extent);
+        frameWall.tick();
         bool drawn = session.frameLoop().runFrame(
             [&](VkCommandBuffer cmd, const gpu::PresentTarget& t, gpu::GpuTimer& timer) {
                 session.renderer().record(cmd, t, timer, settings);

@@ -63,6 +63,9 @@ struct OverlayContent {
     const overlay::TimeGraph* graph = nullptr;
     const render::CompareSettings* compare = nullptr;
     std::string message;               // a status line (last change, or a lens error)
+    // The wall time between presented frames, over the last 16 (0: not shown): on lavapipe the GPU line's
+    // timestamps miss most of the compute work, so this is the figure to read there.
+    double frameWallMs = 0.0;
     std::string shaderError;
 };
 void buildViewerOverlay(overlay::OverlayBuilder& ov, const OverlayContent& content, const render::FrameSettings& settings,

@@ -222,6 +222,8 @@ void buildViewerOverlay(overlay::OverlayBuilder& ov, const OverlayContent& conte
             passLines.emplace_back();
         passLines.back() += pass;
     }
+    if (content.frameWallMs > 0.0)
+        lines.push_back(format("frame %.0f ms wall (%.1f frames/s)", content.frameWallMs, 1000.0 / content.frameWallMs));
     lines.push_back(format("GPU %.1f ms (overlay %.2f ms)", total, overlayMs));
     for (const std::string& l : passLines)
         if (!l.empty())

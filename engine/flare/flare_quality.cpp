@@ -54,10 +54,10 @@ struct Preset {
 // Wavelengths by need (FlareConfig::sharedPathPx, sharedPathCells): a ghost whose landings move by at most 4
 // pixels of its level and its grid quads by at most 0.2 of their size (0.3 for the draft) between the
 // wavelengths, and whose bundle does not fold, is traced on one path carrying every wavelength's throughput. On
-// the Nikon at 10 degrees (reference 3.1e7 rays, noise 2.7%): the default's plan-kept frame 177 -> 88 ms for
-// 4.05% -> 4.12% L1, the draft's 62 -> 28 ms for 7.48% -> 7.48%; at 25 degrees the default 4.48% -> 4.59%.
-// Thresholds of 2 pixels and 0.1 cells gave 106 ms and 4.10%; the quality preset at 4 and 0.2: 1466 -> 515 ms for
-// 3.10% -> 3.27%, so it traces every wavelength (docs/PERFORMANCE.md, 2026-12-24).
+// the Nikon at 10 degrees (reference 6.0e7 rays, noise 1.9%): the default's plan-kept frame 177 -> 84 ms (mean
+// 200 -> 110) for 3.56% -> 3.62% L1, the draft's 63 -> 28 ms for 7.32% -> 7.31%. Thresholds of 2 pixels and 0.1
+// cells gave 106 ms for the default; the quality preset at 4 and 0.2 took 1466 -> 515 ms for +0.17 points of
+// L1, so it traces every wavelength (docs/PERFORMANCE.md, 2026-12-24).
 constexpr Preset kDraft{0, 16, 12, 8, 8, 1.0, 16.0, true, 3.0, 4.0, 0.3};
 constexpr Preset kDefault{0, 32, 16, 16, 16, 0.5, 32.0, true, 1.5, 4.0, 0.2};
 constexpr Preset kQuality{7, 32, 32, 16, 32, 0.5, 48.0, false, 1.5, 0.0, 0.0};
