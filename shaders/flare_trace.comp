@@ -68,6 +68,10 @@ void main() {
         n = it.ids.z;
         first = it.ids.w;
         box = it.box;
+        // The fold counts are of this trace (the area pass adds them): cleared here, not only by a new plan, so
+        // that over a kept plan they do not add up from frame to frame (the splat's centre sampling reads them).
+        if (v == first) plans[ghost].grid.w = 0u;
+        if (v == 0u) counters.misc.y = 0u;
     }
     uint local = v - first;
     uint i = local % n, j = local / n;

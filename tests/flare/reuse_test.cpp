@@ -155,5 +155,25 @@ TEST_F(FlareReuse, PilotBoxesReusedWithinTheirAngle) {
     every.destroy();
 }
 
+// The fold counts are each trace's own: over a kept plan the second trace's count is that of its own sun, not the
+// sum with the first's (the splat samples pixel centres only for ghosts whose bundle does not fold, so a count
+// that added up would make a frame's image depend on the frames before it within the plan).
+TEST_F(FlareReuse, FoldCountsAreEachTracesOwn) {
+    const optics::Lens lens = repoLens("lenses/nikon-28-75mm.lens");
+    flare::FlareConfig config = flare::withFlareQuality(sensorConfig(0, 3), flare::FlareQuality::Default);
+    ASSERT_GT(config.replanDeg, 0.1);
+    flare::FlareRenderer kept;
+    kept.init(ctx, lens, config);
+    flare::renderSensorImage(ctx, kept, flare::lightFromSunAngles(10.0, 0.0), 128, 0);
+    const uint32_t first = kept.readStats().folds;
+    flare::renderSensorImage(ctx, kept, flare::lightFromSunAngles(10.05, 0.0), 128, 0);
+    const flare::FlareStats second = kept.readStats();
+    EXPECT_EQ(second.plansMade, 1u) << "the plan was kept";
+    EXPECT_EQ(second.traces, 2u);
+    ASSERT_GT(first, 0u) << "no fold to count";
+    EXPECT_LT(double(second.folds), 1.5 * double(first)) << "the second trace's folds added to the first's";
+    kept.destroy();
+}
+
 } // namespace
 } // namespace fl::test
