@@ -84,8 +84,6 @@ struct ViewArgs {
     std::string screenshot, keys, script, lensDir;
 };
 
-// Sets the flare up again from `o` (a new lens, or changed options); on a mistake (a lens file being edited,
-// an f-number the lens cannot reach) says so in the overlay and goes back to `previous` (or no flare).
 // The mean wall time between the last 16 frames (the overlay's frame line).
 class FrameWallClock {
 public:
@@ -113,6 +111,8 @@ private:
     std::chrono::steady_clock::time_point last_;
 };
 
+// Sets the flare up again from `o` (a new lens, or changed options); on a mistake (a lens file being edited,
+// an f-number the lens cannot reach) says so in the overlay and goes back to `previous` (or no flare).
 void setUpFlare(FrameOptions& o, const FrameOptions& previous, bool sameLens, ViewState& st, render::Session& session,
                 render::FrameSettings& settings, FlareHook& flare) {
     const flare::FlareView view = flare.view;

@@ -44,7 +44,7 @@ void main() {
         cut = lo;
     }
     uint capacity = frame.vertexCapacity;
-    uint vertexCount = 0u, itemCount = 0u, drawn = 0u, culled = 0u, lowered = 0u, levels = 0u, onePath = 0u;
+    uint vertexCount = 0u, itemCount = 0u, drawn = 0u, culled = 0u, lowered = 0u, levels = 0u;
     uint onePathVertices = 0u;
     // The one-path ghosts first (their vertices a range of their own for the spectral trace), then the others.
     for (uint round = 0u; round < 2u; ++round) {
@@ -83,7 +83,6 @@ void main() {
                 vertexCount += n * n;
             }
             drawn++;
-            if (paths < K) onePath++;
             levels |= 1u << plans[g].misc.w;
         }
     }
@@ -92,6 +91,6 @@ void main() {
     counters.dispatchOnePath = dispatchOver(onePathVertices);
     counters.dispatchRest = dispatchOver(vertexCount - onePathVertices);
     counters.ranges = uvec4(onePathVertices, 0u, 0u, 0u);
-    counters.misc = uvec4(lowered, 0u, levels, onePath);
+    counters.misc = uvec4(lowered, 0u, levels, 0u);
     counters.cull = vec4(cut, culledSum, 0.0, 0.0);
 }

@@ -275,7 +275,9 @@ void traceStep(inout TraceState st, uint w, uint si, bool reflectHere) {
     float n2 = forward ? ior.y : ior.x;
     float cosI = abs(dot(n, st.d));
     if (!reflectHere && n1 == n2 && s.kind.y == 0.0) return;
-    float r = kThroughput ? surfaceReflectance(w, si, !forward, cosI) : 0.0; // one table lookup for either branch
+    // One table lookup for either branch; the spectral trace looks up every wavelength's (the path's own among
+    // them: traceGhost takes its throughput from there).
+    float r = kThroughput && !kSpectral ? surfaceReflectance(w, si, !forward, cosI) : 0.0;
     if (kSpectral)
         for (uint k = 0u; k < kWavelengths; ++k) {
             float rk = surfaceReflectance(k, si, !forward, cosI);
@@ -335,6 +337,7 @@ FlareVertex traceGhost(uint ghost, uint w, vec2 entrance, vec3 light, uint spect
     for (uint s = b + 1u; s <= last; ++s) traceStep(st, w, s, false);
     if (st.alive && st.d.z > 0.0) st.p += ((header.sensorZ - st.p.z) / st.d.z) * st.d;
     else st.alive = false;
+    if (kSpectral) st.throughput = st.spectralThroughput[w];
     if (st.crossings == 1u) st.stop[1] = st.stop[2] = st.stop[0];
     if (st.crossings == 0u) st.apertureWorst = -1.0;
     else st.apertureWorst = flareStopSdf(apertureSdf, vec4(st.stop[0], st.stop[1]), st.stop[2], st.crossings > 1u);

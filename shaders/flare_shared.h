@@ -193,7 +193,7 @@ struct FlareGhostPlan {
                              // wavelength's throughput: FlareFrame.sharedPathPx, flare_common.h spectral[]), yzw: 0
     vec4 dispersion;         // from the estimating round: x the largest move of a ray's landing between a
                              // wavelength and the middle one (pixels of the splat level), y the throughput-weighted
-                             // mean relative difference of their quads' sensor areas, zw: 0
+                             // mean move of the grid quads' corners between them over the quads' size, zw: 0
 };
 FL_CHECK_SIZE(FlareGhostPlan, 144);
 
@@ -206,7 +206,7 @@ struct FlareCounters {
     uvec4 dispatchRest;      // xyz: workgroups over vertices [ranges.x, counts.y)
     uvec4 ranges;            // x: vertices of the one-path ghosts, yzw: 0
     uvec4 misc;              // x: grids lowered to fit the vertex capacity, y: folds, z: bit l set when a drawn
-                             // ghost is splatted at level l, w: drawn ghosts on one path (FlareGhostPlan.paths)
+                             // ghost is splatted at level l, w: 0
     vec4 cull;               // x: cut level (display units), y: sum of the culled ghosts' peaks
 };
 FL_CHECK_SIZE(FlareCounters, 112);

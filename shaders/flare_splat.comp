@@ -162,6 +162,10 @@ void splatTriangle(uint ids[3], float flux) {
         thrCorner[k] = fv.stopB.z;
         sdfCorner[k] = fv.stopB.w;
     }
+    ivec2 size = gSize;
+    vec2 lo = min(p[0], min(p[1], p[2])), hi = max(p[0], max(p[1], p[2]));
+    float pad = kSunDisc && gDisc ? gDiscLonger + max(hi.x - lo.x, hi.y - lo.y) : 0.0; // the disc's reach
+    if (hi.x + pad < 0.0 || hi.y + pad < 0.0 || lo.x - pad >= float(size.x) || lo.y - pad >= float(size.y)) return; // off the target
     if (gOnePath) { // each wavelength's throughput over the middle one's, over the triangle's corners
         float middle = thrCorner.x + thrCorner.y + thrCorner.z;
         for (uint k = 0u; k < kWavelengths; ++k) {
@@ -170,10 +174,6 @@ void splatTriangle(uint ids[3], float flux) {
             gRatio[k] = middle > 0.0 ? sum / middle : 0.0;
         }
     }
-    ivec2 size = gSize;
-    vec2 lo = min(p[0], min(p[1], p[2])), hi = max(p[0], max(p[1], p[2]));
-    float pad = kSunDisc && gDisc ? gDiscLonger + max(hi.x - lo.x, hi.y - lo.y) : 0.0; // the disc's reach
-    if (hi.x + pad < 0.0 || hi.y + pad < 0.0 || lo.x - pad >= float(size.x) || lo.y - pad >= float(size.y)) return; // off the target
     float a2 = flareCross2(p[1] - p[0], p[2] - p[0]);
     float areaPx = 0.5 * abs(a2);
     vec2 e0 = p[1] - p[0], e1 = p[2] - p[1], e2 = p[0] - p[2];

@@ -678,7 +678,6 @@ FlareStats FlareRenderer::statsFrom(const uint8_t* c, const uint8_t* p) const {
     std::memcpy(&counters, c, sizeof(counters));
     s.items = counters.counts.x, s.vertices = counters.counts.y, s.drawn = counters.counts.z;
     s.culled = counters.counts.w, s.lowered = counters.misc.x, s.folds = counters.misc.y;
-    s.sharedPaths = counters.misc.w;
     s.cutLevel = counters.cull.x, s.culledPeakSum = counters.cull.y;
     for (size_t i = 0; i < upload_.ghostList.size(); ++i) {
         gpu::FlareGhostPlan plan;
@@ -695,6 +694,7 @@ FlareStats FlareRenderer::statsFrom(const uint8_t* c, const uint8_t* p) const {
         g.cellDispersion = plan.dispersion.y;
         g.energyMm2 = plan.stats.x, g.peakRatio = plan.stats.y, g.variation = plan.stats.z, g.peakDisplay = plan.stats.w;
         s.ghosts.push_back(g);
+        s.sharedPaths += g.drawn && g.sharedPath ? 1u : 0u;
     }
     return s;
 }
@@ -748,6 +748,14 @@ FlareRenderer::FineGrid FlareRenderer::readFineGrid(int ghost, int wavelength) c
     if ((first + count) * sizeof(gpu::FlareVertex) > v.size()) return FineGrid{};
     out.vertices.resize(count);
     std::memcpy(out.vertices.data(), v.data() + first * sizeof(gpu::FlareVertex), count * sizeof(gpu::FlareVertex));
+    if (out.sharedPath) { // the asked wavelength's throughput along the one path (spectral_: K floats a vertex)
+        const std::vector<uint8_t> bytes = readBuffer(spectral_);
+        const size_t k = size_t(wavelengthCount());
+        if ((first + count) * k * sizeof(float) > bytes.size()) return FineGrid{};
+        for (size_t i = 0; i < count; ++i)
+            std::memcpy(&out.vertices[i].stopB.z, bytes.data() + ((first + i) * k + size_t(wavelength)) * sizeof(float),
+                        sizeof(float));
+    }
     return out;
 }
 

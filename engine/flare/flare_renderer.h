@@ -110,12 +110,12 @@ struct GhostPlanInfo {
     uint32_t splatLevel = 0; // pixels 2^level target pixels wide (FL_FLARE_SPLAT_LEVELS)
     bool sharedPath = false; // the middle wavelength's grid carries every wavelength (FlareConfig::sharedPathPx)
     double dispersionPx = 0.0; // the largest move of a ray's landing between wavelengths (pixels of its level)
-    double cellDispersion = 0.0; // the mean relative difference of the wavelengths' quad areas
+    double cellDispersion = 0.0; // the mean move of the grid quads' corners between wavelengths, in quad sizes
     double energyMm2 = 0.0, peakRatio = 0.0, variation = 0.0, peakDisplay = 0.0;
 };
 struct FlareStats {
     uint32_t items = 0, vertices = 0, drawn = 0, culled = 0, lowered = 0, folds = 0;
-    uint32_t sharedPaths = 0; // drawn ghosts on one path for every wavelength (FlareConfig::sharedPathPx)
+    uint32_t sharedPaths = 0; // drawn ghosts on one path for every wavelength (of `ghosts`)
     // Since init: frames recorded, plans made (coarse passes), fine traces, frames that only resolved the
     // kept splat sums again (nothing traced).
     uint64_t frames = 0, plansMade = 0, traces = 0, resolvesOnly = 0;
@@ -152,7 +152,9 @@ public:
         int n = 0;
         glm::dvec4 box{0.0};
         std::vector<gpu::FlareVertex> vertices;
-        bool sharedPath = false; // the ghost's one grid, traced at the middle wavelength, for every wavelength
+        // The ghost's one grid, traced at the middle wavelength, for every wavelength: each vertex's throughput
+        // (stopB.z) is then the asked wavelength's along that path.
+        bool sharedPath = false;
     };
     FineGrid readFineGrid(int ghost, int wavelength) const;
     // Every output buffer of the last frame as floats (vertices, areas, plans, counters), for NaN checks.
