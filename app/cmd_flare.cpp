@@ -79,8 +79,10 @@ void runCompare(const CompareArgs& a) {
         throw;
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::printf("lens %s, sun %g,%g deg, grid %d, %d wavelengths, reference %ld rays/ghost, %dpx wide (%.1f s)\n",
-                lens.name.c_str(), s.sunXDeg, s.sunYDeg, s.grid, s.wavelengths, s.rays, s.width, seconds);
+    const std::string grid = s.grid > 0 ? std::to_string(s.grid) : "adaptive";
+    std::printf("lens %s, sun %g,%g deg, grid %s%s%s, %d wavelengths, reference %ld rays/ghost, %dpx wide (%.1f s)\n",
+                lens.name.c_str(), s.sunXDeg, s.sunYDeg, grid.c_str(), s.quality.empty() ? "" : ", preset ",
+                s.quality.c_str(), s.wavelengths, s.rays, s.width, seconds);
     std::printf("sun disc %g deg: reference %s, GPU %s\n", s.sunDiameterDeg, s.sunDiameterDeg > 0.0 ? "disc" : "point",
                 s.sunDiameterDeg > 0.0 && s.gpuSunDisc ? "disc" : "point");
     std::printf("%8s %14s %14s %10s %10s %10s %10s\n", "ghost", "reference_mm2", "gpu_mm2", "ref_stderr",
@@ -216,7 +218,16 @@ void registerFlareCommands(CLI::App& app) {
         ->check(CLI::IsMember({"auto", "none", "single", "multi"}));
 
     cmp->add_option("--sun-deg", compare.sun, "Sun angles X,Y from the axis, degrees");
-    cmp->add_option("--grid", compare.settings.grid, "GPU grid N x N per ghost")->check(CLI::Range(4, 256));
+    cmp->add_option("--grid", compare.settings.grid, "GPU grid N x N per ghost (0 with --flare-quality: that "
+                                                     "preset's adaptive grids)")
+        ->check(CLI::Range(0, 256));
+    cmp->add_option("--flare-quality", compare.settings.quality, "The GPU's grids and plan from this preset: draft, "
+                                                                 "default or quality (with --grid 0: its adaptive grids)")
+        ->check(CLI::IsMember({"draft", "default", "quality"}));
+    cmp->add_option("--cut-loss-budget", compare.settings.cutLossBudget, "Adaptive grids: the share of a ghost's "
+                                                                         "energy its grid may be predicted to misplace "
+                                                                         "at the cuts before it is raised (0: never)")
+        ->check(CLI::Range(0.0, 0.5));
     cmp->add_option("--rays", compare.settings.rays, "Reference rays per ghost")->check(CLI::Range(1000L, 1000000000L));
     cmp->add_option("--selection-rays", compare.settings.selectionRays, "Reference rays per ghost to find the "
                                                                          "brightest")

@@ -171,9 +171,10 @@ void FlareHook::printSummary(const render::FrameSettings& settings, bool perGhos
     std::printf("flare: sun disc %.4f visible (%d rays over its %.2f deg; ghosts, starburst and sprites scaled "
                 "alike)\n", sunVisibility, render::kSunVisibilityRays, settings.sun.angularDiameterDeg);
     std::printf("flare: %zu ghosts, %u traced and drawn, %u culled (cut %.3g, culled peaks sum %.3g), %u "
-                "vertices, %u grids lowered, %u fold vertices, %u ghosts on one path for every wavelength\n",
+                "vertices, %u grids lowered, %u fold vertices, %u ghosts on one path for every wavelength, %u grids "
+                "raised at the cuts\n",
                 st.ghosts.size(), st.drawn, st.culled, st.cutLevel, st.culledPeakSum, st.vertices, st.lowered, st.folds,
-                st.sharedPaths);
+                st.sharedPaths, st.raisedAtCuts);
     if (!(light.z > flare::kFlareMinLightCosine))
         std::printf("flare: the sun is %.2f deg off the optical axis, %s: no ghosts drawn\n",
                     std::acos(std::clamp(light.z, -1.0, 1.0)) * 180.0 / 3.14159265358979323846,
@@ -184,12 +185,14 @@ void FlareHook::printSummary(const render::FrameSettings& settings, bool perGhos
                     family.starburst.fftMs(), family.starburst.spectrumFilterMs());
     if (!perGhost)
         return;
-    std::printf("%8s %5s %6s %12s %12s %10s %8s %6s %13s %9s %5s\n", "ghost", "grid", "drawn", "energy_mm2",
-                "peak_display", "variation", "folds", "level", "dispersion_px", "cell_disp", "paths");
+    std::printf("%8s %5s %6s %12s %12s %10s %8s %6s %13s %9s %5s %9s %8s\n", "ghost", "grid", "drawn", "energy_mm2",
+                "peak_display", "variation", "folds", "level", "dispersion_px", "cell_disp", "paths", "base_grid",
+                "cut_loss");
     for (const flare::GhostPlanInfo& g : st.ghosts)
-        std::printf("%8s %5d %6s %12.4g %12.4g %10.3f %8u %6u %13.3f %9.4f %5d\n", optics::ghostLabel(g.ghost).c_str(),
-                    g.grid, g.drawn ? "yes" : "no", g.energyMm2, g.peakDisplay, g.variation, g.folds, g.splatLevel,
-                    g.dispersionPx, g.cellDispersion, g.sharedPath ? 1 : renderer.wavelengthCount());
+        std::printf("%8s %5d %6s %12.4g %12.4g %10.3f %8u %6u %13.3f %9.4f %5d %9d %8.4f\n",
+                    optics::ghostLabel(g.ghost).c_str(), g.grid, g.drawn ? "yes" : "no", g.energyMm2, g.peakDisplay,
+                    g.variation, g.folds, g.splatLevel, g.dispersionPx, g.cellDispersion,
+                    g.sharedPath ? 1 : renderer.wavelengthCount(), g.gridBeforeCuts, g.cutLoss);
 }
 
 void FlareHook::printReuse() const {

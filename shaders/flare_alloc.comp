@@ -43,6 +43,13 @@ void main() {
         }
         cut = lo;
     }
+    // The flare's energy over the ghosts drawn: a grid raised at the cuts (flare_plan.comp) goes back to its
+    // own where the ghost holds less than frame.cutMinShare of it (its misplaced light would not show).
+    float drawnEnergy = 0.0;
+    for (uint g = 0u; g < ghostCount; ++g)
+        if (frame.sunActive != 0u && (frame.soloGhost == kNone || frame.soloGhost == g) &&
+            !(cullOn && (plans[g].stats.w < cut || plans[g].stats.x <= 0.0)))
+            drawnEnergy += plans[g].stats.x;
     uint capacity = frame.vertexCapacity;
     uint vertexCount = 0u, itemCount = 0u, drawn = 0u, culled = 0u, lowered = 0u, levels = 0u;
     uint onePathVertices = 0u;
@@ -59,9 +66,10 @@ void main() {
                 culledSum += plans[g].stats.w;
                 culled++;
             }
-            uint n = plans[g].grid.x;
+            uint n = plans[g].grid.x, baseGrid = plans[g].grid.y; // raised at the cuts from baseGrid
+            if (n > baseGrid && plans[g].stats.x < frame.cutMinShare * drawnEnergy) n = baseGrid;
             while (keep && vertexCount + n * n * paths > capacity) {
-                n = lowerGrid(n);
+                n = n > baseGrid ? baseGrid : lowerGrid(n); // a raised grid goes back first
                 plans[g].misc.z = 1u;
                 if (n == 0u) keep = false;
             }

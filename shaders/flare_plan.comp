@@ -93,6 +93,62 @@ vec4 discEllipse(uint g) {
     return any(isinf(e)) || any(isnan(e)) ? vec4(0.0) : e;
 }
 
+// Grids by need at the cuts (FlareFrame.cutLossBudget). The splat interpolates the relative radius and the
+// stop's SDF linearly across each triangle and cuts where they reach the edge, and it drops a triangle one of
+// whose corners' rays missed a surface or met total internal reflection. Both lose light where the grid is
+// coarse beside how the edges curve: on a fisheye's front group a ghost lost a quarter of its energy on a
+// 16 x 16 grid. From the middle wavelength's estimating grid, over each pair of neighbouring vertices of which
+// one passes and the other does not, this predicts the area those cuts misplace, in cells of that grid and
+// weighted by the passing vertex's throughput: x, where both rays arrive, the linear interpolation's error at
+// the pair's midpoint (a quarter of the cut value's second difference, over 8) over the value's step, the
+// distance the edge moves, which falls with the square of the cell; y, where one ray is dead, a cell's band
+// (its triangles dropped). That band narrows with the cell and its light fades toward the edge (a ray near
+// total internal reflection is hardly transmitted): on the fisheye's ghost the loss fell 6 to 16 times a
+// halving, so it is taken to fall with the square of the cell too. z: the passing vertices' throughput, the
+// ghost's area in those cells. Each edge is crossed by rows and columns alike, so the sums count it twice.
+vec3 cutMisplaced(uint base, uint G) {
+    vec3 sums = vec3(0.0);
+    for (uint j = 0u; j < G; ++j)
+        for (uint i = 0u; i < G; ++i) {
+            FlareVertex v = vertices[base + j * G + i];
+            bool pv = vertexPasses(v);
+            if (pv) sums.z += v.stopB.z;
+            for (uint dir = 0u; dir < 2u; ++dir) {
+                uvec2 step = dir == 0u ? uvec2(1u, 0u) : uvec2(0u, 1u);
+                uvec2 q = uvec2(i, j) + step;
+                if (q.x >= G || q.y >= G) continue;
+                FlareVertex u = vertices[base + q.y * G + q.x];
+                bool pu = vertexPasses(u);
+                if (pv == pu) continue;
+                float t = pv ? v.stopB.z : u.stopB.z;
+                if (v.sensor.w < 0.5 || u.sensor.w < 0.5) {
+                    sums.y += t;
+                    continue;
+                }
+                // The neighbours beyond the pair on its line, where their rays arrive: the second difference.
+                bool hasBefore = i >= step.x && j >= step.y, hasAfter = q.x + step.x < G && q.y + step.y < G;
+                FlareVertex before = v, after = u;
+                if (hasBefore) before = vertices[base + (j - step.y) * G + (i - step.x)];
+                if (hasAfter) after = vertices[base + (q.y + step.y) * G + (q.x + step.x)];
+                hasBefore = hasBefore && before.sensor.w > 0.5;
+                hasAfter = hasAfter && after.sensor.w > 0.5;
+                if (!hasBefore && !hasAfter) continue;
+                // Both cut values (the splat interpolates each on its own): the one whose edge lies between.
+                for (uint k = 0u; k < 2u; ++k) {
+                    float c0 = k == 0u ? before.sensor.z - 1.0 : before.stopB.w;
+                    float c1 = k == 0u ? v.sensor.z - 1.0 : v.stopB.w;
+                    float c2 = k == 0u ? u.sensor.z - 1.0 : u.stopB.w;
+                    float c3 = k == 0u ? after.sensor.z - 1.0 : after.stopB.w;
+                    if ((c1 < 0.0) == (c2 < 0.0)) continue;
+                    float d2 = hasBefore && hasAfter ? 0.5 * (c0 - c1 - c2 + c3) : hasBefore ? c0 - 2.0 * c1 + c2 : c1 - 2.0 * c2 + c3;
+                    float stepValue = abs(c2 - c1);
+                    if (stepValue > 0.0) sums.x += t * min(abs(d2) / (8.0 * stepValue), 0.5);
+                }
+            }
+        }
+    return sums;
+}
+
 // Mode 1: the estimates, over the coarse grids of each ghost's pilot box.
 void estimate(uint g) {
     uint G = frame.estimateGrid, K = header.counts.z;
@@ -238,6 +294,21 @@ void estimate(uint g) {
     // Where the disc hides the ghost's shape a 16 x 16 grid carries its energy (also under a fixed grid: each
     // triangle then lands as a whole disc, and more of them would only cost time).
     if (discWhole) n = min(n, 16u);
+    // Finer where the cuts would misplace more than the budget (cutMisplaced): the grid doubled while the
+    // predicted share, (x + y) s^2 / 2z with s the fine cell over the estimating one, stays above it.
+    uint baseGrid = n;
+    float cutLoss = 0.0;
+    if (frame.fixedGrid == 0u && frame.cutLossBudget > 0.0 && traced) {
+        vec3 m = cutMisplaced(middle, G);
+        if (m.z > 0.0) {
+            for (;;) {
+                float s = float(G - 1u) / float(max(n, 2u) - 1u);
+                cutLoss = 0.5 * (m.x + m.y) * s * s / m.z;
+                if (cutLoss <= frame.cutLossBudget || 2u * n > frame.cutGridMax) break;
+                n *= 2u;
+            }
+        }
+    }
     // One path for all the wavelengths where the dispersion moves no landing by more than frame.sharedPathPx
     // pixels of the ghost's level: the middle wavelength's grid, carrying every wavelength's throughput.
     float spreadPx = spreadMm / sqrt(frame.pixelAreaMm2) / float(1u << level);
@@ -245,8 +316,8 @@ void estimate(uint g) {
     bool onePath = K > 1u && traced && spreadKnown && frame.sharedPathPx > 0.0 && spreadPx <= frame.sharedPathPx &&
                    cellSpread <= frame.sharedPathCells && (frame.sharedPathFolds != 0u || !(positiveQuads && negativeQuads));
     plans[g].paths = uvec4(onePath ? 1u : K, 0u, 0u, 0u);
-    plans[g].dispersion = vec4(spreadPx, min(cellSpread, 1e3), 0.0, 0.0);
-    plans[g].grid = uvec4(n, 0u, 0u, 0u);
+    plans[g].dispersion = vec4(spreadPx, min(cellSpread, 1e3), cutLoss, float(baseGrid));
+    plans[g].grid = uvec4(n, baseGrid, 0u, 0u); // y: the grid before the need at the cuts (flare_alloc.comp)
     plans[g].box = box;
     plans[g].stats = vec4(energy, peakRatio, variation, peakDisplay);
     plans[g].misc = uvec4(0u, discWhole ? 1u : 0u, 0u, level);

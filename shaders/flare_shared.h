@@ -145,7 +145,11 @@ struct FlareFrame {
     float sharedPathPx;
     float sharedPathCells;
     uint sharedPathFolds;    // 1: a bundle that folds may go on one path too (FlareConfig::sharedPathFolds)
-    uint unused0, unused1, unused2;
+    // Grids by need at the cuts (FlareConfig::cutLossBudget): the share of a ghost's energy its fine grid may
+    // be predicted to misplace at the cuts (0: off), and the finest grid that may be raised to.
+    float cutLossBudget;
+    uint cutGridMax;
+    float cutMinShare;       // and the share of the drawn ghosts' energy a ghost must hold to be raised
 };
 FL_CHECK_SIZE(FlareFrame, 10 * 16);
 
@@ -175,7 +179,8 @@ struct FlareItem {
 FL_CHECK_SIZE(FlareItem, 32);
 
 struct FlareGhostPlan {
-    uvec4 grid;              // x: N, y: first vertex (wavelength 0), z: 1 drawn / 0 culled, w: fold count
+    uvec4 grid;              // x: N, y: first vertex (wavelength 0; from the plan pass to the allocation: the grid
+                             // before the need at the cuts), z: 1 drawn / 0 culled, w: fold count
     vec4 box;                // entrance box of the fine grid
     vec4 stats;              // x: energy estimate (mm^2, all wavelengths), y: peak irradiance ratio,
                              // z: area-scale variation (coefficient of variation), w: peak in display units
@@ -193,7 +198,9 @@ struct FlareGhostPlan {
                              // wavelength's throughput: FlareFrame.sharedPathPx, flare_common.h spectral[]), yzw: 0
     vec4 dispersion;         // from the estimating round: x the largest move of a ray's landing between a
                              // wavelength and the middle one (pixels of the splat level), y the throughput-weighted
-                             // mean move of the grid quads' corners between them over the quads' size, zw: 0
+                             // mean move of the grid quads' corners between them over the quads' size, z the
+                             // share of its energy the fine grid is predicted to misplace at the cuts, w the
+                             // grid before that need (flare_plan.comp cutMisplaced)
 };
 FL_CHECK_SIZE(FlareGhostPlan, 144);
 

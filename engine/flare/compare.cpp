@@ -1,4 +1,5 @@
 #include "flare/compare.h"
+#include "flare/flare_quality.h"
 
 #include "core/error.h"
 
@@ -65,7 +66,7 @@ std::vector<optics::Ghost> brightestGhosts(const optics::Lens& lens, const Compa
 
 std::vector<GhostComparison> compareWithReference(const gpu::Context& ctx, const optics::Lens& lens,
                                                   const CompareSettings& s) {
-    if (s.grid < 4 || s.grid > 256) throwUserError("--grid must be 4..256");
+    if ((s.grid != 0 || s.quality.empty()) && (s.grid < 4 || s.grid > 256)) throwUserError("--grid must be 4..256");
     if (s.wavelengths < 1 || s.wavelengths > FL_FLARE_MAX_WAVELENGTHS)
         throwUserError("--wavelengths must be 1.." + std::to_string(FL_FLARE_MAX_WAVELENGTHS));
     const std::vector<optics::Ghost> ghosts = s.ghosts.empty() ? brightestGhosts(lens, s, s.top) : s.ghosts;
@@ -90,14 +91,18 @@ std::vector<GhostComparison> compareWithReference(const gpu::Context& ctx, const
     }
 
     FlareConfig config;
+    if (!s.quality.empty()) config = withFlareQuality(config, parseFlareQuality(s.quality, "--flare-quality"));
     config.wavelengths = s.wavelengths;
     config.fixedGrid = s.grid;
+    config.replanDeg = 0.0; // each ghost's image planned for itself (the solo ghost)
+    if (s.cutLossBudget >= 0.0) config.cutLossBudget = s.cutLossBudget;
     config.boxFromCoarse = s.boxFromCoarse;
     config.cullThreshold = 0.0;
     config.ghosts = ghosts;
     config.aperture = apertureFor(s.aperture);
     config.targetFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
-    config.maxVertices = uint32_t(std::min<uint64_t>(uint64_t(ghosts.size()) * s.wavelengths * s.grid * s.grid, 1u << 24));
+    if (s.grid > 0)
+        config.maxVertices = uint32_t(std::min<uint64_t>(uint64_t(ghosts.size()) * s.wavelengths * s.grid * s.grid, 1u << 24));
     FlareRenderer renderer;
     struct Guard {
         FlareRenderer& r;

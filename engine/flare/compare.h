@@ -15,7 +15,9 @@ struct CompareSettings {
     double sunXDeg = 0.0, sunYDeg = 0.0;
     double sunDiameterDeg = 0.0;  // the sun's disc, for the reference and (gpuSunDisc) the GPU
     bool gpuSunDisc = true;       // false: the GPU draws a point sun whatever the reference's disc
-    int grid = 64;                // the GPU's fixed grid
+    int grid = 64;                // the GPU's fixed grid (0: the adaptive grids of `quality`)
+    std::string quality;          // "draft", "default", "quality": that preset's grids and plan (empty: none)
+    double cutLossBudget = -1.0;  // >= 0: FlareConfig::cutLossBudget (0: grids not raised at the cuts)
     bool boxFromCoarse = true;    // the GPU's fine grid over the coarse pass's box (else the full entrance box)
     long rays = 400000;           // reference rays per ghost (two halves of different seeds)
     long selectionRays = 20000;   // reference rays per ghost when finding the brightest ghosts

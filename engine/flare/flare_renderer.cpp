@@ -83,6 +83,12 @@ template <class T> gpu::Buffer uploadBuffer(const gpu::Context& ctx, const std::
 
 uint32_t groupsFor(uint64_t invocations) { return uint32_t((invocations + FL_FLARE_GROUP - 1) / FL_FLARE_GROUP); }
 
+// The finest grid the need at the cuts may raise a ghost to (FlareConfig::cutGridFactor): adaptive grids only.
+int cutGridMax(const FlareConfig& c) {
+    if (c.fixedGrid > 0 || !(c.cutLossBudget > 0.0)) return c.fixedGrid > 0 ? c.fixedGrid : c.maxAdaptiveGrid;
+    return std::max(c.maxAdaptiveGrid, std::min(128, c.maxAdaptiveGrid * c.cutGridFactor));
+}
+
 } // namespace
 
 void FlareRenderer::init(const gpu::Context& ctx, const optics::Lens& lens, const FlareConfig& config) {
@@ -94,6 +100,9 @@ void FlareRenderer::init(const gpu::Context& ctx, const optics::Lens& lens, cons
         throwUserError("the estimating grid must be 4..the coarse grid (" + std::to_string(config.coarseGrid) + ")");
     if (config.minAdaptiveGrid < 2 || config.minAdaptiveGrid > config.maxAdaptiveGrid)
         throwUserError("the smallest adaptive grid must be 2..the largest");
+    if (!(config.cutLossBudget < 1.0)) throwUserError("the loss budget at the cuts must be below 1");
+    if (config.cutGridFactor < 1 || config.cutGridFactor > 16 || config.cutGridReserve < 0)
+        throwUserError("the grid factor at the cuts must be 1..16 and its reserve >= 0");
     if (!(config.cullThreshold < 1e6)) throwUserError("--cull-threshold must be a finite number");
     if (!(config.splatLevelSpanPx >= 0.0 && config.splatLevelSpanPx < 1e6)) throwUserError("the splat level span must be >= 0");
     if (!(config.replanDeg >= 0.0 && config.replanDeg <= 45.0)) throwUserError("the re-plan angle must be 0..45 degrees");
@@ -123,7 +132,10 @@ void FlareRenderer::init(const gpu::Context& ctx, const optics::Lens& lens, cons
     const int wavelengths = chooseWavelengthCount(lens_, config.wavelengths);
     upload_ = buildLensUpload(lens_, ghosts, wavelengths, sizes, config.maxAreaScale);
     const uint64_t maxGrid = uint64_t(config.fixedGrid > 0 ? config.fixedGrid : config.maxAdaptiveGrid);
-    const uint64_t worst = uint64_t(ghosts.size()) * uint64_t(wavelengths) * maxGrid * maxGrid;
+    // And room for cutGridReserve ghosts raised at the cuts to the finest grid that need may give.
+    const uint64_t raised = uint64_t(cutGridMax(config)), reserveGhosts = uint64_t(std::min<size_t>(ghosts.size(), size_t(config.cutGridReserve)));
+    const uint64_t worst = uint64_t(ghosts.size()) * uint64_t(wavelengths) * maxGrid * maxGrid +
+                           (raised > maxGrid ? reserveGhosts * uint64_t(wavelengths) * (raised * raised - maxGrid * maxGrid) : 0u);
     // One storage-buffer binding holds all fine vertices (and one their spectral throughputs, K floats a vertex,
     // where ghosts may go on one path): stay within maxStorageBufferRange.
     const bool onePath = config.sharedPathPx > 0.0 && wavelengths > 1;
@@ -550,6 +562,9 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
     f.maxAdaptiveGrid = uint32_t(config_.maxAdaptiveGrid);
     f.sunActive = active ? 1u : 0u;
     f.minAdaptiveGrid = uint32_t(config_.minAdaptiveGrid);
+    f.cutLossBudget = float(std::max(0.0, config_.cutLossBudget));
+    f.cutGridMax = uint32_t(cutGridMax(config_));
+    f.cutMinShare = float(std::clamp(config_.cutMinShare, 0.0, 1.0));
 
     // The previous frame's draws and reads are done before this frame's writes (one queue, in order).
     barrier(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT,
@@ -692,9 +707,12 @@ FlareStats FlareRenderer::statsFrom(const uint8_t* c, const uint8_t* p) const {
         g.sharedPath = plan.paths.x < uint32_t(wavelengthCount());
         g.dispersionPx = plan.dispersion.x;
         g.cellDispersion = plan.dispersion.y;
+        g.cutLoss = plan.dispersion.z;
+        g.gridBeforeCuts = int(plan.dispersion.w);
         g.energyMm2 = plan.stats.x, g.peakRatio = plan.stats.y, g.variation = plan.stats.z, g.peakDisplay = plan.stats.w;
         s.ghosts.push_back(g);
         s.sharedPaths += g.drawn && g.sharedPath ? 1u : 0u;
+        s.raisedAtCuts += g.drawn && g.grid > g.gridBeforeCuts ? 1u : 0u;
     }
     return s;
 }

@@ -37,6 +37,17 @@ struct FlareConfig {
     int fixedGrid = 0;            // > 0: every ghost on this grid (adaptive off)
     int maxAdaptiveGrid = 128;    // adaptive grids from {8, 16, 32, 64, 128} up to this
     int minAdaptiveGrid = 8;      // and down to this (a ghost smaller in pixels may still get less)
+    // Grids by need at the cuts (adaptive grids only): a ghost whose estimating round predicts that its fine grid
+    // would misplace more than cutLossBudget of its energy at the cuts (the clear apertures and the stop
+    // interpolated linearly across curved edges, triangles dropped where a corner's ray missed a surface or met
+    // total internal reflection) gets a finer grid, up to cutGridFactor times maxAdaptiveGrid (at most 128).
+    // Only ghosts holding at least cutMinShare of the drawn ghosts' energy are raised (a faint ghost's misplaced
+    // light does not show). The vertex pool keeps room for cutGridReserve ghosts so raised (flare_alloc.comp
+    // lowers a raised grid back first). cutLossBudget <= 0: off.
+    double cutLossBudget = 0.02;
+    double cutMinShare = 0.01;
+    int cutGridFactor = 8;
+    int cutGridReserve = 4;
     int coarseGrid = 32;
     // The estimating round's grid over each ghost's pilot box (energy, box, peak, deformation, the sun disc's
     // centroids): 0 the coarse grid; at most the coarse grid.
@@ -111,11 +122,14 @@ struct GhostPlanInfo {
     bool sharedPath = false; // the middle wavelength's grid carries every wavelength (FlareConfig::sharedPathPx)
     double dispersionPx = 0.0; // the largest move of a ray's landing between wavelengths (pixels of its level)
     double cellDispersion = 0.0; // the mean move of the grid quads' corners between wavelengths, in quad sizes
+    int gridBeforeCuts = 0;  // the grid before the need at the cuts (FlareConfig::cutLossBudget; grid when equal)
+    double cutLoss = 0.0;    // the share of its energy the grid is predicted to misplace at the cuts
     double energyMm2 = 0.0, peakRatio = 0.0, variation = 0.0, peakDisplay = 0.0;
 };
 struct FlareStats {
     uint32_t items = 0, vertices = 0, drawn = 0, culled = 0, lowered = 0, folds = 0;
     uint32_t sharedPaths = 0; // drawn ghosts on one path for every wavelength (of `ghosts`)
+    uint32_t raisedAtCuts = 0; // drawn ghosts whose grid the need at the cuts raised (FlareConfig::cutLossBudget)
     // Since init: frames recorded, plans made (coarse passes), fine traces, frames that only resolved the
     // kept splat sums again (nothing traced).
     uint64_t frames = 0, plansMade = 0, traces = 0, resolvesOnly = 0;

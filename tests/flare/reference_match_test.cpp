@@ -74,6 +74,88 @@ TEST_F(FlareReference, NikonGhostsMatchTheReference) {
     EXPECT_LT(sum64, 0.95 * sum16) << "the L1 error must shrink from grid 16 to 64";
 }
 
+// Grids by need at the cuts (FlareConfig::cutLossBudget). On the fisheye's front group the ghost 4,2 at 30 and
+// 40 degrees has clear-aperture edges that curve within a cell of the default preset's 16 x 16 grid and rays
+// that meet total internal reflection inside its bundle: its linear cuts and dropped triangles lost a quarter
+// of its energy. Raised by need, it keeps the reference's energy (the image at the bar the other comparisons
+// keep); without the need it loses more than a tenth, so the case still shows what is guarded against.
+TEST_F(FlareReference, FisheyeFrontGroupGhostKeepsItsEnergyOnTheDefaultGrids) {
+    const optics::Lens lens = repoLens("lenses/nikon-af-fisheye-10.5mm-f2.8g.lens");
+    const std::vector<optics::Ghost> ghosts = {ghost(lens, "4,2")};
+    const int wavelengths = 3, width = 64;
+    for (double sunDeg : {30.0, 40.0}) {
+        const optics::ReferenceImage ref = ghostReference(lens, ghosts, sunDeg, 100000, width, wavelengths, 1);
+        const optics::ReferenceImage ref2 = ghostReference(lens, ghosts, sunDeg, 100000, width, wavelengths, 2);
+        std::vector<float> mean = ref.pathRgba[0];
+        for (size_t p = 0; p < mean.size(); ++p) mean[p] = 0.5f * (mean[p] + ref2.pathRgba[0][p]);
+        const double pixelArea = ref.pixelWidthMm * ref.pixelHeightMm;
+        const double refPower = flare::imagePowerMm2(mean, pixelArea);
+        const double noise = 0.5 * flare::relativeL1(ref.pathRgba[0], ref2.pathRgba[0]);
+        const double stderr_ = 0.5 * std::hypot(ref.paths[0].relativeError(), ref2.paths[0].relativeError());
+        ASSERT_GT(refPower, 0.0);
+        const glm::dvec3 light = flare::lightFromSunAngles(sunDeg, 0.0);
+        double energyError[2], l1[2];
+        int grid[2], gridBefore[2];
+        for (int need = 0; need < 2; ++need) {
+            flare::FlareConfig config =
+                flare::withFlareQuality(sensorConfig(0, wavelengths, ghosts), flare::FlareQuality::Default);
+            config.replanDeg = 0.0;
+            if (need == 0) config.cutLossBudget = 0.0;
+            flare::FlareRenderer renderer;
+            renderer.init(ctx, lens, config);
+            const flare::SensorImage gpu = flare::renderSensorImage(ctx, renderer, light, ref.width, ref.height, 0);
+            EXPECT_TRUE(allFinite(gpu.rgba));
+            energyError[need] = flare::imagePowerMm2(gpu.rgba, pixelArea) / refPower - 1.0;
+            l1[need] = flare::relativeL1(gpu.rgba, mean);
+            const flare::GhostPlanInfo plan = renderer.readStats().ghosts.at(0);
+            grid[need] = plan.grid;
+            gridBefore[need] = plan.gridBeforeCuts;
+            renderer.destroy();
+        }
+        std::printf("fisheye 4,2 at %g deg: grid %d: energy %+.2f%%, L1 %.2f%%; raised at the cuts %d -> %d: energy "
+                    "%+.2f%%, L1 %.2f%% (reference stderr %.2f%%, noise L1 %.2f%%)\n",
+                    sunDeg, grid[0], 100.0 * energyError[0], 100.0 * l1[0], gridBefore[1], grid[1],
+                    100.0 * energyError[1], 100.0 * l1[1], 100.0 * stderr_, 100.0 * noise);
+        EXPECT_EQ(grid[0], gridBefore[0]) << "no budget: nothing raised";
+        EXPECT_GT(grid[1], gridBefore[1]) << sunDeg << " deg: the need at the cuts raises the grid";
+        EXPECT_LT(std::abs(energyError[1]), std::max(0.03, 3.0 * stderr_)) << sunDeg << " deg";
+        EXPECT_LT(l1[1], 0.10 + 2.0 * noise) << sunDeg << " deg";
+        EXPECT_LT(energyError[0], -0.10) << sunDeg << " deg: the case no longer shows the loss the need guards against";
+    }
+}
+
+// In a whole frame only ghosts that hold cutMinShare of the drawn ghosts' energy are raised at the cuts; the
+// fisheye at 30 degrees raises some (4,2 among them), each doubled from its own grid at most to the cap.
+TEST_F(FlareReference, OnlyGhostsThatShowAreRaisedAtTheCuts) {
+    const optics::Lens lens = repoLens("lenses/nikon-af-fisheye-10.5mm-f2.8g.lens");
+    flare::FlareConfig config = flare::withFlareQuality(sensorConfig(0, 3), flare::FlareQuality::Default);
+    config.cullThreshold = 1e-3;
+    flare::FlareRenderer renderer;
+    renderer.init(ctx, lens, config);
+    const flare::SensorImage image = flare::renderSensorImage(ctx, renderer, flare::lightFromSunAngles(30.0, 0.0), 64, 0);
+    EXPECT_TRUE(allFinite(image.rgba));
+    const flare::FlareStats stats = renderer.readStats();
+    renderer.destroy();
+    double drawnEnergy = 0.0;
+    for (const flare::GhostPlanInfo& g : stats.ghosts)
+        if (g.drawn) drawnEnergy += g.energyMm2;
+    ASSERT_GT(drawnEnergy, 0.0);
+    int raised = 0;
+    bool raised42 = false;
+    for (const flare::GhostPlanInfo& g : stats.ghosts) {
+        if (!g.drawn || g.grid <= g.gridBeforeCuts) continue;
+        ++raised;
+        raised42 = raised42 || optics::ghostLabel(g.ghost) == "4,2";
+        EXPECT_GE(g.energyMm2, config.cutMinShare * drawnEnergy) << optics::ghostLabel(g.ghost);
+        EXPECT_EQ(g.grid % g.gridBeforeCuts, 0) << optics::ghostLabel(g.ghost) << ": doubled from its own grid";
+        EXPECT_LE(g.grid, config.maxAdaptiveGrid * config.cutGridFactor);
+    }
+    std::printf("%d of %u drawn ghosts raised at the cuts\n", raised, stats.drawn);
+    EXPECT_EQ(uint32_t(raised), stats.raisedAtCuts);
+    EXPECT_TRUE(raised42);
+    EXPECT_LT(raised, int(stats.drawn) / 2) << "most ghosts keep the preset's grid";
+}
+
 // The lenses with extended aspheres (odd A3..A20; even to A18 and a flat asphere): each of two bright ghosts
 // at grid 64 within 5% of the reference's energy.
 TEST_F(FlareReference, ExtendedAsphereLensesMatchTheReference) {
