@@ -17,6 +17,23 @@ uint lowerGrid(uint n) {
     return best;
 }
 
+// Grids by need at the cuts: the plan pass predicted the share of ghost g's energy its grid n would misplace at
+// the cuts (FlareGhostPlan.dispersion.z), which falls with the square of the cell. The grid is doubled while that
+// share exceeds frame.cutLossBudget and the light it stands for exceeds frame.cutFrameBudget of the drawn
+// flare's (a faint ghost's misplaced light does not show), up to frame.cutGridMax; the prediction is left for
+// the grid chosen.
+uint raisedAtCuts(uint g, uint n, float drawnEnergy) {
+    float loss = plans[g].dispersion.z, share = drawnEnergy > 0.0 ? plans[g].stats.x / drawnEnergy : 0.0;
+    uint raised = n;
+    while (loss > frame.cutLossBudget && loss * share > frame.cutFrameBudget && 2u * raised <= frame.cutGridMax) {
+        float s = float(raised - 1u) / float(2u * raised - 1u);
+        raised *= 2u;
+        loss *= s * s;
+    }
+    plans[g].dispersion.z = loss;
+    return raised;
+}
+
 // Workgroups over `vertices` invocations (globalInvocation's 2D layout past 65535 groups).
 uvec4 dispatchOver(uint vertices) {
     uint groups = (vertices + FL_FLARE_GROUP - 1u) / FL_FLARE_GROUP;
@@ -43,8 +60,7 @@ void main() {
         }
         cut = lo;
     }
-    // The flare's energy over the ghosts drawn: a grid raised at the cuts (flare_plan.comp) goes back to its
-    // own where the ghost holds less than frame.cutMinShare of it (its misplaced light would not show).
+    // The flare's energy over the ghosts drawn, for the grids by need at the cuts (raisedAtCuts).
     float drawnEnergy = 0.0;
     for (uint g = 0u; g < ghostCount; ++g)
         if (frame.sunActive != 0u && (frame.soloGhost == kNone || frame.soloGhost == g) &&
@@ -66,8 +82,7 @@ void main() {
                 culledSum += plans[g].stats.w;
                 culled++;
             }
-            uint n = plans[g].grid.x, baseGrid = plans[g].grid.y; // raised at the cuts from baseGrid
-            if (n > baseGrid && plans[g].stats.x < frame.cutMinShare * drawnEnergy) n = baseGrid;
+            uint baseGrid = plans[g].grid.x, n = keep ? raisedAtCuts(g, baseGrid, drawnEnergy) : baseGrid;
             while (keep && vertexCount + n * n * paths > capacity) {
                 n = n > baseGrid ? baseGrid : lowerGrid(n); // a raised grid goes back first
                 plans[g].misc.z = 1u;

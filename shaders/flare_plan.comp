@@ -174,14 +174,19 @@ void estimate(uint g) {
     // wavelength, and the wavelengths' caustics side by side soften its peak as one path would not.
     bool positiveQuads = false, negativeQuads = false;
     uint middle = coarseBase(g, K / 2u);
+    // The vertices that pass, per wavelength: where the wavelengths are cut apart at the apertures (one passes
+    // where another is vignetted), one path would give every wavelength the middle one's area.
+    float passing[FL_FLARE_MAX_WAVELENGTHS];
+    for (uint w = 0u; w < uint(FL_FLARE_MAX_WAVELENGTHS); ++w) passing[w] = 0.0;
     for (uint w = 0u; w < K && traced; ++w) {
         uint base = coarseBase(g, w);
-        float peakW = 0.0, energyW = 0.0;
+        float peakW = 0.0, energyW = 0.0, passW = 0.0;
         bool bothPass = false;
         for (uint j = 0u; j < G; ++j)
             for (uint i = 0u; i < G; ++i) {
                 FlareVertex v = vertices[base + j * G + i];
                 if (vertexPasses(v)) {
+                    passW += 1.0;
                     vec2 e = pilotBox.xy + cell * vec2(float(i), float(j));
                     lo = min(lo, e);
                     hi = max(hi, e);
@@ -232,6 +237,7 @@ void estimate(uint g) {
             }
         energy += energyW / float(K);
         spreadKnown = spreadKnown && bothPass;
+        passing[min(w, uint(FL_FLARE_MAX_WAVELENGTHS) - 1u)] = passW;
         // Blurred by the disc, no pixel holds more than the ghost's energy over the disc's area: the point
         // image's peak bounded by that (still an upper bound, so the culling keeps its promise).
         if (disc.w > 0.0) peakW = min(peakW, energyW / discAreaMm2);
@@ -294,30 +300,31 @@ void estimate(uint g) {
     // Where the disc hides the ghost's shape a 16 x 16 grid carries its energy (also under a fixed grid: each
     // triangle then lands as a whole disc, and more of them would only cost time).
     if (discWhole) n = min(n, 16u);
-    // Finer where the cuts would misplace more than the budget (cutMisplaced): the grid doubled while the
-    // predicted share, (x + y) s^2 / 2z with s the fine cell over the estimating one, stays above it.
-    uint baseGrid = n;
+    // What the cuts would misplace on this grid (cutMisplaced): (x + y) s^2 / 2z with s the fine cell over the
+    // estimating one. The allocation, which knows the flare's energy, raises the grid by it (flare_alloc.comp).
     float cutLoss = 0.0;
     if (frame.fixedGrid == 0u && frame.cutLossBudget > 0.0 && traced) {
         vec3 m = cutMisplaced(middle, G);
-        if (m.z > 0.0) {
-            for (;;) {
-                float s = float(G - 1u) / float(max(n, 2u) - 1u);
-                cutLoss = 0.5 * (m.x + m.y) * s * s / m.z;
-                if (cutLoss <= frame.cutLossBudget || 2u * n > frame.cutGridMax) break;
-                n *= 2u;
-            }
-        }
+        float s = float(G - 1u) / float(max(n, 2u) - 1u);
+        if (m.z > 0.0) cutLoss = 0.5 * (m.x + m.y) * s * s / m.z;
     }
     // One path for all the wavelengths where the dispersion moves no landing by more than frame.sharedPathPx
     // pixels of the ghost's level: the middle wavelength's grid, carrying every wavelength's throughput.
     float spreadPx = spreadMm / sqrt(frame.pixelAreaMm2) / float(1u << level);
     float cellSpread = cellWeight > 0.0 ? cellMoves / cellWeight : 1e30;
+    // The largest difference of a wavelength's passing area from the middle one's, over the middle one's; a
+    // difference of two vertices is the grid's rounding along the edge, not vignetting.
+    float areaSpread = 0.0;
+    for (uint w = 0u; w < K && traced; ++w) {
+        float d = abs(passing[w] - passing[K / 2u]);
+        if (d > 2.0) areaSpread = max(areaSpread, d / max(passing[K / 2u], 1.0));
+    }
     bool onePath = K > 1u && traced && spreadKnown && frame.sharedPathPx > 0.0 && spreadPx <= frame.sharedPathPx &&
-                   cellSpread <= frame.sharedPathCells && (frame.sharedPathFolds != 0u || !(positiveQuads && negativeQuads));
+                   cellSpread <= frame.sharedPathCells && areaSpread <= frame.sharedPathArea &&
+                   (frame.sharedPathFolds != 0u || !(positiveQuads && negativeQuads));
     plans[g].paths = uvec4(onePath ? 1u : K, 0u, 0u, 0u);
-    plans[g].dispersion = vec4(spreadPx, min(cellSpread, 1e3), cutLoss, float(baseGrid));
-    plans[g].grid = uvec4(n, baseGrid, 0u, 0u); // y: the grid before the need at the cuts (flare_alloc.comp)
+    plans[g].dispersion = vec4(spreadPx, min(cellSpread, 1e3), cutLoss, float(n));
+    plans[g].grid = uvec4(n, 0u, 0u, 0u);
     plans[g].box = box;
     plans[g].stats = vec4(energy, peakRatio, variation, peakDisplay);
     plans[g].misc = uvec4(0u, discWhole ? 1u : 0u, 0u, level);

@@ -149,9 +149,13 @@ struct FlareFrame {
     // be predicted to misplace at the cuts (0: off), and the finest grid that may be raised to.
     float cutLossBudget;
     uint cutGridMax;
-    float cutMinShare;       // and the share of the drawn ghosts' energy a ghost must hold to be raised
+    float cutFrameBudget;    // and the share of the drawn flare's energy that misplaced light must exceed
+    // One path only where each wavelength's rays pass over the middle one's area to within this share on the
+    // estimating grid (FlareConfig::sharedPathArea).
+    float sharedPathArea;
+    uint unused0, unused1, unused2;
 };
-FL_CHECK_SIZE(FlareFrame, 10 * 16);
+FL_CHECK_SIZE(FlareFrame, 11 * 16);
 
 // One traced grid vertex.
 struct FlareVertex {
@@ -179,8 +183,7 @@ struct FlareItem {
 FL_CHECK_SIZE(FlareItem, 32);
 
 struct FlareGhostPlan {
-    uvec4 grid;              // x: N, y: first vertex (wavelength 0; from the plan pass to the allocation: the grid
-                             // before the need at the cuts), z: 1 drawn / 0 culled, w: fold count
+    uvec4 grid;              // x: N, y: first vertex (wavelength 0), z: 1 drawn / 0 culled, w: fold count
     vec4 box;                // entrance box of the fine grid
     vec4 stats;              // x: energy estimate (mm^2, all wavelengths), y: peak irradiance ratio,
                              // z: area-scale variation (coefficient of variation), w: peak in display units
@@ -200,7 +203,7 @@ struct FlareGhostPlan {
                              // wavelength and the middle one (pixels of the splat level), y the throughput-weighted
                              // mean move of the grid quads' corners between them over the quads' size, z the
                              // share of its energy the fine grid is predicted to misplace at the cuts, w the
-                             // grid before that need (flare_plan.comp cutMisplaced)
+                             // grid before that need (flare_plan.comp cutMisplaced, flare_alloc.comp)
 };
 FL_CHECK_SIZE(FlareGhostPlan, 144);
 

@@ -58,12 +58,12 @@ struct Preset {
 // 200 -> 110) for 3.56% -> 3.62% L1, the draft's 63 -> 28 ms for 7.32% -> 7.31%. Thresholds of 2 pixels and 0.1
 // cells gave 106 ms for the default; the quality preset at 4 and 0.2 took 1466 -> 515 ms for +0.17 points of
 // L1, so it traces every wavelength (docs/PERFORMANCE.md, 2026-12-24).
-// Grids by need at the cuts (FlareConfig::cutLossBudget) but for the draft: a ghost holding 1% of the flare whose
-// 16 x 16 grid is predicted to misplace 3% of its energy at the clear apertures and the stop gets a finer one
-// (the fisheye's ghost 4,2 at 30 degrees lost 25% of its energy on the default grids, 1% so raised; on the Nikon
-// at 10 degrees one ghost is raised and the frame's time does not move). The draft, whose 8 x 8 grids would
-// raise a dozen ghosts (its frame 26 -> 33 ms), keeps its grids while the sun moves (docs/PERFORMANCE.md,
-// 2026-12-24).
+// Grids by need at the cuts (FlareConfig::cutLossBudget) but for the draft: a ghost whose grid is predicted to
+// misplace more than 2% of its energy at the clear apertures and the stop, light that is more than a quarter
+// of a percent of the flare's, gets a finer one (the fisheye's ghost 4,2 at 30 degrees lost 27% of its energy
+// on the default grids, 2% so raised; on the Nikon at 10 degrees the frame's time does not move). The draft,
+// whose 8 x 8 grids would raise a dozen ghosts (its frame 26 -> 33 ms), keeps its grids while the sun moves
+// (docs/PERFORMANCE.md, 2026-12-24).
 constexpr Preset kDraft{0, 16, 12, 8, 8, 1.0, 16.0, true, 3.0, 4.0, 0.3, 0.0};
 constexpr Preset kDefault{0, 32, 16, 16, 16, 0.5, 32.0, true, 1.5, 4.0, 0.2, 0.02};
 constexpr Preset kQuality{7, 32, 32, 16, 32, 0.5, 48.0, false, 1.5, 0.0, 0.0, 0.02};

@@ -558,13 +558,14 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
     f.sharedPathPx = float(config_.sharedPathPx);
     f.sharedPathCells = float(config_.sharedPathCells);
     f.sharedPathFolds = config_.sharedPathFolds ? 1u : 0u;
+    f.sharedPathArea = float(config_.sharedPathArea);
     f.soloGhost = in.soloGhost >= 0 ? uint32_t(in.soloGhost) : 0xffffffffu;
     f.maxAdaptiveGrid = uint32_t(config_.maxAdaptiveGrid);
     f.sunActive = active ? 1u : 0u;
     f.minAdaptiveGrid = uint32_t(config_.minAdaptiveGrid);
     f.cutLossBudget = float(std::max(0.0, config_.cutLossBudget));
     f.cutGridMax = uint32_t(cutGridMax(config_));
-    f.cutMinShare = float(std::clamp(config_.cutMinShare, 0.0, 1.0));
+    f.cutFrameBudget = float(std::clamp(config_.cutFrameBudget, 0.0, 1.0));
 
     // The previous frame's draws and reads are done before this frame's writes (one queue, in order).
     barrier(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT,

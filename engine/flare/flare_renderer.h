@@ -40,12 +40,12 @@ struct FlareConfig {
     // Grids by need at the cuts (adaptive grids only): a ghost whose estimating round predicts that its fine grid
     // would misplace more than cutLossBudget of its energy at the cuts (the clear apertures and the stop
     // interpolated linearly across curved edges, triangles dropped where a corner's ray missed a surface or met
-    // total internal reflection) gets a finer grid, up to cutGridFactor times maxAdaptiveGrid (at most 128).
-    // Only ghosts holding at least cutMinShare of the drawn ghosts' energy are raised (a faint ghost's misplaced
-    // light does not show). The vertex pool keeps room for cutGridReserve ghosts so raised (flare_alloc.comp
-    // lowers a raised grid back first). cutLossBudget <= 0: off.
+    // total internal reflection) gets a finer grid, up to cutGridFactor times maxAdaptiveGrid (at most 128),
+    // while that misplaced light is more than cutFrameBudget of the drawn flare's energy (a faint ghost's does
+    // not show). The vertex pool keeps room for cutGridReserve ghosts so raised (flare_alloc.comp lowers a
+    // raised grid back first). cutLossBudget <= 0: off.
     double cutLossBudget = 0.02;
-    double cutMinShare = 0.01;
+    double cutFrameBudget = 0.0025;
     int cutGridFactor = 8;
     int cutGridReserve = 4;
     int coarseGrid = 32;
@@ -94,6 +94,11 @@ struct FlareConfig {
     double sharedPathPx = 0.0;
     double sharedPathCells = 0.0;
     bool sharedPathFolds = false;
+    // And only where each wavelength's rays pass over the middle one's area to within sharedPathArea of it on the
+    // estimating grid (a difference of two vertices is taken for the grid's rounding): where the wavelengths are
+    // vignetted apart, one path gives every wavelength the middle one's area (the fisheye's ghost 6,5 at 40
+    // degrees, its landings within 0.6 pixels, gained 8.5% of its energy).
+    double sharedPathArea = 0.03;
     bool reuseImage = true;
 };
 

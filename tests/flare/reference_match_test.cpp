@@ -124,8 +124,10 @@ TEST_F(FlareReference, FisheyeFrontGroupGhostKeepsItsEnergyOnTheDefaultGrids) {
     }
 }
 
-// In a whole frame only ghosts that hold cutMinShare of the drawn ghosts' energy are raised at the cuts; the
-// fisheye at 30 degrees raises some (4,2 among them), each doubled from its own grid at most to the cap.
+// In a whole frame a grid is raised at the cuts only while the ghost's predicted misplaced share is above the
+// budget and the light it stands for above cutFrameBudget of the drawn flare's; every drawn ghost left on its
+// grid is within one of the two (or at the cap). The fisheye at 30 degrees raises some, 4,2 among them, and
+// leaves most on the preset's grid.
 TEST_F(FlareReference, OnlyGhostsThatShowAreRaisedAtTheCuts) {
     const optics::Lens lens = repoLens("lenses/nikon-af-fisheye-10.5mm-f2.8g.lens");
     flare::FlareConfig config = flare::withFlareQuality(sensorConfig(0, 3), flare::FlareQuality::Default);
@@ -140,20 +142,32 @@ TEST_F(FlareReference, OnlyGhostsThatShowAreRaisedAtTheCuts) {
     for (const flare::GhostPlanInfo& g : stats.ghosts)
         if (g.drawn) drawnEnergy += g.energyMm2;
     ASSERT_GT(drawnEnergy, 0.0);
+    const int cap = std::min(128, config.maxAdaptiveGrid * config.cutGridFactor);
     int raised = 0;
     bool raised42 = false;
     for (const flare::GhostPlanInfo& g : stats.ghosts) {
-        if (!g.drawn || g.grid <= g.gridBeforeCuts) continue;
-        ++raised;
-        raised42 = raised42 || optics::ghostLabel(g.ghost) == "4,2";
-        EXPECT_GE(g.energyMm2, config.cutMinShare * drawnEnergy) << optics::ghostLabel(g.ghost);
-        EXPECT_EQ(g.grid % g.gridBeforeCuts, 0) << optics::ghostLabel(g.ghost) << ": doubled from its own grid";
-        EXPECT_LE(g.grid, config.maxAdaptiveGrid * config.cutGridFactor);
+        if (!g.drawn || g.lowered) continue;
+        const std::string label = optics::ghostLabel(g.ghost);
+        const double share = g.energyMm2 / drawnEnergy;
+        ASSERT_GT(g.gridBeforeCuts, 1) << label;
+        if (g.grid > g.gridBeforeCuts) {
+            ++raised;
+            raised42 = raised42 || label == "4,2";
+            EXPECT_EQ(g.grid % g.gridBeforeCuts, 0) << label << ": doubled from its own grid";
+            EXPECT_LE(g.grid, cap) << label;
+            // The share on the grid before the last doubling, (2n - 1)^2 / (n - 1)^2 times the final one's.
+            const double n = 0.5 * g.grid, before = g.cutLoss * std::pow((g.grid - 1.0) / (n - 1.0), 2.0);
+            EXPECT_GT(before, config.cutLossBudget * 0.999) << label;
+            EXPECT_GT(before * share, config.cutFrameBudget * 0.999) << label;
+        }
+        if (g.grid < cap)
+            EXPECT_TRUE(g.cutLoss <= config.cutLossBudget * 1.001 || g.cutLoss * share <= config.cutFrameBudget * 1.001)
+                << label << ": predicted " << g.cutLoss << " of its energy, " << share << " of the flare";
     }
     std::printf("%d of %u drawn ghosts raised at the cuts\n", raised, stats.drawn);
     EXPECT_EQ(uint32_t(raised), stats.raisedAtCuts);
     EXPECT_TRUE(raised42);
-    EXPECT_LT(raised, int(stats.drawn) / 2) << "most ghosts keep the preset's grid";
+    EXPECT_LT(raised, int(stats.drawn) / 4) << "most ghosts keep the preset's grid";
 }
 
 // The lenses with extended aspheres (odd A3..A20; even to A18 and a flat asphere): each of two bright ghosts
@@ -282,6 +296,7 @@ TEST_F(FlareReference, OnePathGhostsMatchTheReference) {
     forced.sharedPathPx = 64.0;
     forced.sharedPathCells = 1e3;
     forced.sharedPathFolds = true;
+    forced.sharedPathArea = 1e3;
     flare::FlareRenderer renderers[3];
     const flare::FlareConfig* configs[3] = {&every, &thresholds, &forced};
     for (int r = 0; r < 3; ++r) renderers[r].init(ctx, lens, *configs[r]);
