@@ -3,6 +3,7 @@
 // the reference's own noise, and both errors larger at grid 16. The full matrix: `flarelab flare compare`.
 #include "flare/flare_quality.h"
 #include "flare_test_util.h"
+#include "optics/coating.h"
 #include "support/gpu_test.h"
 
 #include <algorithm>
@@ -74,6 +75,28 @@ TEST_F(FlareReference, NikonGhostsMatchTheReference) {
     EXPECT_LT(sum64, 0.95 * sum16) << "the L1 error must shrink from grid 16 to 64";
 }
 
+// One ghost's reference as two halves of seeds 1 and 2: their mean image, its power (mm^2), half their L1 (the
+// reference's own noise) and the standard error of the mean's power.
+struct TwoHalves {
+    std::vector<float> mean;
+    double pixelArea = 0.0, powerMm2 = 0.0, noiseL1 = 0.0, relativeError = 0.0;
+    int width = 0, height = 0;
+};
+TwoHalves twoHalves(const optics::Lens& lens, const optics::Ghost& g, double sunXDeg, long raysPerHalf, int width,
+                    int wavelengths) {
+    const optics::ReferenceImage a = ghostReference(lens, {g}, sunXDeg, raysPerHalf, width, wavelengths, 1);
+    const optics::ReferenceImage b = ghostReference(lens, {g}, sunXDeg, raysPerHalf, width, wavelengths, 2);
+    TwoHalves h;
+    h.mean = a.pathRgba[0];
+    for (size_t p = 0; p < h.mean.size(); ++p) h.mean[p] = 0.5f * (h.mean[p] + b.pathRgba[0][p]);
+    h.pixelArea = a.pixelWidthMm * a.pixelHeightMm;
+    h.powerMm2 = flare::imagePowerMm2(h.mean, h.pixelArea);
+    h.noiseL1 = 0.5 * flare::relativeL1(a.pathRgba[0], b.pathRgba[0]);
+    h.relativeError = 0.5 * std::hypot(a.paths[0].relativeError(), b.paths[0].relativeError());
+    h.width = a.width, h.height = a.height;
+    return h;
+}
+
 // Grids by need at the cuts (FlareConfig::cutLossBudget). On the fisheye's front group the ghost 4,2 at 30 and
 // 40 degrees has clear-aperture edges that curve within a cell of the default preset's 16 x 16 grid and rays
 // that meet total internal reflection inside its bundle: its linear cuts and dropped triangles lost a quarter
@@ -84,14 +107,9 @@ TEST_F(FlareReference, FisheyeFrontGroupGhostKeepsItsEnergyOnTheDefaultGrids) {
     const std::vector<optics::Ghost> ghosts = {ghost(lens, "4,2")};
     const int wavelengths = 3, width = 64;
     for (double sunDeg : {30.0, 40.0}) {
-        const optics::ReferenceImage ref = ghostReference(lens, ghosts, sunDeg, 100000, width, wavelengths, 1);
-        const optics::ReferenceImage ref2 = ghostReference(lens, ghosts, sunDeg, 100000, width, wavelengths, 2);
-        std::vector<float> mean = ref.pathRgba[0];
-        for (size_t p = 0; p < mean.size(); ++p) mean[p] = 0.5f * (mean[p] + ref2.pathRgba[0][p]);
-        const double pixelArea = ref.pixelWidthMm * ref.pixelHeightMm;
-        const double refPower = flare::imagePowerMm2(mean, pixelArea);
-        const double noise = 0.5 * flare::relativeL1(ref.pathRgba[0], ref2.pathRgba[0]);
-        const double stderr_ = 0.5 * std::hypot(ref.paths[0].relativeError(), ref2.paths[0].relativeError());
+        const TwoHalves ref = twoHalves(lens, ghosts[0], sunDeg, 100000, width, wavelengths);
+        const std::vector<float>& mean = ref.mean;
+        const double pixelArea = ref.pixelArea, refPower = ref.powerMm2, noise = ref.noiseL1, stderr_ = ref.relativeError;
         ASSERT_GT(refPower, 0.0);
         const glm::dvec3 light = flare::lightFromSunAngles(sunDeg, 0.0);
         double energyError[2], l1[2];
@@ -122,6 +140,43 @@ TEST_F(FlareReference, FisheyeFrontGroupGhostKeepsItsEnergyOnTheDefaultGrids) {
         EXPECT_LT(l1[1], 0.10 + 2.0 * noise) << sunDeg << " deg";
         EXPECT_LT(energyError[0], -0.10) << sunDeg << " deg: the case no longer shows the loss the need guards against";
     }
+}
+
+// One path for every wavelength only where the wavelengths pass over the same area (FlareConfig::sharedPathArea):
+// the fisheye's 6,5 at 40 degrees lands its wavelengths within a pixel, but their passing areas on the
+// estimating grid differ by more than 3%, and with the coatings the program gives the lens (auto) one path
+// gained 8.6% of its energy (uncoated, 0.1%). Kept off one path it matches the reference; with the rule off it
+// goes on one path and gains more than 5%.
+TEST_F(FlareReference, VignettedWavelengthsStayOffOnePath) {
+    optics::Lens lens = repoLens("lenses/nikon-af-fisheye-10.5mm-f2.8g.lens");
+    optics::applyCoatingPolicy(lens, optics::CoatingPolicy::Auto); // as the program draws it
+    const std::vector<optics::Ghost> ghosts = {ghost(lens, "6,5")};
+    const double sunDeg = 40.0;
+    const TwoHalves ref = twoHalves(lens, ghosts[0], sunDeg, 100000, 64, 3);
+    const double pixelArea = ref.pixelArea, refPower = ref.powerMm2;
+    ASSERT_GT(refPower, 0.0);
+    double energyError[2];
+    bool onePath[2];
+    for (int rule = 0; rule < 2; ++rule) {
+        flare::FlareConfig config = flare::withFlareQuality(sensorConfig(0, 3, ghosts), flare::FlareQuality::Default);
+        config.replanDeg = 0.0;
+        if (rule == 0) config.sharedPathArea = 1e3;
+        flare::FlareRenderer renderer;
+        renderer.init(ctx, lens, config);
+        const flare::SensorImage gpu =
+            flare::renderSensorImage(ctx, renderer, flare::lightFromSunAngles(sunDeg, 0.0), ref.width, ref.height, 0);
+        EXPECT_TRUE(allFinite(gpu.rgba));
+        energyError[rule] = flare::imagePowerMm2(gpu.rgba, pixelArea) / refPower - 1.0;
+        onePath[rule] = renderer.readStats().ghosts.at(0).sharedPath;
+        renderer.destroy();
+    }
+    std::printf("fisheye 6,5 at 40 deg: without the area rule %s, energy %+.2f%%; with it %s, energy %+.2f%%\n",
+                onePath[0] ? "one path" : "every wavelength", 100.0 * energyError[0],
+                onePath[1] ? "one path" : "every wavelength", 100.0 * energyError[1]);
+    EXPECT_TRUE(onePath[0]) << "the other thresholds would put it on one path";
+    EXPECT_GT(energyError[0], 0.05) << "the case no longer shows the gain the rule guards against";
+    EXPECT_FALSE(onePath[1]);
+    EXPECT_LT(std::abs(energyError[1]), 0.03);
 }
 
 // In a whole frame a grid is raised at the cuts only while the ghost's predicted misplaced share is above the
