@@ -97,7 +97,8 @@ struct FlareConfig {
     // And only where each wavelength's rays pass over the middle one's area to within sharedPathArea of it on the
     // estimating grid (a difference of two vertices is taken for the grid's rounding): where the apertures cut
     // the wavelengths apart, one path gives every wavelength the middle one's area and edges (the fisheye's
-    // ghost 6,5 at 40 degrees, its landings within 0.6 pixels, gained 8.6% of its energy with the auto coatings).
+    // ghost 6,5 at 40 degrees, its landings within 0.6 pixels: red +12.5%, blue -10.8%, the sum +8.6% with the
+    // auto coatings).
     double sharedPathArea = 0.03;
     bool reuseImage = true;
 };

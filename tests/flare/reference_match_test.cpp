@@ -144,9 +144,10 @@ TEST_F(FlareReference, FisheyeFrontGroupGhostKeepsItsEnergyOnTheDefaultGrids) {
 
 // One path for every wavelength only where the wavelengths pass over the same area (FlareConfig::sharedPathArea):
 // the fisheye's 6,5 at 40 degrees lands its wavelengths within a pixel, but their passing areas on the
-// estimating grid differ by more than 3%, and with the coatings the program gives the lens (auto) one path
-// gained 8.6% of its energy (uncoated, 0.1%). Kept off one path it matches the reference; with the rule off it
-// goes on one path and gains more than 5%.
+// estimating grid differ by more than 3%: on one path its red gained 12.5% and its blue lost 10.8% (the middle
+// wavelength's area for all), and with the coatings the program gives the lens (auto) the red carries most, so
+// the sum gained 8.6% (uncoated the two cancel in the sum). Kept off one path every channel matches the
+// reference; with the rule off it goes on one path and gains more than 5%.
 TEST_F(FlareReference, VignettedWavelengthsStayOffOnePath) {
     optics::Lens lens = repoLens("lenses/nikon-af-fisheye-10.5mm-f2.8g.lens");
     optics::applyCoatingPolicy(lens, optics::CoatingPolicy::Auto); // as the program draws it
@@ -156,6 +157,7 @@ TEST_F(FlareReference, VignettedWavelengthsStayOffOnePath) {
     const double pixelArea = ref.pixelArea, refPower = ref.powerMm2;
     ASSERT_GT(refPower, 0.0);
     double energyError[2];
+    glm::dvec3 channelError[2];
     bool onePath[2];
     for (int rule = 0; rule < 2; ++rule) {
         flare::FlareConfig config = flare::withFlareQuality(sensorConfig(0, 3, ghosts), flare::FlareQuality::Default);
@@ -167,16 +169,27 @@ TEST_F(FlareReference, VignettedWavelengthsStayOffOnePath) {
             flare::renderSensorImage(ctx, renderer, flare::lightFromSunAngles(sunDeg, 0.0), ref.width, ref.height, 0);
         EXPECT_TRUE(allFinite(gpu.rgba));
         energyError[rule] = flare::imagePowerMm2(gpu.rgba, pixelArea) / refPower - 1.0;
+        glm::dvec3 g(0.0), r(0.0);
+        for (size_t p = 0; p + 3 < gpu.rgba.size(); p += 4) {
+            g += glm::dvec3(gpu.rgba[p], gpu.rgba[p + 1], gpu.rgba[p + 2]);
+            r += glm::dvec3(ref.mean[p], ref.mean[p + 1], ref.mean[p + 2]);
+        }
+        channelError[rule] = g / r - 1.0;
         onePath[rule] = renderer.readStats().ghosts.at(0).sharedPath;
         renderer.destroy();
     }
-    std::printf("fisheye 6,5 at 40 deg: without the area rule %s, energy %+.2f%%; with it %s, energy %+.2f%%\n",
-                onePath[0] ? "one path" : "every wavelength", 100.0 * energyError[0],
-                onePath[1] ? "one path" : "every wavelength", 100.0 * energyError[1]);
+    for (int rule = 0; rule < 2; ++rule)
+        std::printf("fisheye 6,5 at 40 deg, %s the area rule: %s, energy %+.2f%% (R %+.2f%%, G %+.2f%%, B %+.2f%%)\n",
+                    rule ? "with" : "without", onePath[rule] ? "one path" : "every wavelength", 100.0 * energyError[rule],
+                    100.0 * channelError[rule].x, 100.0 * channelError[rule].y, 100.0 * channelError[rule].z);
     EXPECT_TRUE(onePath[0]) << "the other thresholds would put it on one path";
     EXPECT_GT(energyError[0], 0.05) << "the case no longer shows the gain the rule guards against";
     EXPECT_FALSE(onePath[1]);
     EXPECT_LT(std::abs(energyError[1]), 0.03);
+    // One path gives every wavelength the middle one's area: red gains, blue loses (uncoated they cancel in the sum).
+    const glm::dvec3 off = glm::abs(channelError[0]), on = glm::abs(channelError[1]);
+    EXPECT_GT(std::max(off.x, off.z), 0.08);
+    EXPECT_LT(std::max(on.x, std::max(on.y, on.z)), 0.03);
 }
 
 // In a whole frame a grid is raised at the cuts only while the ghost's predicted misplaced share is above the
