@@ -17,22 +17,30 @@ uint lowerGrid(uint n) {
     return best;
 }
 
-// Grids by need at the cuts: the plan pass predicted the share of ghost g's energy its grid n would misplace at
-// the cuts (FlareGhostPlan.dispersion.z), which falls with the square of the cell. The grid is doubled while that
-// share exceeds frame.cutLossBudget and the light it stands for exceeds frame.cutFrameBudget of the drawn
-// flare's (a faint ghost's misplaced light does not show), up to frame.cutGridMax; the prediction is left for
-// the grid chosen.
-uint raisedAtCuts(uint g, uint n, float drawnEnergy) {
-    float loss = plans[g].dispersion.z, share = drawnEnergy > 0.0 ? plans[g].stats.x / drawnEnergy : 0.0;
-    uint raised = n;
-    while (loss > frame.cutLossBudget && loss * share > frame.cutFrameBudget && 2u * raised <= frame.cutGridMax) {
-        float s = float(raised - 1u) / float(2u * raised - 1u);
-        raised *= 2u;
-        loss *= s * s;
-    }
-    plans[g].dispersion.z = loss;
-    return raised;
+// Grids by need at the cuts: the plan pass predicted the share `loss` of ghost g's energy its grid `base` would
+// misplace at the cuts (FlareGhostPlan.dispersion.z), which falls with the square of the cell: on grid n it is
+// loss ((base - 1) / (n - 1))^2.
+float cutLossOn(float loss, uint base, uint n) {
+    float s = float(base - 1u) / float(max(n, 2u) - 1u);
+    return loss * s * s;
 }
+// The grid doubled while that share exceeds frame.cutLossBudget and the light it stands for exceeds
+// frame.cutFrameBudget of the drawn flare's (a faint ghost's misplaced light does not show), up to
+// frame.cutGridMax (0: never raised).
+uint raisedAtCuts(float loss, uint base, float share) {
+    uint n = base;
+    while (2u * n <= frame.cutGridMax) {
+        float l = cutLossOn(loss, base, n);
+        if (!(l > frame.cutLossBudget && l * share > frame.cutFrameBudget)) break;
+        n *= 2u;
+    }
+    return n;
+}
+
+// Whether the ghost is asked for this frame (the sun is up; all ghosts or this one alone), and whether the
+// culling drops it (its peak below the cut, or no energy at all).
+bool askedFor(uint g) { return frame.sunActive != 0u && (frame.soloGhost == kNone || frame.soloGhost == g); }
+bool culledAt(uint g, bool cullOn, float cut) { return cullOn && (plans[g].stats.w < cut || plans[g].stats.x <= 0.0); }
 
 // Workgroups over `vertices` invocations (globalInvocation's 2D layout past 65535 groups).
 uvec4 dispatchOver(uint vertices) {
@@ -63,9 +71,7 @@ void main() {
     // The flare's energy over the ghosts drawn, for the grids by need at the cuts (raisedAtCuts).
     float drawnEnergy = 0.0;
     for (uint g = 0u; g < ghostCount; ++g)
-        if (frame.sunActive != 0u && (frame.soloGhost == kNone || frame.soloGhost == g) &&
-            !(cullOn && (plans[g].stats.w < cut || plans[g].stats.x <= 0.0)))
-            drawnEnergy += plans[g].stats.x;
+        if (askedFor(g) && !culledAt(g, cullOn, cut)) drawnEnergy += plans[g].stats.x;
     uint capacity = frame.vertexCapacity;
     uint vertexCount = 0u, itemCount = 0u, drawn = 0u, culled = 0u, lowered = 0u, levels = 0u;
     uint onePathVertices = 0u;
@@ -75,19 +81,21 @@ void main() {
         for (uint g = 0u; g < ghostCount; ++g) {
             uint paths = plans[g].paths.x; // K, or 1: the middle wavelength's grid carries them all
             if ((paths < K) != (round == 0u)) continue;
-            bool keep = frame.sunActive != 0u && (frame.soloGhost == kNone || frame.soloGhost == g);
-            bool energyless = plans[g].stats.x <= 0.0;
-            if (keep && cullOn && (plans[g].stats.w < cut || energyless)) {
+            bool keep = askedFor(g);
+            if (keep && culledAt(g, cullOn, cut)) {
                 keep = false;
                 culledSum += plans[g].stats.w;
                 culled++;
             }
-            uint baseGrid = plans[g].grid.x, n = keep ? raisedAtCuts(g, baseGrid, drawnEnergy) : baseGrid;
+            uint baseGrid = plans[g].grid.x, n = baseGrid;
+            float baseLoss = plans[g].dispersion.z;
+            if (keep) n = raisedAtCuts(baseLoss, baseGrid, drawnEnergy > 0.0 ? plans[g].stats.x / drawnEnergy : 0.0);
             while (keep && vertexCount + n * n * paths > capacity) {
                 n = n > baseGrid ? baseGrid : lowerGrid(n); // a raised grid goes back first
                 plans[g].misc.z = 1u;
                 if (n == 0u) keep = false;
             }
+            if (n > 0u) plans[g].dispersion.z = cutLossOn(baseLoss, baseGrid, n); // the prediction for the grid drawn
             if (plans[g].misc.z != 0u) lowered++;
             uint drawVertices = keep ? 6u * (n - 1u) * (n - 1u) : 0u;
             plans[g].grid = uvec4(n, vertexCount, keep ? 1u : 0u, 0u);

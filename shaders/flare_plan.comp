@@ -237,7 +237,7 @@ void estimate(uint g) {
             }
         energy += energyW / float(K);
         spreadKnown = spreadKnown && bothPass;
-        passing[min(w, uint(FL_FLARE_MAX_WAVELENGTHS) - 1u)] = passW;
+        passing[w] = passW; // K <= FL_FLARE_MAX_WAVELENGTHS (checked on the host)
         // Blurred by the disc, no pixel holds more than the ghost's energy over the disc's area: the point
         // image's peak bounded by that (still an upper bound, so the culling keeps its promise).
         if (disc.w > 0.0) peakW = min(peakW, energyW / discAreaMm2);

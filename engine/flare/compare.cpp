@@ -66,7 +66,10 @@ std::vector<optics::Ghost> brightestGhosts(const optics::Lens& lens, const Compa
 
 std::vector<GhostComparison> compareWithReference(const gpu::Context& ctx, const optics::Lens& lens,
                                                   const CompareSettings& s) {
-    if ((s.grid != 0 || s.quality.empty()) && (s.grid < 4 || s.grid > 256)) throwUserError("--grid must be 4..256");
+    if (s.grid == 0 && s.quality.empty()) throwUserError("--grid 0 (adaptive grids) needs --flare-quality");
+    if (s.grid != 0 && (s.grid < 4 || s.grid > 256)) throwUserError("--grid must be 4..256 (or 0 with --flare-quality)");
+    if (s.cutLossBudget >= 0.0 && s.grid != 0)
+        throwUserError("--cut-loss-budget applies to adaptive grids only: give --grid 0 --flare-quality P");
     if (s.wavelengths < 1 || s.wavelengths > FL_FLARE_MAX_WAVELENGTHS)
         throwUserError("--wavelengths must be 1.." + std::to_string(FL_FLARE_MAX_WAVELENGTHS));
     const std::vector<optics::Ghost> ghosts = s.ghosts.empty() ? brightestGhosts(lens, s, s.top) : s.ghosts;

@@ -60,8 +60,8 @@ struct Preset {
 // L1, so it traces every wavelength (docs/PERFORMANCE.md, 2026-12-24).
 // Grids by need at the cuts (FlareConfig::cutLossBudget) but for the draft: a ghost whose grid is predicted to
 // misplace more than 2% of its energy at the clear apertures and the stop, light that is more than a quarter
-// of a percent of the flare's, gets a finer one (the fisheye's ghost 4,2 at 30 degrees lost 27% of its energy
-// on the default grids, 2% so raised; on the Nikon at 10 degrees the frame's time does not move). The draft,
+// of a percent of the flare's, gets a finer one (the fisheye's ghost 4,2 at 30 degrees lost 26% of its energy
+// on the default grids, 0.3% so raised; on the Nikon at 10 degrees the frame's time does not move). The draft,
 // whose 8 x 8 grids would raise a dozen ghosts (its frame 26 -> 33 ms), keeps its grids while the sun moves
 // (docs/PERFORMANCE.md, 2026-12-24).
 constexpr Preset kDraft{0, 16, 12, 8, 8, 1.0, 16.0, true, 3.0, 4.0, 0.3, 0.0};

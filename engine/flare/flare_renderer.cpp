@@ -83,9 +83,10 @@ template <class T> gpu::Buffer uploadBuffer(const gpu::Context& ctx, const std::
 
 uint32_t groupsFor(uint64_t invocations) { return uint32_t((invocations + FL_FLARE_GROUP - 1) / FL_FLARE_GROUP); }
 
-// The finest grid the need at the cuts may raise a ghost to (FlareConfig::cutGridFactor): adaptive grids only.
+// The finest grid the need at the cuts may raise a ghost to (FlareConfig::cutGridFactor); 0 where nothing is
+// raised (a fixed grid, or no budget).
 int cutGridMax(const FlareConfig& c) {
-    if (c.fixedGrid > 0 || !(c.cutLossBudget > 0.0)) return c.fixedGrid > 0 ? c.fixedGrid : c.maxAdaptiveGrid;
+    if (c.fixedGrid > 0 || !(c.cutLossBudget > 0.0)) return 0;
     return std::max(c.maxAdaptiveGrid, std::min(128, c.maxAdaptiveGrid * c.cutGridFactor));
 }
 

@@ -51,6 +51,11 @@ TEST(Cli, BadValuesFailWithAClearMessage) {
         {{"capture", repoPath("scripts/captures/demo.json"), "--out", out, "--part", "1"}, "--part"},
         {{"capture", repoPath("scripts/captures/demo.json"), "--out", out, "--frames", "3-12"}, "--frames"},
         {{"capture", "--out", out, "--part", "0/2"}, "--part"},
+        {{"flare", "compare", "--lens", repoPath("lenses/dgauss-50mm.lens"), "--grid", "0"}, "--flare-quality"},
+        {{"flare", "compare", "--lens", repoPath("lenses/dgauss-50mm.lens"), "--grid", "2"}, "--grid"},
+        {{"flare", "compare", "--lens", repoPath("lenses/dgauss-50mm.lens"), "--cut-loss-budget", "0.01"},
+         "--cut-loss-budget"},
+        {{"flare", "compare", "--lens", repoPath("lenses/dgauss-50mm.lens"), "--flare-quality", "best"}, "--flare-quality"},
         {{"frobnicate"}, "frobnicate"},
         {{}, "subcommand"},
     };
