@@ -3,6 +3,7 @@
 #include "capture_script.h"
 #include "commands.h"
 
+#include "capture/background_writer.h"
 #include "capture/contact_sheet.h"
 #include "capture/frame_range.h"
 #include "capture/image_io.h"
@@ -179,6 +180,9 @@ void runScriptCapture(const std::string& scriptPath, const FrameOptions& base, c
     const render::Camera sceneCamera = frame.settings.camera;
     const auto start = std::chrono::steady_clock::now();
     int rendered = 0, skipped = 0;
+    // Each frame's files are encoded and written while the next frame renders (the encoding is a third of a
+    // frame's time: the EXR's ZIP and the PNG's filters).
+    BackgroundWriter writer;
     for (int i = first; i <= last; ++i) {
         const ScriptFrame f = evaluateFrame(script, i);
         const std::string stem = (fs::path(base.out) / f.outputStem).string();
@@ -210,13 +214,14 @@ void runScriptCapture(const std::string& scriptPath, const FrameOptions& base, c
         // The PNG's view first (with the overlay, which does not touch the HDR target): its HDR frame is
         // reused when that view is also an EXR layer.
         std::map<std::string, std::vector<float>> drawn;
+        std::vector<uint8_t> png;
         if (script.writePng) {
             if (f.overlay)
                 drawOverlay(overlayBuilder, script, f, frame.settings, frame.flare);
             frame.session.renderer().setOverlay(f.overlay ? &overlayBuilder : nullptr);
             drawView(f.view);
             frame.session.renderer().setOverlay(nullptr);
-            writePng(stem + ".png", script.width, script.height, frame.session.presenter().readbackRgba8(frame.target));
+            png = frame.session.presenter().readbackRgba8(frame.target);
             if (script.writeExr)
                 drawn[f.view] = frame.session.renderer().readbackHdr();
         }
@@ -244,15 +249,17 @@ void runScriptCapture(const std::string& scriptPath, const FrameOptions& base, c
                 layers.emplace_back("flare", std::move(flareOnly));
             }
         }
-        if (script.writeExr) {
+        auto attributes = frameAttributes(o, frame.settings, script.scenePath);
+        attributes["flarelab.script"] = scriptPath;
+        attributes["flarelab.frame"] = std::to_string(i);
+        writer.submit([&script, stem, png = std::move(png), layers = std::move(layers), attributes = std::move(attributes)] {
+            if (script.writePng) writePng(stem + ".png", script.width, script.height, png);
+            if (!script.writeExr) return;
             std::vector<ExrLayer> exrLayers;
             for (const auto& [name, pixels] : layers)
                 exrLayers.push_back({name == "beauty" ? "" : name, pixels.data()});
-            auto attributes = frameAttributes(o, frame.settings, script.scenePath);
-            attributes["flarelab.script"] = scriptPath;
-            attributes["flarelab.frame"] = std::to_string(i);
             writeExr(stem + ".exr", script.width, script.height, exrLayers, attributes);
-        }
+        });
         ++rendered;
         double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         int done = i - first + 1, total = last - first + 1;
@@ -262,6 +269,7 @@ void runScriptCapture(const std::string& scriptPath, const FrameOptions& base, c
         std::fprintf(stderr, "\r[%s%s] %d/%d  %.2f frames/s  ETA %.0f s   ", std::string(size_t(filled), '#').c_str(),
                      std::string(size_t(30 - filled), '.').c_str(), done, total, fps, eta);
     }
+    writer.finish(); // the last frame's files are written before the rate is stated
     double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::fprintf(stderr, "\n");
     std::printf("captured %d frame(s) of frames %d-%d of %s into %s in %.1f s (%.3f frames/s)%s\n", rendered, first,

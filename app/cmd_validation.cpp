@@ -3,6 +3,7 @@
 #include "cli_checks.h"
 #include "commands.h"
 
+#include "bench/image_error.h"
 #include "capture/image_io.h"
 #include "core/error.h"
 #include "scene/exposure.h"
@@ -180,6 +181,9 @@ void runCompare(const CompareArgs& c) {
     std::printf("relative error: mean %.3f%%  p95 %.3f%%  max %.2f%%  bias %+.3f%%  ratio of means %.5f\n",
                 100.0 * s.meanRelative, 100.0 * s.p95Relative, 100.0 * s.maxRelative, 100.0 * s.meanSigned,
                 s.ratioOfMeans);
+    // The whole image's error, every pixel (no floor, no mask): the measure of the flare benchmarks.
+    std::printf("whole image: relative L1 %.3f%% (sum |A - B| / sum |B| over every pixel and RGB)\n",
+                100.0 * bench::imageError(pa, pb).l1);
     if (!c.sideBySide.empty()) {
         int h = 0;
         std::vector<uint8_t> fc =

@@ -119,8 +119,9 @@ void main() {
     }
     counters.counts = uvec4(itemCount, vertexCount, drawn, culled);
     counters.dispatch = dispatchOver(vertexCount);
-    counters.dispatchOnePath = dispatchOver(onePathVertices);
-    counters.dispatchRest = dispatchOver(vertexCount - onePathVertices);
+    // The fine trace: an invocation per two vertices (flare_trace.comp).
+    counters.dispatchOnePath = dispatchOver((onePathVertices + 1u) / 2u);
+    counters.dispatchRest = dispatchOver((vertexCount - onePathVertices + 1u) / 2u);
     counters.ranges = uvec4(onePathVertices, 0u, 0u, 0u);
     counters.misc = uvec4(lowered, 0u, levels, 0u);
     counters.cull = vec4(cut, culledSum, 0.0, 0.0);

@@ -12,7 +12,7 @@
 layout(std140, set = 0, binding = 0) uniform HeaderBuf { FlareLensHeader header; };
 layout(std140, set = 0, binding = 1) uniform FrameBuf { FlareFrame frame; };
 layout(std140, set = 0, binding = 2) uniform SurfaceBuf { FlareSurface surfaces[FL_FLARE_MAX_SURFACES]; };
-layout(std140, set = 0, binding = 3) uniform IorBuf { vec4 iors[FL_FLARE_MAX_WAVELENGTHS * FL_FLARE_MAX_SURFACES]; };          // [w * S + s]: before, after
+layout(std140, set = 0, binding = 3) uniform IorBuf { vec4 iors[FL_FLARE_MAX_WAVELENGTHS * FL_FLARE_MAX_SURFACES]; };          // [w * S + s]: n before, n after, their ratios before / after, after / before
 layout(std430, set = 0, binding = 4) buffer ReflBuf { float reflectance[]; }; // [((w * S + s) * 2 + side) * K + j]
 layout(std430, set = 0, binding = 5) buffer GhostBuf { FlareGhost ghosts[]; };
 layout(std430, set = 0, binding = 6) buffer ItemBuf { FlareItem items[]; };
@@ -137,26 +137,27 @@ float sagSlopeOverR(FlareSurface s, float r2) {
     return slope;
 }
 
-// Ray against the sphere of curvature c through the local origin; the root of optics/trace.cpp's rule.
-// In curvature form (c |p + t d|^2 - 2 (p_z + t d_z) = 0) so that flat-ish surfaces stay exact in float.
-bool intersectSphere(float c, vec3 p, vec3 d, out float t) {
-    if (abs(c) < 1e-9) {
-        if (d.z == 0.0) return false;
-        t = -p.z / d.z;
-        return true;
-    }
+// v (of length near 1) scaled to length 1 to second order: one Newton step of 1 / sqrt(|v|^2) from 1, without
+// the square root and division of normalize(), each several multiplies' cost on llvmpipe. For the refracted and
+// reflected directions and a sphere's normal, which are of unit length but for rounding (a few 1e-7).
+vec3 renormalized(vec3 v) { return v * (1.5 - 0.5 * dot(v, v)); }
+
+// Ray against the sphere of curvature c (1 / c: invC) through the local origin; the root of optics/trace.cpp's rule.
+// In curvature form (c |p + t d|^2 - 2 (p_z + t d_z) = 0) so that flat-ish surfaces stay exact in float. A plane
+// (|c| < 1e-9) takes the near root C / q, which for c = 0 is -p_z / d_z bit for bit (C = -2 p_z, q = 2 d_z).
+// Without branches: llvmpipe runs both sides of each under a mask, so a select costs less than a branch.
+bool intersectSphere(float c, float invC, vec3 p, vec3 d, out float t) {
     float B = c * dot(p, d) - d.z;
     float C = c * dot(p, p) - 2.0 * p.z;
     float disc = B * B - c * C;
-    if (disc < 0.0) return false;
-    float q = -B - (B >= 0.0 ? 1.0 : -1.0) * sqrt(disc);
+    float q = -B - (B >= 0.0 ? 1.0 : -1.0) * sqrt(max(disc, 0.0));
     // Roots: C / q (finite as c -> 0: the vertex cap) and q / c.
     float tNear = q != 0.0 ? C / q : 0.0;
-    float tFar = q / c;
-    float t0 = min(tNear, tFar), t1 = max(tNear, tFar);
+    float tFar = q * invC;
+    bool planar = abs(c) < 1e-9;
     bool closer = (d.z > 0.0) != (c < 0.0);
-    t = closer ? t0 : t1;
-    return true;
+    t = planar ? tNear : closer ? min(tNear, tFar) : max(tNear, tFar);
+    return planar ? d.z != 0.0 : disc >= 0.0;
 }
 
 // z(t) - sag(r(t)) of an asphere along the ray and its derivative; false outside the conic's domain.
@@ -171,23 +172,16 @@ bool asphereResidual(FlareSurface s, vec3 p, vec3 d, float t, out float f, out f
 
 bool intersectSurface(FlareSurface s, vec3 pWorld, vec3 d, out float t, out vec3 normal) {
     vec3 p = pWorld - vec3(0.0, 0.0, s.geometry.x);
-    normal = vec3(0.0, 0.0, 1.0);
     uint kind = uint(s.kind.x);
-    if (kind == FL_SURFACE_FLAT || kind == FL_SURFACE_STOP) {
-        if (d.z == 0.0) return false;
-        t = -p.z / d.z;
-        return true;
-    }
-    float c = s.geometry.y;
-    if (kind == FL_SURFACE_SPHERICAL || !kLensHasAspheres) {
-        if (!intersectSphere(c, p, d, t)) return false;
-        vec3 h = p + t * d;
-        normal = normalize(vec3(-c * h.x, -c * h.y, 1.0 - c * h.z));
-        return true;
-    }
+    // A flat surface and the stop: the plane, through the sphere's formula with c = 0 (its normal (0, 0, 1)).
+    float c = kind == FL_SURFACE_FLAT || kind == FL_SURFACE_STOP ? 0.0 : s.geometry.y;
+    bool hit = intersectSphere(c, s.kind.w, p, d, t);
+    vec3 h = p + t * d;
+    normal = renormalized(vec3(-c * h.x, -c * h.y, 1.0 - c * h.z)); // |n|^2 = 1 + c (c |h|^2 - 2 h_z) = 1 on the sphere
+    if (!kLensHasAspheres || kind != FL_SURFACE_ASPHERE) return hit;
     // Aspheres (even, extended, odd): Newton on z(t) - sag(r(t)) from the base sphere or, for a flat base, the
     // vertex plane (bounded iterations, as the CPU tracer).
-    if (!intersectSphere(c, p, d, t)) {
+    if (!hit) {
         if (d.z == 0.0) return false;
         t = -p.z / d.z;
     }
@@ -221,15 +215,14 @@ bool intersectSurface(FlareSurface s, vec3 pWorld, vec3 d, out float t, out vec3
     return false;
 }
 
-bool refractRay(vec3 d, vec3 nIn, float n1, float n2, out vec3 o) {
-    vec3 n = nIn;
-    float cosI = -dot(n, d);
-    if (cosI < 0.0) { n = -n; cosI = -cosI; }
-    float eta = n1 / n2;
+// Snell with eta = n1 / n2; false at total internal reflection (o is then meaningless).
+bool refractRay(vec3 d, vec3 nIn, float eta, out vec3 o) {
+    float cosI = -dot(nIn, d);
+    vec3 n = cosI < 0.0 ? -nIn : nIn;
+    cosI = abs(cosI);
     float sin2T = eta * eta * (1.0 - cosI * cosI);
-    if (sin2T > 1.0) return false;
-    o = normalize(eta * d + (eta * cosI - sqrt(1.0 - sin2T)) * n);
-    return true;
+    o = renormalized(eta * d + (eta * cosI - sqrt(max(1.0 - sin2T, 0.0))) * n); // unit for unit d and n
+    return sin2T <= 1.0;
 }
 
 float surfaceReflectance(uint w, uint s, bool fromImageSide, float cosI) {
@@ -248,50 +241,53 @@ float surfaceReflectance(uint w, uint s, bool fromImageSide, float cosI) {
 
 struct TraceState {
     vec3 p, d;
-    float reldist, throughput, apertureWorst;
+    float reldist2, throughput, apertureWorst; // reldist2: the square of the max relative radius
     float spectralThroughput[FL_FLARE_MAX_WAVELENGTHS]; // kSpectral: every wavelength's along this path
     vec2 stop[3];
     uint crossings;
     bool alive;
 };
 
+// One surface of the path, without branches: llvmpipe runs both sides of every branch under a mask whether or
+// not a lane takes it, and each masked write costs a load, a select and a store, so the step computes what
+// every case needs and selects. A ray that died goes on being computed (its values are never read: the vertex
+// is written as dead) and its table indices stay in range (surfaceReflectance clamps them).
 void traceStep(inout TraceState st, uint w, uint si, bool reflectHere) {
-    if (!st.alive) return;
     FlareSurface s = surfaces[si];
     float t;
     vec3 n;
-    if (!intersectSurface(s, st.p, st.d, t, n) || isnan(t)) { st.alive = false; return; }
+    bool hit = intersectSurface(s, st.p, st.d, t, n);
+    st.alive = st.alive && hit && !isnan(t);
     st.p += t * st.d;
-    if (uint(s.kind.x) == FL_SURFACE_STOP) {
-        vec2 c = st.p.xy / s.geometry.w;
-        if (st.crossings < 3u) st.stop[st.crossings] = c;
-        st.crossings++; // the aperture is looked up once the path is done (traceGhost): a texture fetch
-        return;         // inside the surface loop costs every step on llvmpipe
-    }
-    st.reldist = max(st.reldist, length(st.p.xy) / s.geometry.w);
+    // The stop: its crossing recorded (the aperture is looked up once the path is done, in traceGhost: a texture
+    // fetch inside the surface loop costs every step on llvmpipe), by selects, not an indexed store (llvmpipe
+    // stores to a dynamically indexed local array lane by lane). Nothing else happens there.
+    bool atStop = uint(s.kind.x) == FL_SURFACE_STOP;
+    vec2 c = st.p.xy * s.kind.z;
+    st.stop[0] = atStop && st.crossings == 0u ? c : st.stop[0];
+    st.stop[1] = atStop && st.crossings == 1u ? c : st.stop[1];
+    st.stop[2] = atStop && st.crossings == 2u ? c : st.stop[2];
+    st.crossings += atStop ? 1u : 0u;
+    // The max relative radius, squared (its root once, at the end).
+    st.reldist2 = atStop ? st.reldist2 : max(st.reldist2, dot(st.p.xy, st.p.xy) * (s.kind.z * s.kind.z));
     bool forward = st.d.z > 0.0;
-    vec4 ior = iors[w * header.counts.x + si];
-    float n1 = forward ? ior.x : ior.y;
-    float n2 = forward ? ior.y : ior.x;
+    vec4 ior = iors[w * header.counts.x + si]; // before, after, before / after, after / before
     float cosI = abs(dot(n, st.d));
-    if (!reflectHere && n1 == n2 && s.kind.y == 0.0) return;
-    // One table lookup for either branch; the spectral trace looks up every wavelength's (the path's own among
+    // A refraction between equal media changes nothing unless the surface is coated (its reflectance).
+    bool acts = !atStop && (reflectHere || ior.x != ior.y || s.kind.y != 0.0);
+    // One table lookup for either case; the spectral trace looks up every wavelength's (the path's own among
     // them: traceGhost takes its throughput from there).
     float r = kThroughput && !kSpectral ? surfaceReflectance(w, si, !forward, cosI) : 0.0;
     if (kSpectral)
         for (uint k = 0u; k < kWavelengths; ++k) {
             float rk = surfaceReflectance(k, si, !forward, cosI);
-            st.spectralThroughput[k] *= reflectHere ? rk : 1.0 - rk;
+            st.spectralThroughput[k] *= acts ? (reflectHere ? rk : 1.0 - rk) : 1.0;
         }
-    if (reflectHere) {
-        st.throughput *= r;
-        st.d = normalize(reflect(st.d, n));
-        return;
-    }
     vec3 o;
-    if (!refractRay(st.d, n, n1, n2, o)) { st.alive = false; return; }
-    st.throughput *= 1.0 - r;
-    st.d = o;
+    bool refracted = refractRay(st.d, n, forward ? ior.z : ior.w, o);
+    st.alive = st.alive && (!acts || reflectHere || refracted); // total internal reflection ends the ray
+    st.throughput *= acts ? (reflectHere ? r : 1.0 - r) : 1.0;
+    st.d = acts ? (reflectHere ? renormalized(reflect(st.d, n)) : o) : st.d;
 }
 
 // The coarse grids' layout: per ghost its K wavelengths, G x G vertices each (G the pilot's grid, the most the
@@ -316,14 +312,11 @@ vec3 flareTurnedLight() {
     return normalize(l + tan(flareTurnAngle()) * flareRadialTurn(l));
 }
 
-// Traces the ghost's path 0..a (reflect at a), a-1..b (reflect at b), b+1..last, then to the sensor, the light
-// travelling along `light`.
-// kSpectral: every wavelength's throughput is written to spectral[] from spectralOut on (0 where the ray failed).
-FlareVertex traceGhost(uint ghost, uint w, vec2 entrance, vec3 light, uint spectralOut) {
+TraceState traceStart(vec2 entrance, vec3 light) {
     TraceState st;
     st.p = vec3(entrance, header.entranceZ);
     st.d = light;
-    st.reldist = 0.0;
+    st.reldist2 = 0.0;
     st.throughput = 1.0;
     if (kSpectral)
         for (uint k = 0u; k < kWavelengths; ++k) st.spectralThroughput[k] = 1.0;
@@ -331,10 +324,12 @@ FlareVertex traceGhost(uint ghost, uint w, vec2 entrance, vec3 light, uint spect
     st.stop[0] = st.stop[1] = st.stop[2] = vec2(0.0);
     st.crossings = 0u;
     st.alive = true;
-    uint a = ghosts[ghost].ids.x, b = ghosts[ghost].ids.y, last = header.counts.x - 1u;
-    for (uint s = 0u; s <= a; ++s) traceStep(st, w, s, s == a);
-    for (int s = int(a) - 1; s >= int(b); --s) traceStep(st, w, uint(s), uint(s) == b);
-    for (uint s = b + 1u; s <= last; ++s) traceStep(st, w, s, false);
+    return st;
+}
+
+// From the last surface to the sensor, the stop's aperture looked up, the vertex made. kSpectral: every
+// wavelength's throughput written to spectral[] from spectralOut on (0 where the ray failed) when `store`.
+FlareVertex traceEnd(TraceState st, uint w, uint spectralOut, bool store) {
     if (st.alive && st.d.z > 0.0) st.p += ((header.sensorZ - st.p.z) / st.d.z) * st.d;
     else st.alive = false;
     if (kSpectral) st.throughput = st.spectralThroughput[w];
@@ -344,15 +339,50 @@ FlareVertex traceGhost(uint ghost, uint w, vec2 entrance, vec3 light, uint spect
     FlareVertex v;
     bool ok = st.alive && !isnan(st.p.x) && !isnan(st.p.y) && !isinf(st.p.x) && !isinf(st.p.y) &&
               !isnan(st.throughput) && abs(st.p.x) < 1e6 && abs(st.p.y) < 1e6;
-    v.sensor = ok ? vec4(st.p.xy, st.reldist, 1.0) : vec4(0.0);
+    v.sensor = ok ? vec4(st.p.xy, sqrt(st.reldist2), 1.0) : vec4(0.0);
     v.stopA = ok ? vec4(st.stop[0], st.stop[1]) : vec4(0.0);
     v.stopB = ok ? vec4(st.stop[2], st.throughput, st.apertureWorst) : vec4(0.0, 0.0, 0.0, 1e3);
-    if (kSpectral)
+    if (kSpectral && store)
         for (uint k = 0u; k < kWavelengths; ++k) {
             float t = st.spectralThroughput[k];
             spectral[spectralOut + k] = ok && !isnan(t) ? t : 0.0;
         }
     return v;
+}
+
+// Traces the ghost's path 0..a (reflect at a), a-1..b (reflect at b), b+1..last, then to the sensor, the light
+// travelling along `light`.
+FlareVertex traceGhost(uint ghost, uint w, vec2 entrance, vec3 light, uint spectralOut) {
+    TraceState st = traceStart(entrance, light);
+    uint a = ghosts[ghost].ids.x, b = ghosts[ghost].ids.y, last = header.counts.x - 1u;
+    for (uint s = 0u; s <= a; ++s) traceStep(st, w, s, s == a);
+    for (int s = int(a) - 1; s >= int(b); --s) traceStep(st, w, uint(s), uint(s) == b);
+    for (uint s = b + 1u; s <= last; ++s) traceStep(st, w, s, false);
+    return traceEnd(st, w, spectralOut, true);
+}
+
+// Two rays of one ghost's path (their wavelengths and lights may differ) in the same loops: the path's bounds,
+// the surface's loads and the loops' bookkeeping are shared, and the two chains of dependent steps overlap
+// (the pilot round on llvmpipe 74 -> 66-70 ms against one ray an invocation). The second ray's spectral
+// throughputs are stored when store1.
+void traceGhostPair(uint ghost, uint w0, uint w1, vec2 entrance0, vec2 entrance1, vec3 light0, vec3 light1,
+                    uint spectralOut0, uint spectralOut1, bool store1, out FlareVertex v0, out FlareVertex v1) {
+    TraceState s0 = traceStart(entrance0, light0), s1 = traceStart(entrance1, light1);
+    uint a = ghosts[ghost].ids.x, b = ghosts[ghost].ids.y, last = header.counts.x - 1u;
+    for (uint s = 0u; s <= a; ++s) {
+        traceStep(s0, w0, s, s == a);
+        traceStep(s1, w1, s, s == a);
+    }
+    for (int s = int(a) - 1; s >= int(b); --s) {
+        traceStep(s0, w0, uint(s), uint(s) == b);
+        traceStep(s1, w1, uint(s), uint(s) == b);
+    }
+    for (uint s = b + 1u; s <= last; ++s) {
+        traceStep(s0, w0, s, false);
+        traceStep(s1, w1, s, false);
+    }
+    v0 = traceEnd(s0, w0, spectralOut0, true);
+    v1 = traceEnd(s1, w1, spectralOut1, store1);
 }
 
 // Signed area of the grid quad p00 p10 p11 p01: half the cross product of its diagonals (exact).

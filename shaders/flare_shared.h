@@ -86,7 +86,8 @@ struct FlareSurface {
     vec4 geometry;   // x: vertex z, y: curvature (1/mm), z: conic, w: clear semi-aperture (stop: opening radius)
     vec4 asphere0;   // coefficients of r^2, r^4, r^6, r^8
     vec4 asphere1;   // r^10 .. r^16
-    vec4 kind;       // x: FL_SURFACE_*, y: 1 when coated (a refraction between equal media still counts)
+    vec4 kind;       // x: FL_SURFACE_*, y: 1 when coated (a refraction between equal media still counts),
+                     // z: 1 / clear semi-aperture (1/mm; the stop's opening), w: 1 / curvature (mm; 0 when flat)
     // FL_SURFACE_ASPHERE only, added to the even polynomial: sum A_i x^i, x = rho (odd) or rho^2 (even),
     // rho = r / R with R the upload's normalisation radius (the clear aperture's, so rho^i stays in float range).
     vec4 extended;   // x: 1 / R (1/mm), y: term count (0: none), z: 1 odd powers of rho, 2 even powers

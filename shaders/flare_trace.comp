@@ -1,21 +1,38 @@
 #version 460
-// Trace pass: one invocation per grid vertex. Mode 0 (pilot): every ghost at its middle wavelength on a G x G
-// grid over the full entrance box. Mode 2 (coarse): every (ghost, wavelength) on a G x G grid over the ghost's
-// pilot box (the estimating grid, FlareFrame.estimateGrid), and with the sun's disc (FlareFrame.sunRadiusRad > 0) the
-// middle wavelength again with the light turned away from the axis at its even vertices (turnedBase). Mode 1 (fine): the compacted items of the plan pass, each on its own box and grid,
-// found by binary search on their first vertex, in two dispatches: the one-path ghosts' (kSpectral) and the others'.
+// Trace pass: one invocation per two grid vertices (traceGhostPair: two rays of a ghost in the same loops).
+// Mode 0 (pilot): every ghost at its middle wavelength on a G x G grid over the full entrance box. Mode 2
+// (coarse): every (ghost, wavelength) on a G x G grid over the ghost's pilot box (the estimating grid,
+// FlareFrame.estimateGrid), and with the sun's disc (FlareFrame.sunRadiusRad > 0) the middle wavelength again
+// with the light turned away from the axis at its even vertices (turnedBase). Mode 1 (fine): the compacted
+// items of the plan pass, each on its own box and grid, found by binary search on their first vertex, in two
+// dispatches: the one-path ghosts' (kSpectral) and the others'.
 #extension GL_GOOGLE_include_directive : require
 #include "flare_common.h"
 
 layout(local_size_x = FL_FLARE_GROUP) in;
 layout(push_constant) uniform Push { FlarePush push; };
 
-void main() {
-    uint v = globalInvocation();
-    uint ghost, w, n, first;
-    uint out_ = v; // where the vertex is written
+// One vertex's ray: `exists` when there is a vertex v to write, `traced` when it has a ray (the pilot may have
+// found no box: the vertex is written dead).
+struct TraceJob {
+    uint ghost, w, out_;
+    vec2 entrance;
+    vec3 light;
+    bool exists, traced;
+};
+
+// The job of vertex v (mode 1: of the fine vertices; itemHint: v's item when the caller knows it, else kNone).
+TraceJob jobOf(uint v, uint itemHint) {
+    TraceJob job;
+    job.ghost = 0u;
+    job.w = 0u;
+    job.out_ = v; // where the vertex is written
+    job.entrance = vec2(0.0);
+    job.light = frame.lightDirection.xyz;
+    job.exists = false;
+    job.traced = false;
+    uint n, first;
     vec4 box;
-    vec3 light = frame.lightDirection.xyz;
     float steps = 0.0; // > 0: the grid's steps across its box (the turned light's: half its estimating grid's)
     if (push.args.x != 1u) { // the coarse grids: 0 over the full entrance box, 2 over each ghost's pilot box
         n = push.args.x == 0u ? frame.pilotGrid : frame.estimateGrid;
@@ -26,56 +43,81 @@ void main() {
             // The pilot traces the middle wavelength alone (one item a ghost), written where the coarse grids'
             // layout (ghost, wavelength) keeps it: it only finds where the bundle passes, and dispersion moves
             // that by a fraction of a coarse cell, which the pilot box's margin covers.
-            if (item >= header.counts.y) return;
-            ghost = item;
-            w = K / 2u;
+            if (item >= header.counts.y) return job;
+            job.ghost = item;
+            job.w = K / 2u;
             first = item * perItem;
-            out_ = coarseBase(ghost, w) + (v - first);
+            job.out_ = coarseBase(job.ghost, job.w) + (v - first);
         } else {
             uint grids = header.counts.y * K * perItem; // then the turned light's grids (turnedBase)
             if (v < grids) {
-                ghost = item / K;
-                w = item % K;
+                job.ghost = item / K;
+                job.w = item % K;
                 first = item * perItem;
-                out_ = coarseBase(ghost, w) + (v - first);
+                job.out_ = coarseBase(job.ghost, job.w) + (v - first);
             } else {
                 // The turned light: the even vertices of the ghost's estimating grid (a grid of `side`, twice the
                 // spacing), the middle wavelength.
                 uint side = FL_FLARE_TURNED_SIDE(n), u = v - grids;
-                ghost = u / (side * side);
-                if (frame.sunRadiusRad <= 0.0 || ghost >= header.counts.y) return;
-                w = K / 2u;
+                job.ghost = u / (side * side);
+                if (frame.sunRadiusRad <= 0.0 || job.ghost >= header.counts.y) return job;
+                job.w = K / 2u;
                 first = v - u % (side * side);
-                out_ = turnedBase(ghost) + u % (side * side);
-                light = flareTurnedLight();
+                job.out_ = turnedBase(job.ghost) + u % (side * side);
+                job.light = flareTurnedLight();
                 steps = 0.5 * float(n - 1u);
                 n = side;
             }
         }
-        box = push.args.x == 0u ? frame.fullBox : plans[ghost].box;
-        if (!(box.x < box.z && box.y < box.w)) { // the pilot found nothing: no ray to trace
-            vertices[out_] = FlareVertex(vec4(0.0), vec4(0.0), vec4(0.0));
-            return;
-        }
+        box = push.args.x == 0u ? frame.fullBox : plans[job.ghost].box;
+        job.exists = true;
+        if (!(box.x < box.z && box.y < box.w)) return job; // the pilot found nothing: no ray to trace
     } else {
         // The spectral pipeline traces the one-path ghosts' vertices, the other the rest (FlareCounters.ranges).
-        if (!kSpectral) v += counters.ranges.x;
-        if (v >= (kSpectral ? counters.ranges.x : counters.counts.y)) return;
-        out_ = v;
-        FlareItem it = items[flareItemOfVertex(v)];
-        ghost = it.ids.x;
-        w = it.ids.y;
+        if (v >= (kSpectral ? counters.ranges.x : counters.counts.y)) return job;
+        FlareItem it = items[itemHint != kNone ? itemHint : flareItemOfVertex(v)];
+        job.ghost = it.ids.x;
+        job.w = it.ids.y;
         n = it.ids.z;
         first = it.ids.w;
         box = it.box;
+        job.exists = true;
         // The fold counts are of this trace (the area pass adds them): cleared here, not only by a new plan, so
         // that over a kept plan they do not add up from frame to frame (the splat's centre sampling reads them).
-        if (v == first) plans[ghost].grid.w = 0u;
+        if (v == first) plans[job.ghost].grid.w = 0u;
         if (v == 0u) counters.misc.y = 0u;
     }
     uint local = v - first;
     uint i = local % n, j = local / n;
     vec2 f = vec2(float(i), float(j)) / (steps > 0.0 ? steps : float(n - 1u));
-    vec2 entrance = mix(box.xy, box.zw, f);
-    vertices[out_] = traceGhost(ghost, w, entrance, light, v * kWavelengths); // the one call: llvmpipe would pay for two
+    job.entrance = mix(box.xy, box.zw, f);
+    job.traced = true;
+    return job;
+}
+
+void main() {
+    uint v0 = 2u * globalInvocation();
+    uint hint0 = kNone, hint1 = kNone;
+    if (push.args.x == 1u) {
+        if (!kSpectral) v0 += counters.ranges.x;
+        // One item search for both vertices: items are contiguous, so v0 + 1 is in v0's item or the next.
+        if (v0 < counters.counts.y) {
+            hint0 = flareItemOfVertex(v0);
+            uint n = items[hint0].ids.z;
+            hint1 = v0 + 1u < items[hint0].ids.w + n * n ? hint0 : min(hint0 + 1u, counters.counts.x - 1u);
+        }
+    }
+    TraceJob j0 = jobOf(v0, hint0), j1 = jobOf(v0 + 1u, hint1);
+    // The two rays share the loops where they share the ghost's path; the second is traced on its own where it
+    // does not (at most once an item, where its vertex count is odd).
+    bool together = j0.traced && j1.traced && j1.ghost == j0.ghost;
+    FlareVertex dead = FlareVertex(vec4(0.0), vec4(0.0), vec4(0.0));
+    FlareVertex r0 = dead, r1 = dead;
+    if (j0.traced)
+        traceGhostPair(j0.ghost, j0.w, together ? j1.w : j0.w, j0.entrance, together ? j1.entrance : j0.entrance,
+                       j0.light, together ? j1.light : j0.light, v0 * kWavelengths, (v0 + 1u) * kWavelengths,
+                       together, r0, r1);
+    if (j1.traced && !together) r1 = traceGhost(j1.ghost, j1.w, j1.entrance, j1.light, (v0 + 1u) * kWavelengths);
+    if (j0.exists) vertices[j0.out_] = r0;
+    if (j1.exists) vertices[j1.out_] = r1;
 }

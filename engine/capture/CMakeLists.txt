@@ -4,6 +4,7 @@ add_library(flarelab_capture STATIC)
 target_link_libraries(flarelab_capture PUBLIC flarelab_core OpenEXR::OpenEXR PkgConfig::STB)
 target_sources(flarelab_capture PRIVATE
     atomic_file.cpp
+    background_writer.cpp
     frame_range.cpp
     image_io.cpp
     script.cpp

@@ -104,7 +104,11 @@ LensUpload buildLensUpload(const optics::Lens& lens, const std::vector<optics::G
             g.asphere0[k] = float(s.asphereCoefficients[size_t(k)]);
             g.asphere1[k] = float(s.asphereCoefficients[size_t(k + 4)]);
         }
-        g.kind = glm::vec4(float(kind), s.coating.kind != optics::CoatingKind::None ? 1.0f : 0.0f, 0.0f, 0.0f);
+        // The reciprocals the tracer multiplies by at every step (a division costs llvmpipe several multiplies).
+        const float curvature = g.geometry.y;
+        g.kind = glm::vec4(float(kind), s.coating.kind != optics::CoatingKind::None ? 1.0f : 0.0f,
+                           s.semiApertureMm > 0.0 ? float(1.0 / s.semiApertureMm) : 0.0f,
+                           std::abs(curvature) >= 1e-9f ? float(1.0 / double(curvature)) : 0.0f);
         setExtendedTerms(s, g);
         up.surfaces.push_back(g);
     }
@@ -114,8 +118,9 @@ LensUpload buildLensUpload(const optics::Lens& lens, const std::vector<optics::G
     constexpr int kSamples = FL_FLARE_REFLECTANCE_SAMPLES;
     for (double lambda : up.wavelengthsNm)
         for (size_t i = 0; i < count; ++i) {
-            up.iors.emplace_back(float(lens.mediumBefore(int(i)).iorAt(lambda)),
-                                 float(lens.surfaces[i].mediumAfter.iorAt(lambda)), 0.0f, 0.0f);
+            const float before = float(lens.mediumBefore(int(i)).iorAt(lambda));
+            const float after = float(lens.surfaces[i].mediumAfter.iorAt(lambda));
+            up.iors.emplace_back(before, after, before / after, after / before);
             for (int side = 0; side < 2; ++side)
                 for (int j = 0; j < kSamples; ++j) {
                     const double cosI = double(j) / (kSamples - 1);

@@ -25,7 +25,7 @@ optics::Lens lensAtFNumber(const optics::Lens& lens, double fNumber);
 struct LensUpload {
     gpu::FlareLensHeader header{};
     std::vector<gpu::FlareSurface> surfaces;
-    std::vector<glm::vec4> iors;         // [w * S + s]: (n before, n after)
+    std::vector<glm::vec4> iors;         // [w * S + s]: (n before, n after, before / after, after / before)
     std::vector<float> reflectance;      // [((w * S + s) * 2 + side) * samples + j], side 1: from the image side
     std::vector<gpu::FlareGhost> ghosts;
     std::vector<optics::Ghost> ghostList;

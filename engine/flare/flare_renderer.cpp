@@ -82,6 +82,8 @@ template <class T> gpu::Buffer uploadBuffer(const gpu::Context& ctx, const std::
 }
 
 uint32_t groupsFor(uint64_t invocations) { return uint32_t((invocations + FL_FLARE_GROUP - 1) / FL_FLARE_GROUP); }
+// The trace pass's invocations over `vertices`: one per two (flare_trace.comp).
+uint64_t pairsOf(uint64_t vertices) { return (vertices + 1) / 2; }
 
 // The finest grid the need at the cuts may raise a ghost to (FlareConfig::cutGridFactor); 0 where nothing is
 // raised (a fixed grid, or no budget).
@@ -594,7 +596,7 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
     const uint64_t g = uint64_t(config_.coarseGrid);
     timer.begin(cmd, "flare.pilot");
     if (!keepPlan && active && !reusePilot) {
-        dispatchCompute(cmd, pilot_, 0, groupsFor(uint64_t(ghostCount) * g * g), coarse_, false);
+        dispatchCompute(cmd, pilot_, 0, groupsFor(pairsOf(uint64_t(ghostCount) * g * g)), coarse_, false);
         barrier(cmd, cs, rw, cs, rw);
         ++pilots_;
         pilotKey_ = key;
@@ -608,11 +610,15 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
             // With the sun's disc (f.sunRadiusRad > 0) the middle wavelength again at a turned light (flare_trace.comp).
             const uint64_t g2 = f.estimateGrid, side = FL_FLARE_TURNED_SIDE(g2);
             const uint64_t turned = f.sunRadiusRad > 0.0f ? uint64_t(ghostCount) * side * side : 0;
-            dispatchCompute(cmd, trace_, 2, groupsFor(uint64_t(ghostCount) * k * g2 * g2 + turned), coarse_, false);
+            dispatchCompute(cmd, trace_, 2, groupsFor(pairsOf(uint64_t(ghostCount) * k * g2 * g2 + turned)), coarse_, false);
             barrier(cmd, cs, rw, cs, rw);
+            timer.end(cmd);
+            timer.begin(cmd, "flare.estimate");
             dispatchCompute(cmd, plan_, 1, groupsFor(ghostCount), coarse_, false);
             barrier(cmd, cs, rw, cs, rw);
         }
+        timer.end(cmd);
+        timer.begin(cmd, "flare.alloc");
         dispatchCompute(cmd, alloc_, 0, 1, coarse_, false);
         barrier(cmd, cs, rw, cs | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT, rw | VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT);
         ++plansMade_;
