@@ -49,6 +49,9 @@ layout(constant_id = 4) const uint kWavelengths = 1u;
 // 1: the fine trace of the one-path ghosts (FlareGhostPlan.paths): every wavelength's throughput carried along
 // the middle wavelength's path (spectral[]), over the vertices [0, FlareCounters.ranges.x); 0: the others'.
 layout(constant_id = 5) const bool kSpectral = false;
+// The lens's most blocks of four extended-asphere terms (FlareSurface.terms), so that the polynomial's loop runs
+// no further than the lens needs: llvmpipe runs it at every surface step under a mask (0: no extended asphere).
+layout(constant_id = 6) const int kExtendedBlocks = FL_SURFACE_MAX_TERMS / 4;
 
 uint globalInvocation() {
     return (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * FL_FLARE_GROUP + gl_LocalInvocationIndex;
@@ -73,7 +76,7 @@ float apertureValue(vec2 stopCoord) { return flareApertureAt(apertureSdf, stopCo
 float extendedPolynomial(FlareSurface s, float x, bool derivative) {
     int blocks = (int(s.extended.y) + 3) / 4;
     float sum = 0.0;
-    for (int b = FL_SURFACE_MAX_TERMS / 4 - 1; b >= 0; --b) {
+    for (int b = min(kExtendedBlocks, FL_SURFACE_MAX_TERMS / 4) - 1; b >= 0; --b) {
         if (b >= blocks) continue;
         vec4 a = s.terms[b];
         float i0 = float(4 * b + 1);
@@ -102,7 +105,7 @@ float sagOf(FlareSurface s, float r2) {
         float p = r2;
         for (int i = 0; i < 4; ++i, p *= r2) z += s.asphere0[i] * p;
         for (int i = 0; i < 4; ++i, p *= r2) z += s.asphere1[i] * p;
-        if (s.extended.y > 0.0) {
+        if (kExtendedBlocks > 0 && s.extended.y > 0.0) {
             float rho2 = r2 * s.extended.x * s.extended.x;
             z += extendedPolynomial(s, s.extended.z == 1.0 ? sqrt(rho2) : rho2, false);
         }
@@ -121,7 +124,7 @@ float sagSlopeOverR(FlareSurface s, float r2) {
         float p = 1.0; // d/dr a_i r^(2i) / r = 2i a_i r^(2i-2)
         for (int i = 0; i < 4; ++i, p *= r2) slope += 2.0 * float(i + 1) * s.asphere0[i] * p;
         for (int i = 0; i < 4; ++i, p *= r2) slope += 2.0 * float(i + 5) * s.asphere1[i] * p;
-        if (s.extended.y > 0.0) {
+        if (kExtendedBlocks > 0 && s.extended.y > 0.0) {
             float invR = s.extended.x;
             float rho2 = r2 * invR * invR;
             if (s.extended.z == 1.0) {
@@ -160,17 +163,21 @@ bool intersectSphere(float c, float invC, vec3 p, vec3 d, out float t) {
     return planar ? d.z != 0.0 : disc >= 0.0;
 }
 
-// z(t) - sag(r(t)) of an asphere along the ray and its derivative; false outside the conic's domain.
-bool asphereResidual(FlareSurface s, vec3 p, vec3 d, float t, out float f, out float df) {
+// z(t) - sag(r(t)) of an asphere along the ray and its derivative, and the sag's slope over r there (k: the
+// normal is (-k x, -k y, 1)); false outside the conic's domain.
+bool asphereResidual(FlareSurface s, vec3 p, vec3 d, float t, out float f, out float df, out float k) {
     vec3 q = p + t * d;
     float r2 = dot(q.xy, q.xy);
     float sag = sagOf(s, r2);
+    k = sagSlopeOverR(s, r2);
     f = q.z - sag;
-    df = d.z - sagSlopeOverR(s, r2) * dot(q.xy, d.xy);
+    df = d.z - k * dot(q.xy, d.xy);
     return sag < 1e29 && df != 0.0 && !isnan(df) && !isinf(df);
 }
 
-bool intersectSurface(FlareSurface s, vec3 pWorld, vec3 d, out float t, out vec3 normal) {
+// `alive`: false for a ray already dead, which an asphere's Newton iteration leaves out (it loops while any lane
+// has not converged, and a dead ray's values are anything).
+bool intersectSurface(FlareSurface s, vec3 pWorld, vec3 d, bool alive, out float t, out vec3 normal) {
     vec3 p = pWorld - vec3(0.0, 0.0, s.geometry.x);
     uint kind = uint(s.kind.x);
     // A flat surface and the stop: the plane, through the sphere's formula with c = 0 (its normal (0, 0, 1)).
@@ -178,39 +185,47 @@ bool intersectSurface(FlareSurface s, vec3 pWorld, vec3 d, out float t, out vec3
     bool hit = intersectSphere(c, s.kind.w, p, d, t);
     vec3 h = p + t * d;
     normal = renormalized(vec3(-c * h.x, -c * h.y, 1.0 - c * h.z)); // |n|^2 = 1 + c (c |h|^2 - 2 h_z) = 1 on the sphere
-    if (!kLensHasAspheres || kind != FL_SURFACE_ASPHERE) return hit;
+    if (!kLensHasAspheres || kind != FL_SURFACE_ASPHERE || !alive) return hit;
     // Aspheres (even, extended, odd): Newton on z(t) - sag(r(t)) from the base sphere or, for a flat base, the
     // vertex plane (bounded iterations, as the CPU tracer).
     if (!hit) {
         if (d.z == 0.0) return false;
         t = -p.z / d.z;
     }
-    float f, df;
-    if (!asphereResidual(s, p, d, t, f, df)) return false;
     // An extended asphere's polynomial is a sum of large terms of both signs (a patent's A3..A20 reach some
     // 100 mm each at the rim and cancel to the sag): in float z - sag is known to about 1e-5 mm only, so its
     // Newton stops at 1e-4 mm (0.1 um along the ray) instead of chasing rounding, and backtracks (halves a
     // step that does not reduce |f|, as the CPU tracer: across an odd asphere's cone tip, or outside the
     // clear aperture) above that. Other aspheres keep their tolerance and plain Newton, bit for bit.
+    // At most 24 Newton steps, each halved at most 12 times. One residual a pass of the loop (the start, then
+    // every step tried: a halving is a pass of its own), and the normal from the last one's slope: llvmpipe
+    // runs this code under a mask at every surface of the path, asphere or not, and a pass with no lane left
+    // costs one residual where the nested loops cost four and the normal a fifth (the same sequence of values,
+    // bit for bit).
     bool extended = s.extended.y > 0.0;
     float floorMm = extended ? 1e-4 : 0.0;
-    for (int i = 0; i < 24; ++i) {
-        float step = f / df;
-        float fNext, dfNext;
-        if (!asphereResidual(s, p, d, t - step, fNext, dfNext)) return false;
-        for (int h = 0; extended && h < 12 && abs(fNext) > abs(f) && abs(f) > floorMm; ++h) {
+    float f = 0.0, df = 1.0, step = 0.0; // the accepted point's residual and derivative; the step tried from it
+    int steps = 0, halvings = 0;
+    for (int pass = 0; pass < 1 + 24 * 13; ++pass) {
+        float tTried = t - step;
+        float fTried, dfTried, k;
+        if (!asphereResidual(s, p, d, tTried, fTried, dfTried, k)) return false;
+        if (pass > 0 && extended && halvings < 12 && abs(fTried) > abs(f) && abs(f) > floorMm) {
             step *= 0.5;
-            if (!asphereResidual(s, p, d, t - step, fNext, dfNext)) return false;
+            ++halvings;
+            continue;
         }
-        t -= step;
-        f = fNext;
-        df = dfNext;
-        if (abs(step) < max(1e-6 * max(1.0, abs(t)), floorMm)) {
+        t = tTried;
+        f = fTried;
+        df = dfTried;
+        if (pass > 0 && abs(step) < max(1e-6 * max(1.0, abs(t)), floorMm)) {
             vec3 h = p + t * d;
-            float k = sagSlopeOverR(s, dot(h.xy, h.xy));
             normal = normalize(vec3(-k * h.x, -k * h.y, 1.0));
             return true;
         }
+        if (pass > 0 && ++steps == 24) return false;
+        step = f / df;
+        halvings = 0;
     }
     return false;
 }
@@ -256,7 +271,7 @@ void traceStep(inout TraceState st, uint w, uint si, bool reflectHere) {
     FlareSurface s = surfaces[si];
     float t;
     vec3 n;
-    bool hit = intersectSurface(s, st.p, st.d, t, n);
+    bool hit = intersectSurface(s, st.p, st.d, st.alive, t, n);
     st.alive = st.alive && hit && !isnan(t);
     st.p += t * st.d;
     // The stop: its crossing recorded (the aperture is looked up once the path is done, in traceGhost: a texture

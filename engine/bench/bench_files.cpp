@@ -71,7 +71,7 @@ std::vector<double> rowNumbers(const BenchRow& r, bool pareto) {
     const MethodRun& m = r.run;
     return {r.sunDeg, double(r.isDefault), double(r.isBaseline), double(r.paraxial), double(r.grid),
             double(r.wavelengths), r.cullThreshold, double(r.resolutionDivisor), double(r.targetWidth),
-            double(r.targetHeight), double(m.frames), passMs(m, "flare.pilot") + passMs(m, "flare.coarse"),
+            double(r.targetHeight), double(m.frames), passMs(m, "flare.pilot") + passMs(m, "flare.coarse") + passMs(m, "flare.estimate") + passMs(m, "flare.alloc"),
             passMs(m, "flare.pilot"), passMs(m, "flare.trace"),
             passMs(m, "flare.area"), passMs(m, "flare.raster") + passMs(m, "flare.splat") + passMs(m, "flare.resolve"), passMs(m, "screen flares"), m.gpuMs, m.cpuRecordMs,
             m.wallMeanMs, r.error.l1, r.error.rmse, r.error.relativeRmse, r.energyError, r.referenceNoise.l1,

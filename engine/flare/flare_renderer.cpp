@@ -276,14 +276,19 @@ void FlareRenderer::createPipelines() {
     // only: a point-sun pipeline and a disc one), 2 the tracer carries the throughput (all but the pilot round,
     // which only finds where the rays pass), 3 the reflectance table is read as half floats from its uniform
     // buffer (where it fits), 4 the wavelength count, 5 the fine trace of the one-path ghosts (every wavelength's
-    // throughput along one path).
+    // throughput along one path), 6 the most blocks of four extended-asphere terms a surface has.
     bool aspheres = false;
-    for (const gpu::FlareSurface& s : upload_.surfaces) aspheres = aspheres || uint32_t(s.kind.x) == FL_SURFACE_ASPHERE;
+    uint32_t extendedBlocks = 0;
+    for (const gpu::FlareSurface& s : upload_.surfaces) {
+        aspheres = aspheres || uint32_t(s.kind.x) == FL_SURFACE_ASPHERE;
+        extendedBlocks = std::max(extendedBlocks, (uint32_t(s.extended.y) + 3u) / 4u);
+    }
     const uint32_t wavelengths = uint32_t(upload_.wavelengthsNm.size());
     auto compute = [&](const char* name, gpu::Pipeline& out, bool disc = false, bool throughput = true,
                        bool spectral = false) {
         const std::vector<uint32_t> specialization = {aspheres ? 1u : 0u, disc ? 1u : 0u, throughput ? 1u : 0u,
-                                                      useReflectanceHalf_ ? 1u : 0u, wavelengths, spectral ? 1u : 0u};
+                                                      useReflectanceHalf_ ? 1u : 0u, wavelengths, spectral ? 1u : 0u,
+                                                      extendedBlocks};
         if (!gpu::createComputePipeline(ctx, name, cb, sizeof(gpu::FlarePush), out, error, specialization))
             throw std::runtime_error(std::string("flare: ") + error);
     };
