@@ -271,7 +271,12 @@ void traceStep(inout TraceState st, uint w, uint si, bool reflectHere) {
     FlareSurface s = surfaces[si];
     float t;
     vec3 n;
-    bool hit = intersectSurface(s, st.p, st.d, st.alive, t, n);
+    // The pilot round (no throughput) only asks where rays pass: a ray already outside twice a clear aperture
+    // cannot, and takes an asphere's base sphere instead of its Newton iteration (past the clear aperture an
+    // extended polynomial grows fast and the iteration is slow to converge: the Sigma 14-24mm's pilot 594 ->
+    // 431 ms).
+    bool exact = kThroughput || st.reldist2 <= 4.0;
+    bool hit = intersectSurface(s, st.p, st.d, st.alive && exact, t, n);
     st.alive = st.alive && hit && !isnan(t);
     st.p += t * st.d;
     // The stop: its crossing recorded (the aperture is looked up once the path is done, in traceGhost: a texture

@@ -607,23 +607,27 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
         pilotKey_ = key;
     }
     timer.end(cmd);
+    // The plan's three scopes are opened in every frame (empty where the plan is kept), as the pilot's is, so
+    // that their medians over a run are of the same frames.
     timer.begin(cmd, "flare.coarse");
+    if (!keepPlan && active) {
+        dispatchCompute(cmd, plan_, reusePilot ? 3 : 0, groupsFor(ghostCount), coarse_, false); // the pilot boxes
+        barrier(cmd, cs, rw, cs, rw);
+        // With the sun's disc (f.sunRadiusRad > 0) the middle wavelength again at a turned light (flare_trace.comp).
+        const uint64_t g2 = f.estimateGrid, side = FL_FLARE_TURNED_SIDE(g2);
+        const uint64_t turned = f.sunRadiusRad > 0.0f ? uint64_t(ghostCount) * side * side : 0;
+        dispatchCompute(cmd, trace_, 2, groupsFor(pairsOf(uint64_t(ghostCount) * k * g2 * g2 + turned)), coarse_, false);
+        barrier(cmd, cs, rw, cs, rw);
+    }
+    timer.end(cmd);
+    timer.begin(cmd, "flare.estimate");
+    if (!keepPlan && active) {
+        dispatchCompute(cmd, plan_, 1, groupsFor(ghostCount), coarse_, false);
+        barrier(cmd, cs, rw, cs, rw);
+    }
+    timer.end(cmd);
+    timer.begin(cmd, "flare.alloc");
     if (!keepPlan) {
-        if (active) {
-            dispatchCompute(cmd, plan_, reusePilot ? 3 : 0, groupsFor(ghostCount), coarse_, false); // the pilot boxes
-            barrier(cmd, cs, rw, cs, rw);
-            // With the sun's disc (f.sunRadiusRad > 0) the middle wavelength again at a turned light (flare_trace.comp).
-            const uint64_t g2 = f.estimateGrid, side = FL_FLARE_TURNED_SIDE(g2);
-            const uint64_t turned = f.sunRadiusRad > 0.0f ? uint64_t(ghostCount) * side * side : 0;
-            dispatchCompute(cmd, trace_, 2, groupsFor(pairsOf(uint64_t(ghostCount) * k * g2 * g2 + turned)), coarse_, false);
-            barrier(cmd, cs, rw, cs, rw);
-            timer.end(cmd);
-            timer.begin(cmd, "flare.estimate");
-            dispatchCompute(cmd, plan_, 1, groupsFor(ghostCount), coarse_, false);
-            barrier(cmd, cs, rw, cs, rw);
-        }
-        timer.end(cmd);
-        timer.begin(cmd, "flare.alloc");
         dispatchCompute(cmd, alloc_, 0, 1, coarse_, false);
         barrier(cmd, cs, rw, cs | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT, rw | VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT);
         ++plansMade_;

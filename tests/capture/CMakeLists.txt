@@ -1,3 +1,3 @@
-add_executable(flarelab_capture_tests image_io_test.cpp script_test.cpp frame_range_test.cpp)
+add_executable(flarelab_capture_tests image_io_test.cpp script_test.cpp frame_range_test.cpp background_writer_test.cpp)
 target_link_libraries(flarelab_capture_tests PRIVATE flarelab_capture flarelab_test_support GTest::gtest_main)
 gtest_discover_tests(flarelab_capture_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
