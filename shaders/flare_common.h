@@ -274,7 +274,7 @@ void traceStep(inout TraceState st, uint w, uint si, bool reflectHere) {
     // The pilot round (no throughput) only asks where rays pass: a ray already outside twice a clear aperture
     // cannot, and takes an asphere's base sphere instead of its Newton iteration (past the clear aperture an
     // extended polynomial grows fast and the iteration is slow to converge: the Sigma 14-24mm's pilot 594 ->
-    // 431 ms).
+    // 426-431 ms).
     bool exact = kThroughput || st.reldist2 <= 4.0;
     bool hit = intersectSurface(s, st.p, st.d, st.alive && exact, t, n);
     st.alive = st.alive && hit && !isnan(t);
