@@ -13,6 +13,7 @@
 #include "frame_session.h"
 #include "optics/paraxial.h"
 #include "overlay/overlay.h"
+#include "render/hdr_snapshot.h"
 #include "scene/exposure.h"
 
 #include <algorithm>
@@ -183,6 +184,16 @@ void runScriptCapture(const std::string& scriptPath, const FrameOptions& base, c
     // Each frame's files are encoded and written while the next frame renders (the encoding is a third of a
     // frame's time: the EXR's ZIP and the PNG's filters).
     BackgroundWriter writer;
+    // The "scene" layer (and the "flare" layer's subtrahend) copied from the beauty's own frame before its flare
+    // is drawn over it, instead of a second draw of the frame (the demo 3.5-3.6 -> 4.0-4.1 frames/s).
+    const bool sceneLayer = std::find(script.layers.begin(), script.layers.end(), "scene") != script.layers.end() ||
+                            std::find(script.layers.begin(), script.layers.end(), "flare") != script.layers.end();
+    render::HdrSnapshot sceneSnapshot;
+    sceneSnapshot.init(frame.session.context());
+    struct SnapshotGuard { // on an error: freed before the frame's device
+        render::HdrSnapshot& s;
+        ~SnapshotGuard() { s.destroy(); }
+    } snapshotGuard{sceneSnapshot};
     for (int i = first; i <= last; ++i) {
         const ScriptFrame f = evaluateFrame(script, i);
         const std::string stem = (fs::path(base.out) / f.outputStem).string();
@@ -195,7 +206,8 @@ void runScriptCapture(const std::string& scriptPath, const FrameOptions& base, c
         applyScriptFrame(f, sceneCamera, o, frame.session, frame.settings, frame.flare, *frame.scene);
         // Layers: each is its own draw of the frame.
         std::vector<std::pair<std::string, std::vector<float>>> layers;
-        auto drawView = [&](const std::string& view) {
+        // snapshot: copies the HDR target before the flare's passes (the scene without flare of this frame).
+        auto drawView = [&](const std::string& view, render::HdrSnapshot* snapshot = nullptr) {
             if (view == "scene" || !frame.flare.enabled) {
                 FlareHook::detach(frame.session);
             } else {
@@ -208,18 +220,35 @@ void runScriptCapture(const std::string& scriptPath, const FrameOptions& base, c
                     frame.flare.solo = int(std::find(list.begin(), list.end(), g) - list.begin());
                 }
                 frame.flare.attach(frame.session);
+                if (snapshot) {
+                    std::vector<render::HdrPass> passes = frame.session.renderer().hdrPasses();
+                    passes.insert(passes.begin(), snapshot->pass());
+                    frame.session.renderer().setHdrPasses(std::move(passes));
+                }
             }
             frame.draw();
         };
         // The PNG's view first (with the overlay, which does not touch the HDR target): its HDR frame is
         // reused when that view is also an EXR layer.
         std::map<std::string, std::vector<float>> drawn;
+        // Draws `view`; the beauty, where the EXR wants the scene, copies the scene before its flare into drawn.
+        auto drawWithScene = [&](const std::string& view) {
+            const bool snapshot = script.writeExr && sceneLayer && view == "beauty" && frame.flare.enabled &&
+                                  !drawn.count("scene");
+            if (!snapshot) {
+                drawView(view);
+                return;
+            }
+            drawView(view, &sceneSnapshot);
+            drawn["scene"] = sceneSnapshot.pixels();
+            checkFinite(drawn["scene"], scriptPath);
+        };
         std::vector<uint8_t> png;
         if (script.writePng) {
             if (f.overlay)
                 drawOverlay(overlayBuilder, script, f, frame.settings, frame.flare);
             frame.session.renderer().setOverlay(f.overlay ? &overlayBuilder : nullptr);
-            drawView(f.view);
+            drawWithScene(f.view);
             frame.session.renderer().setOverlay(nullptr);
             png = frame.session.presenter().readbackRgba8(frame.target);
             if (script.writeExr)
@@ -228,7 +257,7 @@ void runScriptCapture(const std::string& scriptPath, const FrameOptions& base, c
         auto layerPixels = [&](const std::string& view) -> const std::vector<float>& {
             auto it = drawn.find(view);
             if (it == drawn.end()) {
-                drawView(view);
+                drawWithScene(view);
                 it = drawn.emplace(view, frame.session.renderer().readbackHdr()).first;
                 checkFinite(it->second, scriptPath);
             }
@@ -288,6 +317,7 @@ void runScriptCapture(const std::string& scriptPath, const FrameOptions& base, c
             std::printf("wrote %s\n", sheet.c_str());
         }
     }
+    sceneSnapshot.destroy(); // before the device goes
     commandExitCode() = frame.finish();
 }
 

@@ -3,6 +3,7 @@ target_sources(flarelab_engine PRIVATE
     mesh.cpp
     gpu_scene.cpp
     renderer.cpp
+    hdr_snapshot.cpp
     shadow_view.cpp
     image_compare.cpp
     demo_scene.cpp

@@ -1,4 +1,5 @@
 #include "render/renderer.h"
+#include "render/hdr_snapshot.h"
 #include "render/shadow_view.h"
 
 #include "gpu/vk_check.h"
@@ -9,8 +10,6 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <cstring>
 #include <stdexcept>
-
-#include <Imath/half.h>
 
 namespace fl::render {
 
@@ -560,14 +559,7 @@ std::vector<float> Renderer::readbackHdr() {
     vkQueueWaitIdle(ctx_->queue);
     std::vector<uint8_t> bytes =
         gpu::readbackImage(*ctx_, hdr_.image, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, hdr_.extent, 8);
-    std::vector<float> pixels(bytes.size() / 2);
-    const uint16_t* halves = reinterpret_cast<const uint16_t*>(bytes.data());
-    for (size_t i = 0; i < pixels.size(); ++i) {
-        Imath::half h;
-        h.setBits(halves[i]);
-        pixels[i] = float(h);
-    }
-    return pixels;
+    return hdrPixelsFromHalves(reinterpret_cast<const uint16_t*>(bytes.data()), bytes.size() / 2);
 }
 
 } // namespace fl::render

@@ -99,6 +99,7 @@ public:
     void setOverlay(const overlay::OverlayBuilder* overlay) { overlay_ = overlay; }
     // Passes drawn into the HDR target after the scene, before tone mapping (lens flare).
     void setHdrPasses(std::vector<HdrPass> passes) { hdrPasses_ = std::move(passes); }
+    const std::vector<HdrPass>& hdrPasses() const { return hdrPasses_; }
     // Drawn over the tone-mapped frame, before the overlay (the viewer's reference comparison); {}: none.
     void setDisplayPass(DisplayPass pass) { displayPass_ = std::move(pass); }
     // Records the whole frame into `cmd`, leaving target.image in target.finalLayout.

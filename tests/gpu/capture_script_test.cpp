@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
@@ -59,6 +60,38 @@ TEST(CaptureScriptCli, TwoRunsGiveIdenticalPngs) {
     EXPECT_EQ(exr.layers, (std::vector<std::string>{"", "flare", "scene"}));
     EXPECT_EQ(exr.attributes["flarelab.frame"], "1");
     EXPECT_TRUE(fs::exists(dir + "/a/contact_sheet.png"));
+}
+
+// The "scene" layer is copied from the beauty's own frame before its flare is drawn; without a PNG the capture
+// draws the scene view on its own (no beauty to copy from), the independent reference: the same pixels, and the
+// flare layer is the beauty less that scene.
+TEST(CaptureScriptCli, TheSceneLayerIsTheSceneDrawnAlone) {
+    std::string dir = makeTempDir("capscene");
+    std::string copied = writeScript(dir, 2);
+    std::string alone = dir + "/alone.json";
+    {
+        std::ifstream in(copied);
+        std::string text((std::istreambuf_iterator<char>(in)), {});
+        const std::string layers = R"("layers": ["beauty", "scene", "flare"])";
+        const size_t at = text.find(layers);
+        ASSERT_NE(at, std::string::npos);
+        text.replace(at, layers.size(), R"("png": false, "layers": ["scene", "beauty", "flare"])");
+        std::ofstream(alone) << text;
+    }
+    CliResult a = runFlarelab({"capture", copied, "--out", dir + "/copied"}, {"FLARELAB_VALIDATE=1"});
+    ASSERT_EQ(a.exitCode, 0) << a.output;
+    CliResult b = runFlarelab({"capture", alone, "--out", dir + "/alone"}, {"FLARELAB_VALIDATE=1"});
+    ASSERT_EQ(b.exitCode, 0) << b.output;
+    for (const char* f : {"f_0000.exr", "f_0001.exr"}) {
+        ExrImage x = readExr(dir + "/copied/" + f), y = readExr(dir + "/alone/" + f);
+        ASSERT_EQ(x.rgba["scene"].size(), y.rgba["scene"].size()) << f;
+        EXPECT_EQ(x.rgba["scene"], y.rgba["scene"]) << f;
+        EXPECT_EQ(x.rgba[""], y.rgba[""]) << f;
+        double flare = 0.0;
+        for (size_t i = 0; i < x.rgba[""].size(); ++i)
+            if (i % 4 != 3) flare += std::max(0.0f, x.rgba[""][i] - x.rgba["scene"][i]);
+        EXPECT_GT(flare, 0.0) << f << ": the beauty has its flare over the scene";
+    }
 }
 
 TEST(CaptureScriptCli, KilledRunResumesToTheSameFiles) {
