@@ -190,10 +190,6 @@ void runScriptCapture(const std::string& scriptPath, const FrameOptions& base, c
                             std::find(script.layers.begin(), script.layers.end(), "flare") != script.layers.end();
     render::HdrSnapshot sceneSnapshot;
     sceneSnapshot.init(frame.session.context());
-    struct SnapshotGuard { // on an error: freed before the frame's device
-        render::HdrSnapshot& s;
-        ~SnapshotGuard() { s.destroy(); }
-    } snapshotGuard{sceneSnapshot};
     for (int i = first; i <= last; ++i) {
         const ScriptFrame f = evaluateFrame(script, i);
         const std::string stem = (fs::path(base.out) / f.outputStem).string();
@@ -204,10 +200,14 @@ void runScriptCapture(const std::string& scriptPath, const FrameOptions& base, c
             continue;
         }
         applyScriptFrame(f, sceneCamera, o, frame.session, frame.settings, frame.flare, *frame.scene);
-        // Layers: each is its own draw of the frame.
+        // Layers: each is its own draw of the frame but the scene, copied from the beauty's where it is drawn.
         std::vector<std::pair<std::string, std::vector<float>>> layers;
-        // snapshot: copies the HDR target before the flare's passes (the scene without flare of this frame).
-        auto drawView = [&](const std::string& view, render::HdrSnapshot* snapshot = nullptr) {
+        // The HDR frames drawn, by view. The PNG's view is drawn first (with the overlay, which does not touch the
+        // HDR target): its HDR frame is reused when that view is also an EXR layer.
+        std::map<std::string, std::vector<float>> drawn;
+        auto drawView = [&](const std::string& view) {
+            const bool snapshot = script.writeExr && sceneLayer && view == "beauty" && frame.flare.enabled &&
+                                  !drawn.count("scene");
             if (view == "scene" || !frame.flare.enabled) {
                 FlareHook::detach(frame.session);
             } else {
@@ -222,33 +222,22 @@ void runScriptCapture(const std::string& scriptPath, const FrameOptions& base, c
                 frame.flare.attach(frame.session);
                 if (snapshot) {
                     std::vector<render::HdrPass> passes = frame.session.renderer().hdrPasses();
-                    passes.insert(passes.begin(), snapshot->pass());
+                    passes.insert(passes.begin(), sceneSnapshot.pass());
                     frame.session.renderer().setHdrPasses(std::move(passes));
                 }
             }
             frame.draw();
-        };
-        // The PNG's view first (with the overlay, which does not touch the HDR target): its HDR frame is
-        // reused when that view is also an EXR layer.
-        std::map<std::string, std::vector<float>> drawn;
-        // Draws `view`; the beauty, where the EXR wants the scene, copies the scene before its flare into drawn.
-        auto drawWithScene = [&](const std::string& view) {
-            const bool snapshot = script.writeExr && sceneLayer && view == "beauty" && frame.flare.enabled &&
-                                  !drawn.count("scene");
-            if (!snapshot) {
-                drawView(view);
-                return;
+            if (snapshot) {
+                drawn["scene"] = sceneSnapshot.pixels();
+                checkFinite(drawn["scene"], scriptPath);
             }
-            drawView(view, &sceneSnapshot);
-            drawn["scene"] = sceneSnapshot.pixels();
-            checkFinite(drawn["scene"], scriptPath);
         };
         std::vector<uint8_t> png;
         if (script.writePng) {
             if (f.overlay)
                 drawOverlay(overlayBuilder, script, f, frame.settings, frame.flare);
             frame.session.renderer().setOverlay(f.overlay ? &overlayBuilder : nullptr);
-            drawWithScene(f.view);
+            drawView(f.view);
             frame.session.renderer().setOverlay(nullptr);
             png = frame.session.presenter().readbackRgba8(frame.target);
             if (script.writeExr)
@@ -257,7 +246,7 @@ void runScriptCapture(const std::string& scriptPath, const FrameOptions& base, c
         auto layerPixels = [&](const std::string& view) -> const std::vector<float>& {
             auto it = drawn.find(view);
             if (it == drawn.end()) {
-                drawWithScene(view);
+                drawView(view);
                 it = drawn.emplace(view, frame.session.renderer().readbackHdr()).first;
                 checkFinite(it->second, scriptPath);
             }

@@ -370,14 +370,19 @@ FlareVertex traceEnd(TraceState st, uint w, uint spectralOut, bool store) {
     return v;
 }
 
-// Traces the ghost's path 0..a (reflect at a), a-1..b (reflect at b), b+1..last, then to the sensor, the light
-// travelling along `light`.
+// A ghost's path (b < a): surfaces 0..a (reflecting at a), a-1..b (reflecting at b), b+1..last, written once:
+// its length, its k-th surface and whether it reflects there. One loop over k (not one per leg) also keeps each
+// inlined surface step to one copy.
+uint ghostPathLength(uint a, uint b) { return header.counts.x + 2u * (a - b); }
+uint ghostPathSurface(uint k, uint a, uint b) { return k <= a ? k : k <= 2u * a - b ? 2u * a - k : k - 2u * (a - b); }
+bool ghostPathReflects(uint k, uint a, uint b) { return k == a || k == 2u * a - b; }
+
+// Traces ghost's path, then to the sensor, the light travelling along `light`.
 FlareVertex traceGhost(uint ghost, uint w, vec2 entrance, vec3 light, uint spectralOut) {
     TraceState st = traceStart(entrance, light);
-    uint a = ghosts[ghost].ids.x, b = ghosts[ghost].ids.y, last = header.counts.x - 1u;
-    for (uint s = 0u; s <= a; ++s) traceStep(st, w, s, s == a);
-    for (int s = int(a) - 1; s >= int(b); --s) traceStep(st, w, uint(s), uint(s) == b);
-    for (uint s = b + 1u; s <= last; ++s) traceStep(st, w, s, false);
+    uint a = ghosts[ghost].ids.x, b = ghosts[ghost].ids.y;
+    for (uint k = 0u; k < ghostPathLength(a, b); ++k)
+        traceStep(st, w, ghostPathSurface(k, a, b), ghostPathReflects(k, a, b));
     return traceEnd(st, w, spectralOut, true);
 }
 
@@ -388,18 +393,12 @@ FlareVertex traceGhost(uint ghost, uint w, vec2 entrance, vec3 light, uint spect
 void traceGhostPair(uint ghost, uint w0, uint w1, vec2 entrance0, vec2 entrance1, vec3 light0, vec3 light1,
                     uint spectralOut0, uint spectralOut1, bool store1, out FlareVertex v0, out FlareVertex v1) {
     TraceState s0 = traceStart(entrance0, light0), s1 = traceStart(entrance1, light1);
-    uint a = ghosts[ghost].ids.x, b = ghosts[ghost].ids.y, last = header.counts.x - 1u;
-    for (uint s = 0u; s <= a; ++s) {
-        traceStep(s0, w0, s, s == a);
-        traceStep(s1, w1, s, s == a);
-    }
-    for (int s = int(a) - 1; s >= int(b); --s) {
-        traceStep(s0, w0, uint(s), uint(s) == b);
-        traceStep(s1, w1, uint(s), uint(s) == b);
-    }
-    for (uint s = b + 1u; s <= last; ++s) {
-        traceStep(s0, w0, s, false);
-        traceStep(s1, w1, s, false);
+    uint a = ghosts[ghost].ids.x, b = ghosts[ghost].ids.y;
+    for (uint k = 0u; k < ghostPathLength(a, b); ++k) {
+        uint s = ghostPathSurface(k, a, b);
+        bool reflects = ghostPathReflects(k, a, b);
+        traceStep(s0, w0, s, reflects);
+        traceStep(s1, w1, s, reflects);
     }
     v0 = traceEnd(s0, w0, spectralOut0, true);
     v1 = traceEnd(s1, w1, spectralOut1, store1);

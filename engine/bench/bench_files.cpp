@@ -59,6 +59,12 @@ double passMs(const MethodRun& run, const std::string& name) {
     return 0.0;
 }
 
+// The plan's passes: the pilot round, the estimating round's trace, the plan pass over it and the allocation.
+double planMs(const MethodRun& run) {
+    return passMs(run, "flare.pilot") + passMs(run, "flare.coarse") + passMs(run, "flare.estimate") +
+           passMs(run, "flare.alloc");
+}
+
 // The numbers of a row, in header order.
 const char* kHeader =
     "lens,sun_deg,method,series,is_default,is_baseline,paraxial,grid,wavelengths,cull_threshold,"
@@ -71,7 +77,7 @@ std::vector<double> rowNumbers(const BenchRow& r, bool pareto) {
     const MethodRun& m = r.run;
     return {r.sunDeg, double(r.isDefault), double(r.isBaseline), double(r.paraxial), double(r.grid),
             double(r.wavelengths), r.cullThreshold, double(r.resolutionDivisor), double(r.targetWidth),
-            double(r.targetHeight), double(m.frames), passMs(m, "flare.pilot") + passMs(m, "flare.coarse") + passMs(m, "flare.estimate") + passMs(m, "flare.alloc"),
+            double(r.targetHeight), double(m.frames), planMs(m),
             passMs(m, "flare.pilot"), passMs(m, "flare.trace"),
             passMs(m, "flare.area"), passMs(m, "flare.raster") + passMs(m, "flare.splat") + passMs(m, "flare.resolve"), passMs(m, "screen flares"), m.gpuMs, m.cpuRecordMs,
             m.wallMeanMs, r.error.l1, r.error.rmse, r.error.relativeRmse, r.energyError, r.referenceNoise.l1,

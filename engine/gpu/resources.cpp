@@ -208,18 +208,20 @@ void beginColorRendering(VkCommandBuffer cmd, VkImageView view, VkExtent2D exten
     vkCmdSetScissor(cmd, 0, 1, &scissor);
 }
 
+void recordImageToBuffer(VkCommandBuffer cmd, VkImage image, VkImageLayout layout, VkExtent2D extent, VkBuffer buffer) {
+    transitionImage(cmd, image, layout, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+    VkBufferImageCopy region{};
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    region.imageExtent = {extent.width, extent.height, 1};
+    vkCmdCopyImageToBuffer(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buffer, 1, &region);
+    transitionImage(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, layout);
+}
+
 std::vector<uint8_t> readbackImage(const Context& ctx, VkImage image, VkImageLayout layout, VkExtent2D extent,
                                    uint32_t bytesPerPixel) {
     VkDeviceSize size = VkDeviceSize(extent.width) * extent.height * bytesPerPixel;
     Buffer staging = createBuffer(ctx, size, VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryKind::HostVisible);
-    submitNow(ctx, [&](VkCommandBuffer cmd) {
-        transitionImage(cmd, image, layout, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
-        VkBufferImageCopy region{};
-        region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-        region.imageExtent = {extent.width, extent.height, 1};
-        vkCmdCopyImageToBuffer(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, staging.buffer, 1, &region);
-        transitionImage(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, layout);
-    });
+    submitNow(ctx, [&](VkCommandBuffer cmd) { recordImageToBuffer(cmd, image, layout, extent, staging.buffer); });
     std::vector<uint8_t> bytes(size);
     std::memcpy(bytes.data(), staging.mapped, size);
     destroyBuffer(ctx, staging);

@@ -1,25 +1,9 @@
 #include "render/hdr_snapshot.h"
 
-#include <Imath/half.h>
-
-#include <cstring>
-
 namespace fl::render {
-
-std::vector<float> hdrPixelsFromHalves(const uint16_t* halves, size_t count) {
-    std::vector<float> pixels(count);
-    for (size_t i = 0; i < count; ++i) {
-        Imath::half h;
-        h.setBits(halves[i]);
-        pixels[i] = float(h);
-    }
-    return pixels;
-}
 
 void HdrSnapshot::destroy() {
     if (ctx_) gpu::destroyBuffer(*ctx_, buffer_);
-    buffer_ = {};
-    taken_ = false;
 }
 
 HdrPass HdrSnapshot::pass() {
@@ -30,23 +14,13 @@ HdrPass HdrSnapshot::pass() {
             buffer_ = gpu::createBuffer(*ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::MemoryKind::HostVisible);
         }
         extent_ = info.extent;
-        gpu::transitionImage(cmd, info.hdrImage, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                             VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
-        VkBufferImageCopy region{};
-        region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-        region.imageExtent = {info.extent.width, info.extent.height, 1};
-        vkCmdCopyImageToBuffer(cmd, info.hdrImage, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buffer_.buffer, 1, &region);
-        gpu::transitionImage(cmd, info.hdrImage, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                             VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
-        taken_ = true;
+        gpu::recordImageToBuffer(cmd, info.hdrImage, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, info.extent, buffer_.buffer);
     };
 }
 
 std::vector<float> HdrSnapshot::pixels() {
     vkQueueWaitIdle(ctx_->queue);
-    taken_ = false;
-    const size_t count = size_t(extent_.width) * extent_.height * 4;
-    return hdrPixelsFromHalves(static_cast<const uint16_t*>(buffer_.mapped), count);
+    return hdrPixelsFromHalves(static_cast<const uint16_t*>(buffer_.mapped), size_t(extent_.width) * extent_.height * 4);
 }
 
 } // namespace fl::render

@@ -6,13 +6,9 @@
 #include "gpu/resources.h"
 #include "render/renderer.h"
 
-#include <cstdint>
 #include <vector>
 
 namespace fl::render {
-
-// RGBA half floats (the HDR target's texels) as floats.
-std::vector<float> hdrPixelsFromHalves(const uint16_t* halves, size_t count);
 
 class HdrSnapshot {
 public:
@@ -21,16 +17,13 @@ public:
 
     // The pass that records the copy (its buffer made or grown here, between frames).
     HdrPass pass();
-    // Whether a pass has recorded a copy since the last pixels().
-    bool taken() const { return taken_; }
-    // Waits for the device, then the copy as RGBA float, top row first.
+    // Waits for the device, then the last copy as RGBA float, top row first.
     std::vector<float> pixels();
 
 private:
     const gpu::Context* ctx_ = nullptr;
     gpu::Buffer buffer_;
     VkExtent2D extent_{};
-    bool taken_ = false;
 };
 
 } // namespace fl::render

@@ -1,5 +1,4 @@
 #include "render/renderer.h"
-#include "render/hdr_snapshot.h"
 #include "render/shadow_view.h"
 
 #include "gpu/vk_check.h"
@@ -10,6 +9,8 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <cstring>
 #include <stdexcept>
+
+#include <Imath/half.h>
 
 namespace fl::render {
 
@@ -553,6 +554,16 @@ void Renderer::recordOverlay(VkCommandBuffer cmd, VkExtent2D extent, uint32_t sl
     vkCmdPushConstants(cmd, pipelines_.overlay.layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                        sizeof(viewport), viewport);
     vkCmdDraw(cmd, uint32_t(vertices.size()), 1, 0, 0);
+}
+
+std::vector<float> hdrPixelsFromHalves(const uint16_t* halves, size_t count) {
+    std::vector<float> pixels(count);
+    for (size_t i = 0; i < count; ++i) {
+        Imath::half h;
+        h.setBits(halves[i]);
+        pixels[i] = float(h);
+    }
+    return pixels;
 }
 
 std::vector<float> Renderer::readbackHdr() {

@@ -16,6 +16,7 @@
 #include <map>
 #include <functional>
 #include <string>
+#include <cstdint>
 #include <vector>
 
 namespace fl::render {
@@ -78,6 +79,9 @@ struct DisplayPassInfo {
     VkBuffer frameUniform;   // FrameConstants
 };
 using DisplayPass = std::function<void(VkCommandBuffer, const DisplayPassInfo&)>;
+
+// The HDR target's texels (RGBA half floats, kHdrFormat) as floats.
+std::vector<float> hdrPixelsFromHalves(const uint16_t* halves, size_t count);
 
 class Renderer {
 public:

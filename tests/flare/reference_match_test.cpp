@@ -228,9 +228,10 @@ TEST_F(FlareReference, OnlyGhostsThatShowAreRaisedAtTheCuts) {
             EXPECT_GT(before, config.cutLossBudget * 0.999) << label;
             EXPECT_GT(before * share, config.cutFrameBudget * 0.999) << label;
         }
-        if (g.grid < cap)
+        if (g.grid < cap) {
             EXPECT_TRUE(g.cutLoss <= config.cutLossBudget * 1.001 || g.cutLoss * share <= config.cutFrameBudget * 1.001)
                 << label << ": predicted " << g.cutLoss << " of its energy, " << share << " of the flare";
+        }
     }
     std::printf("%d of %u drawn ghosts raised at the cuts\n", raised, stats.drawn);
     EXPECT_EQ(uint32_t(raised), stats.raisedAtCuts);
