@@ -34,8 +34,9 @@ ApertureSettings apertureFor(const optics::ApertureShape& shape) {
     return a;
 }
 
-optics::ReferenceSettings referenceSettings(const CompareSettings& s) {
+optics::ReferenceSettings referenceSettings(const optics::Lens& lens, const CompareSettings& s) {
     optics::ReferenceSettings r;
+    r.weighting = chooseSpectralWeighting(lens, s.wavelengths); // the GPU's, at the same wavelengths
     r.sunXDeg = s.sunXDeg, r.sunYDeg = s.sunYDeg;
     r.sunDiameterDeg = s.sunDiameterDeg;
     r.width = s.width;
@@ -50,7 +51,7 @@ optics::ReferenceSettings referenceSettings(const CompareSettings& s) {
 } // namespace
 
 std::vector<optics::Ghost> brightestGhosts(const optics::Lens& lens, const CompareSettings& s, int count) {
-    optics::ReferenceSettings r = referenceSettings(s);
+    optics::ReferenceSettings r = referenceSettings(lens, s);
     r.raysPerPath = s.selectionRays;
     r.width = 32;
     const optics::ReferenceImage image = optics::renderGhostReference(lens, r);
@@ -76,7 +77,7 @@ std::vector<GhostComparison> compareWithReference(const gpu::Context& ctx, const
     if (ghosts.empty()) return {};
 
     // Two halves with different seeds: their average is the reference, half their L1 its noise.
-    optics::ReferenceSettings r = referenceSettings(s);
+    optics::ReferenceSettings r = referenceSettings(lens, s);
     r.raysPerPath = std::max(1L, s.rays / 2);
     r.ghosts = ghosts;
     r.layerPerPath = true;

@@ -19,6 +19,13 @@ bool lensHasCoatings(const optics::Lens& lens) {
     return false;
 }
 
+optics::SpectralWeighting chooseSpectralWeighting(const optics::Lens& lens, int wavelengths) {
+    if (wavelengths < 2 || wavelengths > 7) return optics::SpectralWeighting::Intervals;
+    for (const optics::Surface& s : lens.surfaces)
+        if (s.coating.kind == optics::CoatingKind::Multilayer) return optics::SpectralWeighting::Intervals;
+    return optics::SpectralWeighting::Quadratic;
+}
+
 int chooseWavelengthCount(const optics::Lens& lens, int requested) {
     if (requested > 0) return requested;
     return lens.hasDispersionData() || lensHasCoatings(lens) ? 3 : 1;
@@ -112,7 +119,7 @@ LensUpload buildLensUpload(const optics::Lens& lens, const std::vector<optics::G
         setExtendedTerms(s, g);
         up.surfaces.push_back(g);
     }
-    const optics::SpectralSamples spectrum = optics::spectralSamples(wavelengths);
+    const optics::SpectralSamples spectrum = optics::spectralSamples(wavelengths, chooseSpectralWeighting(lens, wavelengths));
     up.wavelengthsNm = spectrum.wavelengthsNm;
     const std::vector<glm::dvec3>& weights = spectrum.rgbWeights;
     constexpr int kSamples = FL_FLARE_REFLECTANCE_SAMPLES;

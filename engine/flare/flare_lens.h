@@ -5,6 +5,7 @@
 
 #include "optics/ghosts.h"
 #include "optics/lens.h"
+#include "optics/spectrum.h"
 #include "flare_shared.h"
 
 #include <glm/glm.hpp>
@@ -17,6 +18,14 @@ namespace fl::flare {
 // (the d line's bin centre, 580 nm) for a lens without dispersion data and coatings, else 3.
 int chooseWavelengthCount(const optics::Lens& lens, int requested);
 bool lensHasCoatings(const optics::Lens& lens);
+// How the GPU's few wavelengths are weighted into RGB (optics::SpectralWeighting): the quadratic weights for 2
+// to 7 wavelengths on a lens without multilayer coatings, the intervals' otherwise. Through two single-layer
+// or bare surfaces a ghost's throughput is smooth over the spectrum and the parabola through the samples
+// integrates it far better (on the Nikon 28-75mm at 10 degrees the default's L1 3.60% -> 2.87%). A multilayer
+// stack reflects least in the middle of the spectrum, where the parabola through three samples then puts a
+// channel below zero (the fisheye's ghost 6,5 at 40 degrees: green -111%); past 7 samples the intervals are
+// within 1% and the quadratic weights grow uneven at the spectrum's ends (docs/PERFORMANCE.md, 2026-12-24).
+optics::SpectralWeighting chooseSpectralWeighting(const optics::Lens& lens, int wavelengths);
 
 // The lens with its stop opened or closed to the f-number (the stop's semi-aperture scales with
 // nominal / requested; the paraxial f-number is inversely proportional to it). fNumber 0: unchanged.

@@ -39,8 +39,8 @@ struct Preset {
 // - default: 16 x 16 grids (with exact coverage finer grids pay little: fixed 16 against 32 at 3 wavelengths,
 //   2.97% against 2.73% L1 in the benchmark of 2026-12-15), the plan kept over half a degree (over a degree
 //   the stale entrance boxes cost 2.5 points of L1 at 10 degrees);
-// - quality: seven wavelengths (the main accuracy knob: 16 x 16 grids at 7 wavelengths gave 1.90% L1 against
-//   2.97% at 3), grids of 16 to 32 by deformation, finer splat levels.
+// - quality: more wavelengths (the main accuracy knob: 16 x 16 grids at 7 wavelengths gave 1.90% L1 against
+//   2.97% at 3 on the reference of 2026-12-15), grids of 16 to 32 by deformation, finer splat levels.
 // Centre sampling in the splat (FlareConfig::centreSampling) but for the quality preset: the default's splat
 // 182 -> 125 ms for 3.72% -> 3.77% L1, the quality's 2.37% -> 2.49% (docs/PERFORMANCE.md, 2026-12-18).
 // The estimating round over each pilot box on 16 x 16 grids but for the quality preset: a re-planned default
@@ -64,9 +64,13 @@ struct Preset {
 // on the default grids, 0.3% so raised; on the Nikon at 10 degrees the frame's time does not move). The draft,
 // whose 8 x 8 grids would raise a dozen ghosts (its frame 26 -> 33 ms), keeps its grids while the sun moves
 // (docs/PERFORMANCE.md, 2026-12-24).
-constexpr Preset kDraft{0, 16, 12, 8, 8, 1.0, 16.0, true, 3.0, 4.0, 0.3, 0.0};
+// Five wavelengths for the quality preset, seven before the quadratic spectral weights
+// (optics::SpectralWeighting::Quadratic): on the Nikon at 10 degrees seven gave 2.26% L1 in 1310 ms, five 2.26%
+// in 899 ms, four 2.28% in 707 ms, three 2.40% in 515 ms (docs/PERFORMANCE.md, 2026-12-24). The draft's splat
+// levels 8 pixels a level instead of 16: its frame 23.6 -> 21.7 ms for 6.41% -> 6.78% L1.
+constexpr Preset kDraft{0, 16, 12, 8, 8, 1.0, 8.0, true, 3.0, 4.0, 0.3, 0.0};
 constexpr Preset kDefault{0, 32, 16, 16, 16, 0.5, 32.0, true, 1.5, 4.0, 0.2, 0.02};
-constexpr Preset kQuality{7, 32, 32, 16, 32, 0.5, 48.0, false, 1.5, 0.0, 0.0, 0.02};
+constexpr Preset kQuality{5, 32, 32, 16, 32, 0.5, 48.0, false, 1.5, 0.0, 0.0, 0.02};
 
 } // namespace
 

@@ -7,7 +7,7 @@
 // Sampling: per path (each ghost, and the direct path), rays start on an entrance plane in front of the
 // first surface, uniformly over a box of that plane; a coarse pilot grid first finds the part of the plane
 // whose rays survive the path (importance sampling), and the box is shrunk to it plus a margin. Each ray
-// gets one wavelength of `wavelengths` equal bins over 380-780 nm (stratified) and one direction in the sun
+// gets one wavelength of `wavelengths` (spectralSamples: each its interval's centroid, in turn) and one direction in the sun
 // disk. A ray contributes only when it passes every clear aperture and every crossing of the stop, and lands
 // on the sensor. Its weight carries the Fresnel/coating product along the path.
 // Units: the image is the sensor irradiance relative to the sun's irradiance on a plane facing the sun,
@@ -21,6 +21,7 @@
 
 #include "optics/ghosts.h"
 #include "optics/lens.h"
+#include "optics/spectrum.h"
 #include "optics/trace.h"
 
 #include <cstdint>
@@ -35,6 +36,9 @@ struct ReferenceSettings {
     long raysPerPath = 100000;
     int width = 512, height = 0;   // height 0: from the sensor's aspect ratio
     int wavelengths = 16;
+    // The wavelengths' RGB weights (spectrum.h). The intervals' by default; a comparison at the GPU's own few
+    // wavelengths takes the GPU's (flare::chooseSpectralWeighting), so that both integrate the spectrum alike.
+    SpectralWeighting weighting = SpectralWeighting::Intervals;
     double minWavelengthNm = 380.0, maxWavelengthNm = 780.0;
     std::uint64_t seed = 1;
     int threads = 0;               // 0: std::thread::hardware_concurrency()

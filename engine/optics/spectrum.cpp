@@ -22,7 +22,7 @@ std::vector<glm::dvec3> spectralRgbWeights(const std::vector<double>& wavelength
     return w;
 }
 
-SpectralSamples spectralSamples(int count, double minNm, double maxNm) {
+SpectralSamples spectralSamples(int count, SpectralWeighting weighting, double minNm, double maxNm) {
     SpectralSamples out;
     if (count < 1 || !(maxNm > minNm)) return out;
     // The spectrum in fine steps: its linear Rec.709 values and each channel's integral.
@@ -61,6 +61,28 @@ SpectralSamples spectralSamples(int count, double minNm, double maxNm) {
         out.wavelengthsNm.push_back(m > 0.0 ? moment / m : minNm + (first + 0.5) * dl);
         out.rgbWeights.push_back(weight);
         sum += weight;
+    }
+    if (weighting == SpectralWeighting::Quadratic && count > 1) {
+        // Each fine step's colour shared out by the Lagrange basis of its three nearest samples (two when there
+        // are two): the integral of the interpolant through the samples, exactly, whatever the samples' values.
+        const std::vector<double>& x = out.wavelengthsNm;
+        std::fill(out.rgbWeights.begin(), out.rgbWeights.end(), glm::dvec3(0.0));
+        for (int s = 0; s < steps; ++s) {
+            const double nm = minNm + (s + 0.5) * dl;
+            const auto nearest = std::min_element(x.begin(), x.end(), [&](double a, double b) {
+                return std::abs(nm - a) < std::abs(nm - b);
+            });
+            const int lo = count == 2 ? 0 : std::clamp(int(nearest - x.begin()) - 1, 0, count - 3);
+            const int hi = count == 2 ? 1 : lo + 2;
+            for (int k = lo; k <= hi; ++k) {
+                double basis = 1.0;
+                for (int j = lo; j <= hi; ++j)
+                    if (j != k) basis *= (nm - x[size_t(j)]) / (x[size_t(k)] - x[size_t(j)]);
+                out.rgbWeights[size_t(k)] += basis * rgb[size_t(s)];
+            }
+        }
+        sum = glm::dvec3(0.0); // the bases sum to 1 at every step: the sum is the spectrum's integral again
+        for (const glm::dvec3& w : out.rgbWeights) sum += w;
     }
     for (glm::dvec3& w : out.rgbWeights) w /= sum;
     return out;

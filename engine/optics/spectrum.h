@@ -28,10 +28,21 @@ std::vector<glm::dvec3> spectralRgbWeights(const std::vector<double>& wavelength
 // to (1, 1, 1) (white balanced to illuminant E, as spectralRgbWeights). Unlike point weights at equal bin
 // centres, every part of the spectrum counts in the channel it belongs to, so a coloured reflectance (a
 // coating) keeps more of its colour and energy with few samples. Many samples converge to the integral.
+//
+// The weights, for the same samples: Intervals, each interval's integral (the interval's throughput taken as
+// constant, its sample's); Quadratic, the integral of the piecewise-quadratic interpolant through the samples
+// (each wavelength between samples takes the Lagrange basis of its three nearest: with three samples one
+// parabola over the spectrum; two samples, a line). Quadratic integrates smooth spectra far better, such as
+// a ghost's throughput through single-layer coatings (Spectrum.QuadraticWeightsIntegrateCoatedGhosts), but
+// its weights can be negative in a channel where the intervals' are not (the middle sample's red), and a
+// spectrum with a dip in the middle (a multilayer's) can come out below zero in that channel. Which the GPU
+// ghosts use: flare::chooseSpectralWeighting.
+enum class SpectralWeighting { Intervals, Quadratic };
 struct SpectralSamples {
     std::vector<double> wavelengthsNm;
     std::vector<glm::dvec3> rgbWeights;
 };
-SpectralSamples spectralSamples(int count, double minNm = 380.0, double maxNm = 780.0);
+SpectralSamples spectralSamples(int count, SpectralWeighting weighting = SpectralWeighting::Intervals,
+                                double minNm = 380.0, double maxNm = 780.0);
 
 } // namespace fl::optics

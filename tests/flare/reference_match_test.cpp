@@ -15,7 +15,8 @@ namespace {
 
 class FlareReference : public GpuTest {};
 
-// The reference of some ghosts alone, a layer per ghost, a sun sunXDeg off the axis (a point, or a disc).
+// The reference of some ghosts alone, a layer per ghost, a sun sunXDeg off the axis (a point, or a disc), its
+// wavelengths weighted into RGB as the GPU's are.
 optics::ReferenceImage ghostReference(const optics::Lens& lens, const std::vector<optics::Ghost>& ghosts,
                                       double sunXDeg, long raysPerPath, int width, int wavelengths, uint64_t seed,
                                       double sunDiameterDeg = 0.0) {
@@ -25,6 +26,7 @@ optics::ReferenceImage ghostReference(const optics::Lens& lens, const std::vecto
     r.raysPerPath = raysPerPath;
     r.width = width;
     r.wavelengths = wavelengths;
+    r.weighting = flare::chooseSpectralWeighting(lens, wavelengths); // the GPU's, at the same wavelengths
     r.ghosts = ghosts;
     r.layerPerPath = true;
     r.includeDirect = false;

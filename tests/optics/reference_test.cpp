@@ -178,5 +178,61 @@ TEST(Spectrum, FewSamplesIntegrateColouredSpectra) {
     EXPECT_LT(worst(apply(many.wavelengthsNm, many.rgbWeights)), 0.005);
 }
 
+// The quadratic weights against the integral (0.1 nm steps) for what a ghost's throughput looks like: the
+// product of two coated surfaces' reflectances (quarter-wave MgF2 at 450 and 650 nm, and the typical
+// multilayer; glass of index 1.5 to 1.9 and that plus 0.1; incidence cosines 1, 0.8, 0.6). With the same samples
+// the quadratic weights miss the colour (L1 over the channels) by less than the intervals' in every case and by
+// under three quarters of it in sum (4.6 against 6.7 with three samples, 2.0 against 3.6 with five), and keep
+// white white. Most of the sums are the multilayer near normal incidence, whose twice-reflected light sits at
+// the ends of the spectrum: few samples miss it by 40-110% either way. The intervals serve narrow features
+// better (the 35 nm bump above: 24% against 11% with three samples), which thin films do not make.
+TEST(Spectrum, QuadraticWeightsIntegrateCoatedGhosts) {
+    for (int count = 1; count <= 16; ++count) {
+        const SpectralSamples q = spectralSamples(count, SpectralWeighting::Quadratic);
+        const SpectralSamples in = spectralSamples(count, SpectralWeighting::Intervals);
+        ASSERT_EQ(q.wavelengthsNm, in.wavelengthsNm) << count;
+        glm::dvec3 sum(0.0);
+        for (const glm::dvec3& w : q.rgbWeights) sum += w;
+        EXPECT_NEAR(sum.r, 1.0, 1e-12) << count;
+        EXPECT_NEAR(sum.g, 1.0, 1e-12) << count;
+        EXPECT_NEAR(sum.b, 1.0, 1e-12) << count;
+    }
+    for (int count : {3, 5, 7}) {
+        const SpectralSamples q = spectralSamples(count, SpectralWeighting::Quadratic);
+        const SpectralSamples in = spectralSamples(count, SpectralWeighting::Intervals);
+        double quadraticSum = 0.0, intervalsSum = 0.0;
+        for (double glass : {1.5, 1.7, 1.9})
+            for (double cosI : {1.0, 0.8, 0.6})
+                for (int coating = 0; coating < 3; ++coating) {
+                    const Coating multi = typicalMultilayerCoating(glass, true);
+                    auto reflectance = [&](double nm, double n2) {
+                        if (coating == 0) return multilayerReflectance(1.0, multi.layers, n2, cosI, nm);
+                        const double design = coating == 1 ? 450.0 : 650.0;
+                        return singleLayerReflectance(1.0, 1.38, quarterWaveThicknessNm(design, 1.38), n2, cosI, nm);
+                    };
+                    auto ghost = [&](double nm) { return reflectance(nm, glass) * reflectance(nm, glass + 0.1); };
+                    glm::dvec3 exact(0.0), white(0.0);
+                    for (double nm = 380.05; nm < 780.0; nm += 0.1) {
+                        const glm::dvec3 rgb = linearRec709FromXyz(cieXyzAt(nm));
+                        exact += ghost(nm) * rgb;
+                        white += rgb;
+                    }
+                    exact /= white;
+                    auto l1 = [&](const SpectralSamples& s) {
+                        glm::dvec3 c(0.0);
+                        for (size_t k = 0; k < s.wavelengthsNm.size(); ++k) c += ghost(s.wavelengthsNm[k]) * s.rgbWeights[k];
+                        const glm::dvec3 d = glm::abs(c - exact);
+                        return (d.r + d.g + d.b) / (exact.r + exact.g + exact.b);
+                    };
+                    const double lq = l1(q), li = l1(in);
+                    EXPECT_LT(lq, li) << count << " samples, glass " << glass << ", cos " << cosI << ", coating " << coating;
+                    quadraticSum += lq, intervalsSum += li;
+                }
+        std::printf("%d samples: colour L1 summed over 27 coated ghosts, quadratic %.2f, intervals %.2f\n", count,
+                    quadraticSum, intervalsSum);
+        EXPECT_LT(quadraticSum, 0.75 * intervalsSum) << count;
+    }
+}
+
 } // namespace
 } // namespace fl::optics
