@@ -322,14 +322,39 @@ void estimate(uint g) {
     bool onePath = K > 1u && traced && spreadKnown && frame.sharedPathPx > 0.0 && spreadPx <= frame.sharedPathPx &&
                    cellSpread <= frame.sharedPathCells && areaSpread <= frame.sharedPathArea &&
                    (frame.sharedPathFolds != 0u || !(positiveQuads && negativeQuads));
-    plans[g].paths = uvec4(onePath ? 1u : K, 0u, 0u, 0u);
+    // How the fine box moves with the sun (FlareFrame.shiftPlanBoxes). The lens is rotationally symmetric, so
+    // the ghost's passing rays lie symmetrically about the light's azimuth and their centroid on the entrance
+    // plane is a * t / |t| (t the light's tangent, a function of |t| alone): turning the light about the axis
+    // turns the centroid with it, and moving it away from the axis moves a by da / d|t|, measured here between
+    // the last two plans. The centroid is the throughput-weighted one of the middle wavelength's passing rays
+    // (it moves smoothly where the box's edges move by whole cells of this grid). Near the axis (|t| below
+    // 1e-4) the azimuth is unknown and nothing moves; where |t| did not change, the last plan's rate stays.
+    vec2 passCentroid = vec2(0.0);
+    float passWeight = 0.0;
+    for (uint j = 0u; j < G && traced; ++j)
+        for (uint i = 0u; i < G; ++i) {
+            FlareVertex v = vertices[middle + j * G + i];
+            if (!vertexPasses(v)) continue;
+            passCentroid += (pilotBox.xy + cell * vec2(float(i), float(j))) * v.stopB.z;
+            passWeight += v.stopB.z;
+        }
+    float r1 = length(frame.planTan.xy), r0 = length(frame.planTan.zw);
+    bool hasPassCentroid = passWeight > 0.0 && r1 > 1e-4;
+    float a1 = hasPassCentroid ? dot(passCentroid / passWeight, frame.planTan.xy / r1) : 0.0;
+    bool before = frame.previousPlan != 0u && plans[g].paths.y != 0u;
+    float rate = 0.0;
+    if (before && hasPassCentroid) {
+        rate = abs(r1 - r0) > 1e-5 ? (a1 - plans[g].extent.z) / (r1 - r0) : plans[g].extent.y;
+        rate = isnan(rate) || isinf(rate) ? 0.0 : clamp(rate, -1e4, 1e4);
+    }
+    plans[g].paths = uvec4(onePath ? 1u : K, hasPassCentroid ? 1u : 0u, 0u, 0u);
     plans[g].dispersion = vec4(spreadPx, min(cellSpread, 1e3), cutLoss, float(n));
     plans[g].grid = uvec4(n, 0u, 0u, 0u);
     plans[g].box = box;
     plans[g].stats = vec4(energy, peakRatio, variation, peakDisplay);
     plans[g].misc = uvec4(0u, discWhole ? 1u : 0u, 0u, level);
     plans[g].disc = hasDisc ? vec4(disc.xyz, spanPx) : vec4(0.0);
-    plans[g].extent = vec4(spanPx, 0.0, 0.0, 0.0);
+    plans[g].extent = vec4(spanPx, rate, a1, 0.0);
 }
 
 void main() {

@@ -154,9 +154,16 @@ struct FlareFrame {
     // One path only where each wavelength's rays pass over the middle one's area to within this share on the
     // estimating grid (FlareConfig::sharedPathArea).
     float sharedPathArea;
-    uint unused0, unused1, unused2;
+    // 1: a kept plan's fine boxes move with the sun (FlareConfig::shiftPlanBoxes): each ghost's box with its
+    // passing rays' centroid, turned with the light's azimuth and moved by its measured rate along the light's
+    // tangent (FlareGhostPlan.extent.yz, flare_plan.comp estimate) since the plan (planTan.xy); a new plan
+    // measures that rate against the plan before it (planTan.zw).
+    uint shiftPlanBoxes;
+    uint previousPlan;       // 1: planTan.zw is the tangent of a plan made before this one (its centroids in extent.z)
+    uint unused2;
+    vec4 planTan;            // the light's tangent (xy / z): xy of the plan the fine boxes are from, zw of the one before
 };
-FL_CHECK_SIZE(FlareFrame, 11 * 16);
+FL_CHECK_SIZE(FlareFrame, 12 * 16);
 
 // One traced grid vertex.
 struct FlareVertex {
@@ -196,10 +203,13 @@ struct FlareGhostPlan {
                              // w: the ghost's size (target pixels; the scale of its stop image); all 0 for a
                              // point sun
     vec4 extent;             // x: the ghost's size in target pixels (the larger side of its passing rays' sensor
-                             // box; 0: none passed), yzw: 0
+                             // box; 0: none passed), y: da / d|t|, how fast the radial coordinate a of its
+                             // passing rays' centroid on the entrance plane moves with the light's tangent t
+                             // (mm; from the last two plans, 0 unknown), z: a at this plan, w: 0
     vec4 pilotBox;           // the last pilot round's box (flare_plan.comp mode 0), kept for plans that reuse it
     uvec4 paths;             // x: the wavelength grids traced, K or 1 (the middle wavelength's path carries every
-                             // wavelength's throughput: FlareFrame.sharedPathPx, flare_common.h spectral[]), yzw: 0
+                             // wavelength's throughput: FlareFrame.sharedPathPx, flare_common.h spectral[]), y: 1
+                             // when extent.z holds its centroid's radial coordinate, zw: 0
     vec4 dispersion;         // from the estimating round: x the largest move of a ray's landing between a
                              // wavelength and the middle one (pixels of the splat level), y the throughput-weighted
                              // mean move of the grid quads' corners between them over the quads' size, z the

@@ -81,6 +81,15 @@ TraceJob jobOf(uint v, uint itemHint) {
         n = it.ids.z;
         first = it.ids.w;
         box = it.box;
+        // A kept plan's box moved with the sun: its centroid a t / |t| at the plan, a + da/d|t| (|t| - |t_plan|)
+        // along this frame's azimuth now (flare_plan.comp estimate).
+        vec2 t = frame.lightDirection.xy / frame.lightDirection.z, tPlan = frame.planTan.xy;
+        float r = length(t), rPlan = length(tPlan);
+        if (frame.shiftPlanBoxes != 0u && plans[job.ghost].paths.y != 0u && r > 1e-4 && rPlan > 1e-4) {
+            vec4 e = plans[job.ghost].extent; // y: da/d|t|, z: a at the plan
+            vec2 move = (e.z + e.y * (r - rPlan)) * (t / r) - e.z * (tPlan / rPlan);
+            box += vec4(move, move);
+        }
         job.exists = true;
         // The fold counts are of this trace (the area pass adds them): cleared here, not only by a new plan, so
         // that over a kept plan they do not add up from frame to frame (the splat's centre sampling reads them).

@@ -35,10 +35,13 @@ struct Preset {
 // vertices and their ghosts read as empty (the Nikon at 10 degrees lost 4.6% of its energy against 0.6% at
 // 32; docs/PERFORMANCE.md).
 // - draft, while the sun or the camera moves: 8 x 8 grids (exact coverage keeps the energy; shapes soften),
-//   coarse splat levels, the plan kept over a degree;
+//   coarse splat levels, the plan kept over a degree (its boxes following the sun: 6.78% -> 6.28% L1);
 // - default: 16 x 16 grids (with exact coverage finer grids pay little: fixed 16 against 32 at 3 wavelengths,
-//   2.97% against 2.73% L1 in the benchmark of 2026-12-15), the plan kept over half a degree (over a degree
-//   the stale entrance boxes cost 2.5 points of L1 at 10 degrees);
+//   2.97% against 2.73% L1 in the benchmark of 2026-12-15), the plan kept over a degree, its boxes following
+//   the sun (FlareConfig::shiftPlanBoxes: a plan a degree old cost 4.41% L1 with its boxes where they were,
+//   2.90% with them moved, against 2.87% for a plan half a degree old; a new plan every fifth frame instead
+//   of every third: mean 105 -> 94 ms), splat levels 24 pixels a level (32: 77 -> 70 ms a frame, 2.90% ->
+//   2.92% L1; docs/PERFORMANCE.md, 2026-12-24);
 // - quality: more wavelengths (the main accuracy knob: 16 x 16 grids at 7 wavelengths gave 1.90% L1 against
 //   2.97% at 3 on the reference of 2026-12-15), grids of 16 to 32 by deformation, finer splat levels.
 // Centre sampling in the splat (FlareConfig::centreSampling) but for the quality preset: the default's splat
@@ -69,7 +72,7 @@ struct Preset {
 // in 899 ms, four 2.28% in 707 ms, three 2.40% in 515 ms (docs/PERFORMANCE.md, 2026-12-24). The draft's splat
 // levels 8 pixels a level instead of 16: its frame 23.6 -> 21.7 ms for 6.41% -> 6.78% L1.
 constexpr Preset kDraft{0, 16, 12, 8, 8, 1.0, 8.0, true, 3.0, 4.0, 0.3, 0.0};
-constexpr Preset kDefault{0, 32, 16, 16, 16, 0.5, 32.0, true, 1.5, 4.0, 0.2, 0.02};
+constexpr Preset kDefault{0, 32, 16, 16, 16, 1.0, 24.0, true, 1.5, 4.0, 0.2, 0.02};
 constexpr Preset kQuality{5, 32, 32, 16, 32, 0.5, 48.0, false, 1.5, 0.0, 0.0, 0.02};
 
 } // namespace

@@ -569,6 +569,18 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
     f.sharedPathCells = float(config_.sharedPathCells);
     f.sharedPathFolds = config_.sharedPathFolds ? 1u : 0u;
     f.sharedPathArea = float(config_.sharedPathArea);
+    // The light's tangent of the plan the fine boxes come from (this frame's when it plans anew) and of the
+    // plan before, for the boxes' shift with the sun (FlareConfig::shiftPlanBoxes).
+    auto tangent = [](const glm::dvec3& d) { return glm::vec2(float(d.x / d.z), float(d.y / d.z)); };
+    const bool tangentKnown = active && light.z > 0.05 && (!keepPlan || planKey_.light.z > 0.05);
+    f.shiftPlanBoxes = config_.shiftPlanBoxes && tangentKnown ? 1u : 0u;
+    if (f.shiftPlanBoxes != 0u) {
+        const bool previous = !keepPlan && sameSetting(key, planKey_) && planKey_.light.z > 0.05;
+        const glm::vec2 planTan = tangent(keepPlan ? planKey_.light : light);
+        const glm::vec2 before = previous ? tangent(planKey_.light) : planTan;
+        f.planTan = glm::vec4(planTan, before);
+        f.previousPlan = previous ? 1u : 0u;
+    }
     f.soloGhost = in.soloGhost >= 0 ? uint32_t(in.soloGhost) : 0xffffffffu;
     f.maxAdaptiveGrid = uint32_t(config_.maxAdaptiveGrid);
     f.sunActive = active ? 1u : 0u;

@@ -100,6 +100,9 @@ struct FlareConfig {
     // ghost 6,5 at 40 degrees, its landings within 0.6 pixels: red +12.5%, blue -10.8%, the sum +8.6% with the
     // auto coatings).
     double sharedPathArea = 0.03;
+    // A kept plan's fine boxes follow the sun: each ghost's box moved by how far its passing rays' centroid on
+    // the entrance plane moved per unit of the light's tangent between its last two plans (flare_plan.comp).
+    bool shiftPlanBoxes = true;
     bool reuseImage = true;
 };
 

@@ -11,6 +11,7 @@
 #include "flare/flare_quality.h"
 
 #include <cmath>
+#include <numbers>
 
 namespace fl::test {
 namespace {
@@ -75,12 +76,15 @@ TEST_F(FlareReuse, PlanKeptWithinTheAngle) {
     every.init(ctx, lens, fresh);
     const glm::dvec3 light = flare::lightFromSunAngles(10.0, 0.0);
     const glm::dvec3 scale(40.0);
+    // Two plans, as a moving sun makes them (the second measures how the boxes move with the sun).
+    flare::renderSensorImage(ctx, kept, flare::tiltLightDirection(light, -1.2 * config.replanDeg), 96, 0, -1, scale);
     flare::renderSensorImage(ctx, kept, light, 96, 0, -1, scale);
+    EXPECT_EQ(kept.reuseStats().plansMade, 2u);
     // The sun turned by just under the re-plan angle: the plan kept, the rays traced again.
     const glm::dvec3 turned = flare::tiltLightDirection(light, 0.99 * config.replanDeg);
     const flare::SensorImage reused = flare::renderSensorImage(ctx, kept, turned, 96, 0, -1, scale);
-    EXPECT_EQ(kept.reuseStats().plansMade, 1u);
-    EXPECT_EQ(kept.reuseStats().traces, 2u);
+    EXPECT_EQ(kept.reuseStats().plansMade, 2u);
+    EXPECT_EQ(kept.reuseStats().traces, 3u);
     const flare::SensorImage planned = flare::renderSensorImage(ctx, every, turned, 96, 0, -1, scale);
     const double l1 = relativeL1(reused, planned), energy = channelSum(reused) / channelSum(planned) - 1.0;
     std::printf("plan kept over %.2f deg: L1 %.3f%%, energy %+.3f%% against a fresh plan\n", 0.99 * config.replanDeg,
@@ -89,9 +93,51 @@ TEST_F(FlareReuse, PlanKeptWithinTheAngle) {
     EXPECT_LT(std::abs(energy), 0.01);
     // Past the angle (from where the plan was made): a new plan.
     flare::renderSensorImage(ctx, kept, flare::tiltLightDirection(light, 1.5 * config.replanDeg), 96, 0, -1, scale);
-    EXPECT_EQ(kept.reuseStats().plansMade, 2u);
+    EXPECT_EQ(kept.reuseStats().plansMade, 3u);
     kept.destroy();
     every.destroy();
+}
+
+// A kept plan's boxes follow the sun (FlareConfig::shiftPlanBoxes): a degree away from the axis, and turned
+// about the axis by 6 degrees of azimuth (a degree of arc at 10 degrees off the axis), the kept plan's image
+// against a fresh plan's is within a third of the error of the same plan with its boxes where they were, and
+// within 2% L1.
+TEST_F(FlareReuse, KeptBoxesFollowTheSun) {
+    const optics::Lens lens = repoLens("lenses/nikon-28-75mm.lens");
+    flare::FlareConfig config = flare::withFlareQuality(sensorConfig(0, 3), flare::FlareQuality::Default);
+    config.replanDeg = 1.2;
+    flare::FlareConfig still = config, fresh = config;
+    still.shiftPlanBoxes = false;
+    fresh.replanDeg = fresh.pilotReuseDeg = 0.0;
+    const glm::dvec3 light = flare::lightFromSunAngles(10.0, 0.0);
+    const glm::dvec3 scale(40.0);
+    const double azimuth = 6.0 * std::numbers::pi / 180.0;
+    const glm::dvec3 away = flare::tiltLightDirection(light, 1.0);
+    const glm::dvec3 around(light.x * std::cos(azimuth) - light.y * std::sin(azimuth),
+                            light.x * std::sin(azimuth) + light.y * std::cos(azimuth), light.z);
+    for (int which = 0; which < 2; ++which) {
+        const glm::dvec3 turned = which == 0 ? away : around;
+        double l1[2] = {0.0, 0.0};
+        flare::FlareRenderer every;
+        every.init(ctx, lens, fresh);
+        const flare::SensorImage planned = flare::renderSensorImage(ctx, every, turned, 96, 0, -1, scale);
+        every.destroy();
+        for (int shifted = 0; shifted < 2; ++shifted) {
+            flare::FlareRenderer kept;
+            kept.init(ctx, lens, shifted ? config : still);
+            flare::renderSensorImage(ctx, kept, flare::tiltLightDirection(light, -1.5), 96, 0, -1, scale);
+            flare::renderSensorImage(ctx, kept, light, 96, 0, -1, scale);
+            const flare::SensorImage reused = flare::renderSensorImage(ctx, kept, turned, 96, 0, -1, scale);
+            EXPECT_EQ(kept.reuseStats().plansMade, 2u);
+            kept.destroy();
+            l1[shifted] = relativeL1(reused, planned);
+        }
+        std::printf("%s: the kept plan's L1 against a fresh plan %.3f%% with its boxes where they were, %.3f%% moved\n",
+                    which == 0 ? "a degree away from the axis" : "6 degrees about the axis", 100.0 * l1[0],
+                    100.0 * l1[1]);
+        EXPECT_LT(l1[1], l1[0] / 3.0);
+        EXPECT_LT(l1[1], 0.02);
+    }
 }
 
 // The coarse splat levels' colour images are made for the largest target yet: a smaller target after a larger
@@ -147,9 +193,9 @@ TEST_F(FlareReuse, PilotBoxesReusedWithinTheirAngle) {
         EXPECT_LT(l1, 0.02);
         EXPECT_LT(std::abs(energy), 0.01);
     }
-    // Past the angle (from the last pilot): the pilot traced again.
+    // Past the angle from the last pilot (and past the re-plan angle from the last plan): the pilot traced again.
     const uint64_t pilots = reusing.reuseStats().pilots;
-    flare::renderSensorImage(ctx, reusing, flare::lightFromSunAngles(25.0 + 1.5 * config.pilotReuseDeg, 0.0), 96, 0, -1, scale);
+    flare::renderSensorImage(ctx, reusing, flare::lightFromSunAngles(25.0 + 2.0 * config.pilotReuseDeg, 0.0), 96, 0, -1, scale);
     EXPECT_EQ(reusing.reuseStats().pilots, pilots + 1);
     reusing.destroy();
     every.destroy();
