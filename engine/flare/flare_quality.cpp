@@ -35,7 +35,9 @@ struct Preset {
 // vertices and their ghosts read as empty (the Nikon at 10 degrees lost 4.6% of its energy against 0.6% at
 // 32; docs/PERFORMANCE.md).
 // - draft, while the sun or the camera moves: 8 x 8 grids (exact coverage keeps the energy; shapes soften),
-//   coarse splat levels, the plan kept over a degree (its boxes following the sun: 6.78% -> 6.28% L1);
+//   coarse splat levels, the plan kept over 1.5 degrees, its boxes following the sun (kept over a degree:
+//   6.78% -> 6.28% L1 with the boxes moved; over 1.5 degrees 7.05%, 9.15% with them where they were; a new
+//   plan every seventh frame instead of every fifth: mean 26.2-26.4 -> 23.9 ms);
 // - default: 16 x 16 grids (with exact coverage finer grids pay little: fixed 16 against 32 at 3 wavelengths,
 //   2.97% against 2.73% L1 in the benchmark of 2026-12-15), the plan kept over a degree, its boxes following
 //   the sun (FlareConfig::shiftPlanBoxes: a plan a degree old cost 4.41% L1 with its boxes where they were,
@@ -71,7 +73,7 @@ struct Preset {
 // (optics::SpectralWeighting::Quadratic): on the Nikon at 10 degrees seven gave 2.26% L1 in 1310 ms, five 2.26%
 // in 899 ms, four 2.28% in 707 ms, three 2.40% in 515 ms (docs/PERFORMANCE.md, 2026-12-24). The draft's splat
 // levels 8 pixels a level instead of 16: its frame 23.6 -> 21.7 ms for 6.41% -> 6.78% L1.
-constexpr Preset kDraft{0, 16, 12, 8, 8, 1.0, 8.0, true, 3.0, 4.0, 0.3, 0.0};
+constexpr Preset kDraft{0, 16, 12, 8, 8, 1.5, 8.0, true, 3.0, 4.0, 0.3, 0.0};
 constexpr Preset kDefault{0, 32, 16, 16, 16, 1.0, 24.0, true, 1.5, 4.0, 0.2, 0.02};
 constexpr Preset kQuality{5, 32, 32, 16, 32, 0.5, 48.0, false, 1.5, 0.0, 0.0, 0.02};
 
