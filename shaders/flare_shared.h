@@ -159,9 +159,11 @@ struct FlareFrame {
     // tangent (FlareGhostPlan.extent.yz, flare_plan.comp estimate) since the plan (planTan.xy); a new plan
     // measures that rate against the plan before it (planTan.zw).
     uint shiftPlanBoxes;
-    uint previousPlan;       // 1: planTan.zw is the tangent of a plan made before this one (its centroids in extent.z)
+    uint previousPlan;       // 1: planTan.zw is the tangent of a plan made before this one (its centroids in
+                             // FlareGhostPlan.extent.z)
     uint unused2;
-    vec4 planTan;            // the light's tangent (xy / z): xy of the plan the fine boxes are from, zw of the one before
+    vec4 planTan;            // the light's tangent (xy / z): xy of the plan the fine boxes are from, zw of the
+                             // plan before it
 };
 FL_CHECK_SIZE(FlareFrame, 12 * 16);
 

@@ -119,7 +119,8 @@ LensUpload buildLensUpload(const optics::Lens& lens, const std::vector<optics::G
         setExtendedTerms(s, g);
         up.surfaces.push_back(g);
     }
-    const optics::SpectralSamples spectrum = optics::spectralSamples(wavelengths, chooseSpectralWeighting(lens, wavelengths));
+    const optics::SpectralSamples spectrum =
+        optics::spectralSamples(wavelengths, chooseSpectralWeighting(lens, wavelengths));
     up.wavelengthsNm = spectrum.wavelengthsNm;
     const std::vector<glm::dvec3>& weights = spectrum.rgbWeights;
     constexpr int kSamples = FL_FLARE_REFLECTANCE_SAMPLES;

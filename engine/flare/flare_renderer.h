@@ -100,8 +100,9 @@ struct FlareConfig {
     // ghost 6,5 at 40 degrees, its landings within 0.6 pixels: red +12.5%, blue -10.8%, the sum +8.6% with the
     // auto coatings).
     double sharedPathArea = 0.03;
-    // A kept plan's fine boxes follow the sun: each ghost's box moved by how far its passing rays' centroid on
-    // the entrance plane moved per unit of the light's tangent between its last two plans (flare_plan.comp).
+    // A kept plan's fine boxes follow the sun: each ghost's box turned with the light's azimuth and moved with
+    // its distance from the axis at the rate its passing rays' centroid on the entrance plane moved between
+    // the last two plans (flare_plan.comp estimate; docs/FLARE.md, "Reuse across frames").
     bool shiftPlanBoxes = true;
     bool reuseImage = true;
 };

@@ -167,7 +167,8 @@ ReferenceImage renderGhostReference(const Lens& lens, const ReferenceSettings& c
     Setup s;
     s.lens = &lens;
     s.settings = &cfg;
-    const SpectralSamples spectrum = spectralSamples(cfg.wavelengths, cfg.weighting, cfg.minWavelengthNm, cfg.maxWavelengthNm);
+    const SpectralSamples spectrum =
+        spectralSamples(cfg.wavelengths, cfg.weighting, cfg.minWavelengthNm, cfg.maxWavelengthNm);
     for (double l : spectrum.wavelengthsNm) s.contexts.push_back(makeTraceContext(lens, l, cfg.aperture));
     s.rgbWeights = spectrum.rgbWeights;
     s.sunCentre = sunLightDirection(cfg.sunXDeg, cfg.sunYDeg);

@@ -7,9 +7,9 @@
 // Sampling: per path (each ghost, and the direct path), rays start on an entrance plane in front of the
 // first surface, uniformly over a box of that plane; a coarse pilot grid first finds the part of the plane
 // whose rays survive the path (importance sampling), and the box is shrunk to it plus a margin. Each ray
-// gets one wavelength of `wavelengths` (spectralSamples: each its interval's centroid, in turn) and one direction in the sun
-// disk. A ray contributes only when it passes every clear aperture and every crossing of the stop, and lands
-// on the sensor. Its weight carries the Fresnel/coating product along the path.
+// gets one wavelength of `wavelengths` (spectralSamples: each its interval's centroid, in turn) and one
+// direction in the sun disk. A ray contributes only when it passes every clear aperture and every crossing
+// of the stop, and lands on the sensor. Its weight carries the Fresnel/coating product along the path.
 // Units: the image is the sensor irradiance relative to the sun's irradiance on a plane facing the sun,
 // in front of the lens (an irradiance ratio, per RGB channel with spectralRgbWeights: white balanced to
 // illuminant E, so a flat spectrum through a grey path gives equal channels). Power values are the power

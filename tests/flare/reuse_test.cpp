@@ -195,7 +195,8 @@ TEST_F(FlareReuse, PilotBoxesReusedWithinTheirAngle) {
     }
     // Past the angle from the last pilot (and past the re-plan angle from the last plan): the pilot traced again.
     const uint64_t pilots = reusing.reuseStats().pilots;
-    flare::renderSensorImage(ctx, reusing, flare::lightFromSunAngles(25.0 + 2.0 * config.pilotReuseDeg, 0.0), 96, 0, -1, scale);
+    flare::renderSensorImage(ctx, reusing, flare::lightFromSunAngles(25.0 + 2.0 * config.pilotReuseDeg, 0.0), 96, 0,
+                             -1, scale);
     EXPECT_EQ(reusing.reuseStats().pilots, pilots + 1);
     reusing.destroy();
     every.destroy();
