@@ -174,6 +174,8 @@ void estimate(uint g) {
     // wavelength, and the wavelengths' caustics side by side soften its peak as one path would not.
     bool positiveQuads = false, negativeQuads = false;
     uint middle = coarseBase(g, K / 2u);
+    vec2 passCentroid = vec2(0.0);
+    float passWeight = 0.0;
     // The vertices that pass, per wavelength: where the wavelengths are cut apart at the apertures (one passes
     // where another is vignetted), one path would give every wavelength the middle one's area.
     float passing[FL_FLARE_MAX_WAVELENGTHS];
@@ -190,6 +192,10 @@ void estimate(uint g) {
                     vec2 e = pilotBox.xy + cell * vec2(float(i), float(j));
                     lo = min(lo, e);
                     hi = max(hi, e);
+                    if (w == K / 2u) { // the passing rays' centroid (the box's move with the sun, below)
+                        passCentroid += e * v.stopB.z;
+                        passWeight += v.stopB.z;
+                    }
                     sensorLo = min(sensorLo, v.sensor.xy);
                     sensorHi = max(sensorHi, v.sensor.xy);
                     FlareVertex m = vertices[middle + j * G + i];
@@ -327,17 +333,9 @@ void estimate(uint g) {
     // plane is a * t / |t| (t the light's tangent, a function of |t| alone): turning the light about the axis
     // turns the centroid with it, and moving it away from the axis moves a by da / d|t|, measured here between
     // the last two plans. The centroid is the throughput-weighted one of the middle wavelength's passing rays
-    // (it moves smoothly where the box's edges move by whole cells of this grid). Near the axis (|t| below
-    // 1e-4) the azimuth is unknown and nothing moves; where |t| did not change, the last plan's rate stays.
-    vec2 passCentroid = vec2(0.0);
-    float passWeight = 0.0;
-    for (uint j = 0u; j < G && traced; ++j)
-        for (uint i = 0u; i < G; ++i) {
-            FlareVertex v = vertices[middle + j * G + i];
-            if (!vertexPasses(v)) continue;
-            passCentroid += (pilotBox.xy + cell * vec2(float(i), float(j))) * v.stopB.z;
-            passWeight += v.stopB.z;
-        }
+    // (it moves smoothly where the box's edges move by whole cells of this grid; summed in the loop above).
+    // Near the axis (|t| below 1e-4) the azimuth is unknown and nothing moves; where |t| did not change, the
+    // last plan's rate stays.
     float r1 = length(frame.planTan.xy), r0 = length(frame.planTan.zw);
     bool hasPassCentroid = passWeight > 0.0 && r1 > 1e-4;
     float a1 = hasPassCentroid ? dot(passCentroid / passWeight, frame.planTan.xy / r1) : 0.0;

@@ -63,9 +63,9 @@ void transitionImage(VkCommandBuffer cmd, VkImage image, VkImageLayout from, VkI
 void beginColorRendering(VkCommandBuffer cmd, VkImageView view, VkExtent2D extent,
                          VkAttachmentLoadOp load = VK_ATTACHMENT_LOAD_OP_LOAD);
 
-// Copies a 2D colour image (in `layout`, which it keeps) to host memory, tightly packed.
 // Records a copy of the colour image (in `layout`, and left in it) into `buffer`, tightly packed.
 void recordImageToBuffer(VkCommandBuffer cmd, VkImage image, VkImageLayout layout, VkExtent2D extent, VkBuffer buffer);
+// Copies a 2D colour image (in `layout`, which it keeps) to host memory, tightly packed.
 std::vector<uint8_t> readbackImage(const Context& ctx, VkImage image, VkImageLayout layout, VkExtent2D extent,
                                    uint32_t bytesPerPixel);
 
