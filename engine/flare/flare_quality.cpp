@@ -45,9 +45,10 @@ struct Preset {
 //   of every third: mean 105 -> 94 ms), splat levels 24 pixels a level (32: 77 -> 70 ms a frame, 2.90% ->
 //   2.92% L1; docs/PERFORMANCE.md, 2026-12-24);
 // - quality: more wavelengths (the main accuracy knob: 16 x 16 grids at 7 wavelengths gave 1.90% L1 against
-//   2.97% at 3 on the reference of 2026-12-15), grids of 16 to 32 by deformation, finer splat levels.
-// Centre sampling in the splat (FlareConfig::centreSampling) but for the quality preset: the default's splat
-// 182 -> 125 ms for 3.72% -> 3.77% L1, the quality's 2.37% -> 2.49% (docs/PERFORMANCE.md, 2026-12-18).
+//   2.97% at 3 on the reference of 2026-12-15), grids of 16 to 24 by deformation, finer splat levels.
+// Centre sampling in the splat (FlareConfig::centreSampling), in the quality preset too since 2026-12-24 (below):
+// the default's splat 182 -> 125 ms for 3.72% -> 3.77% L1, the quality's 2.37% -> 2.49% (docs/PERFORMANCE.md,
+// 2026-12-18).
 // The estimating round over each pilot box on 16 x 16 grids but for the quality preset: a re-planned default
 // frame's coarse pass 534 -> 226 ms, 3.54% -> 3.72% L1 (docs/PERFORMANCE.md, 2026-12-18).
 // The draft's on 12 x 12: its coarse pass 74 -> 42 ms, the viewer's sun turned by 1-degree keys 208 -> 188-191
@@ -73,9 +74,15 @@ struct Preset {
 // (optics::SpectralWeighting::Quadratic): on the Nikon at 10 degrees seven gave 2.26% L1 in 1310 ms, five 2.26%
 // in 899 ms, four 2.28% in 707 ms, three 2.40% in 515 ms (docs/PERFORMANCE.md, 2026-12-24). The draft's splat
 // levels 8 pixels a level instead of 16: its frame 23.6 -> 21.7 ms for 6.41% -> 6.78% L1.
+// Against a reference of four times the rays (noise 0.92% L1 instead of 1.88%), which can tell the quality
+// preset's error from the reference's own, the quality preset is four wavelengths, centre sampling, grids of
+// 16 to 24, splat levels of 32 pixels and a plan kept over a degree with its boxes following the sun: 1.62% L1
+// in 375 ms a frame, where five wavelengths, the exact clip, grids up to 32 and levels of 48 pixels gave 1.34%
+// in 1053 ms; each of those knobs on its own (three wavelengths 1.57% -> 1.75% for 563 -> 450 ms with centre
+// sampling; grids up to 24 1.75% -> 1.80% for 423 -> 314 ms) in docs/PERFORMANCE.md, 2026-12-24 evening.
 constexpr Preset kDraft{0, 16, 12, 8, 8, 1.5, 8.0, true, 3.0, 4.0, 0.3, 0.0};
 constexpr Preset kDefault{0, 32, 16, 16, 16, 1.0, 24.0, true, 1.5, 4.0, 0.2, 0.02};
-constexpr Preset kQuality{5, 32, 32, 16, 32, 0.5, 48.0, false, 1.5, 0.0, 0.0, 0.02};
+constexpr Preset kQuality{4, 32, 32, 16, 24, 1.0, 32.0, true, 1.5, 0.0, 0.0, 0.02};
 
 } // namespace
 
