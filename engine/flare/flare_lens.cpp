@@ -26,6 +26,10 @@ optics::SpectralWeighting chooseSpectralWeighting(const optics::Lens& lens, int 
     return optics::SpectralWeighting::Quadratic;
 }
 
+optics::SpectralSamples ghostSpectralSamples(const optics::Lens& lens, int wavelengths) {
+    return optics::spectralSamples(wavelengths, chooseSpectralWeighting(lens, wavelengths));
+}
+
 int chooseWavelengthCount(const optics::Lens& lens, int requested) {
     if (requested > 0) return requested;
     return lens.hasDispersionData() || lensHasCoatings(lens) ? 3 : 1;
@@ -119,8 +123,7 @@ LensUpload buildLensUpload(const optics::Lens& lens, const std::vector<optics::G
         setExtendedTerms(s, g);
         up.surfaces.push_back(g);
     }
-    const optics::SpectralSamples spectrum =
-        optics::spectralSamples(wavelengths, chooseSpectralWeighting(lens, wavelengths));
+    const optics::SpectralSamples spectrum = ghostSpectralSamples(lens, wavelengths);
     up.wavelengthsNm = spectrum.wavelengthsNm;
     const std::vector<glm::dvec3>& weights = spectrum.rgbWeights;
     constexpr int kSamples = FL_FLARE_REFLECTANCE_SAMPLES;

@@ -26,6 +26,8 @@ bool lensHasCoatings(const optics::Lens& lens);
 // channel below zero (the fisheye's ghost 6,5 at 40 degrees: green -111%); past 7 samples the intervals are
 // within 1% and the quadratic weights grow uneven at the spectrum's ends (docs/PERFORMANCE.md, 2026-12-24).
 optics::SpectralWeighting chooseSpectralWeighting(const optics::Lens& lens, int wavelengths);
+// The GPU ghosts' wavelengths and their RGB weights (optics::spectralSamples under chooseSpectralWeighting).
+optics::SpectralSamples ghostSpectralSamples(const optics::Lens& lens, int wavelengths);
 
 // The lens with its stop opened or closed to the f-number (the stop's semi-aperture scales with
 // nominal / requested; the paraxial f-number is inversely proportional to it). fNumber 0: unchanged.

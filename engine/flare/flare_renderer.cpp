@@ -572,10 +572,11 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
     // The light's tangent of the plan the fine boxes come from (this frame's when it plans anew) and of the
     // plan before, for the boxes' shift with the sun (FlareConfig::shiftPlanBoxes).
     auto tangent = [](const glm::dvec3& d) { return glm::vec2(float(d.x / d.z), float(d.y / d.z)); };
-    const bool tangentKnown = active && light.z > 0.05 && (!keepPlan || planKey_.light.z > 0.05);
+    const bool planTangentKnown = planKey_.light.z > 0.05; // the last plan's light (well in front of the lens)
+    const bool tangentKnown = active && light.z > 0.05 && (!keepPlan || planTangentKnown);
     f.shiftPlanBoxes = config_.shiftPlanBoxes && tangentKnown ? 1u : 0u;
     if (f.shiftPlanBoxes != 0u) {
-        const bool previous = !keepPlan && sameSetting(key, planKey_) && planKey_.light.z > 0.05;
+        const bool previous = !keepPlan && sameSetting(key, planKey_) && planTangentKnown;
         const glm::vec2 planTan = tangent(keepPlan ? planKey_.light : light);
         const glm::vec2 before = previous ? tangent(planKey_.light) : planTan;
         f.planTan = glm::vec4(planTan, before);

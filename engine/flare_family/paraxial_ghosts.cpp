@@ -68,9 +68,8 @@ PathResult trace(const optics::Lens& lens, const std::vector<optics::PathStep>& 
 
 ParaxialGhostSet paraxialGhosts(const optics::Lens& lens, int wavelengths, const std::vector<optics::Ghost>& list) {
     ParaxialGhostSet set;
-    const int count = flare::chooseWavelengthCount(lens, wavelengths);
     const optics::SpectralSamples spectrum =
-        optics::spectralSamples(count, flare::chooseSpectralWeighting(lens, count));
+        flare::ghostSpectralSamples(lens, flare::chooseWavelengthCount(lens, wavelengths));
     set.wavelengthsNm = spectrum.wavelengthsNm;
     set.weights = spectrum.rgbWeights;
     const int stop = lens.stopIndex();

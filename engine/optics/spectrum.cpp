@@ -45,7 +45,6 @@ SpectralSamples spectralSamples(int count, SpectralWeighting weighting, double m
     }
     int i = 0;
     double cumulative = 0.0;
-    glm::dvec3 sum(0.0);
     for (int k = 0; k < count; ++k) {
         const double target = massTotal * (k + 1) / count;
         glm::dvec3 weight(0.0);
@@ -60,7 +59,6 @@ SpectralSamples spectralSamples(int count, SpectralWeighting weighting, double m
         }
         out.wavelengthsNm.push_back(m > 0.0 ? moment / m : minNm + (first + 0.5) * dl);
         out.rgbWeights.push_back(weight);
-        sum += weight;
     }
     if (weighting == SpectralWeighting::Quadratic && count > 1) {
         // Each fine step's colour shared out by the Lagrange basis of its three nearest samples (two when there
@@ -81,10 +79,10 @@ SpectralSamples spectralSamples(int count, SpectralWeighting weighting, double m
                 out.rgbWeights[size_t(k)] += basis * rgb[size_t(s)];
             }
         }
-        sum = glm::dvec3(0.0); // the bases sum to 1 at every step: the sum is the spectrum's integral again
-        for (const glm::dvec3& w : out.rgbWeights) sum += w;
     }
-    for (glm::dvec3& w : out.rgbWeights) w /= sum;
+    // Either way each fine step's colour is shared out whole (the intervals hold every step once; the bases sum
+    // to 1 at every step), so the weights sum to the spectrum's integral: normalised by it, to (1, 1, 1).
+    for (glm::dvec3& w : out.rgbWeights) w /= total;
     return out;
 }
 
