@@ -61,11 +61,6 @@ using uint = uint32_t;
 // The longest half-axis the splat draws, in pixels of the ghost's level (a longer ellipse is shrunk to it, so a
 // triangle's work stays bounded; the plan's levels reach 8 target pixels a pixel, so 384 target pixels).
 #define FL_FLARE_DISC_MAX_PX 48.0
-// Centre sampling in the splat (flare_splat.comp): a ghost whose fine-grid cells are at least
-// FL_FLARE_CENTRE_CELL_PX pixels of its splat level across (its size over the grid's cells) and whose bundle does
-// not fold lights each pixel by the irradiance at the pixel's centre; the others (small, focused or folded
-// bundles, where a triangle may be narrower than a pixel) clip each triangle to its pixels exactly.
-#define FL_FLARE_CENTRE_CELL_PX 1.0
 #define FL_FLARE_LEVEL_SIZE(n, l) (((n) + (1u << (l)) - 1u) >> (l))
 
 #define FL_SURFACE_SPHERICAL 0
@@ -139,7 +134,7 @@ struct FlareFrame {
     float pixelAreaMm2;      // sensor area of one target pixel
     float sunRadiusRad;      // angular radius of the sun's disc (0: a point)
     uint estimateGrid;       // the estimating round's grid over each pilot box (<= pilotGrid)
-    uint centreSampling;     // 1: the splat may sample pixel centres (FL_FLARE_CENTRE_CELL_PX)
+    uint centreSampling;     // 1: the splat may sample pixel centres (centreCellPx)
     // One path for every wavelength of a ghost whose dispersion is this small (FlareConfig::sharedPathPx,
     // sharedPathCells): the largest move of a ray's landing between a wavelength and the middle one, in pixels
     // of the ghost's splat level (0: off), and the mean move of the grid quads' corners over the quads' size.
@@ -161,7 +156,11 @@ struct FlareFrame {
     uint shiftPlanBoxes;
     uint previousPlan;       // 1: planTan.zw is the tangent of a plan made before this one (its centroids in
                              // FlareGhostPlan.extent.z)
-    uint unused2;
+    // Centre sampling in the splat (flare_splat.comp, FlareConfig::centreCellPx): a ghost whose fine-grid cells
+    // are at least this many pixels of its splat level across (its size over the grid's cells) and whose bundle
+    // does not fold lights each pixel by the irradiance at the pixel's centre; the others (small, focused or
+    // folded bundles, where a triangle may be narrower than a pixel) clip each triangle to its pixels exactly.
+    float centreCellPx;
     vec4 planTan;            // the light's tangent (xy / z): xy of the plan the fine boxes are from, zw of the
                              // plan before it
 };

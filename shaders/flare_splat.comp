@@ -6,7 +6,7 @@
 // fast path, the others the closed-form clip), times the cuts at the centroid of that part. The cuts are
 // classified per triangle first: a triangle wholly inside the clear apertures and the stop needs no cut per
 // pixel, one wholly outside lands nowhere. A triangle far below a pixel gives its flux to its centroid's pixel.
-// A ghost whose grid cells span FL_FLARE_CENTRE_CELL_PX pixels or more and whose bundle does not fold samples
+// A ghost whose grid cells span FlareFrame.centreCellPx pixels or more and whose bundle does not fold samples
 // pixel centres instead of clipping: each pixel whose centre a triangle holds takes the triangle's irradiance
 // there over one pixel (nearly every pixel these few-pixel triangles touch is an edge pixel, which the exact
 // clip made the splat's main cost).
@@ -330,7 +330,7 @@ void main() {
     gOnePath = plan.paths.x < kWavelengths; // every plane, by the triangle's ratios (splatTriangle)
     if (!gOnePath) gPlane += it.ids.y * gPlaneWords;
     gThrice = ghosts[it.ids.x].ids.z != 0u;
-    gCentre = frame.centreSampling != 0u && plan.extent.x / float(1u << gLevel) / float(n - 1u) >= FL_FLARE_CENTRE_CELL_PX &&
+    gCentre = frame.centreSampling != 0u && plan.extent.x / float(1u << gLevel) / float(n - 1u) >= frame.centreCellPx &&
               plan.grid.w == 0u;
     vec4 disc = plan.disc / vec4(vec3(float(1u << (2u * gLevel))), float(1u << gLevel));
     gDisc = kSunDisc && disc.x + disc.z > 0.0;

@@ -27,7 +27,7 @@ struct Preset {
     int wavelengths, coarseGrid, estimateGrid, minAdaptiveGrid, maxAdaptiveGrid;
     double replanDeg, splatLevelSpanPx;
     bool centreSampling;
-    double pilotReuseDeg, sharedPathPx, sharedPathCells, cutLossBudget;
+    double pilotReuseDeg, sharedPathPx, sharedPathCells, cutLossBudget, centreCellPx;
 };
 
 // Where the lens disperses, 3 wavelengths at least: 1 misses most of the colour (23% L1 on the Nikon at 10
@@ -80,9 +80,14 @@ struct Preset {
 // in 375 ms a frame, where five wavelengths, the exact clip, grids up to 32 and levels of 48 pixels gave 1.34%
 // in 1053 ms; each of those knobs on its own (three wavelengths 1.57% -> 1.75% for 563 -> 450 ms with centre
 // sampling; grids up to 24 1.75% -> 1.80% for 423 -> 314 ms) in docs/PERFORMANCE.md, 2026-12-24 evening.
-constexpr Preset kDraft{0, 16, 12, 8, 8, 1.5, 8.0, true, 3.0, 4.0, 0.3, 0.0};
-constexpr Preset kDefault{0, 32, 16, 16, 16, 1.0, 24.0, true, 1.5, 4.0, 0.2, 0.02};
-constexpr Preset kQuality{4, 32, 32, 16, 24, 1.0, 32.0, true, 1.5, 0.0, 0.0, 0.02};
+// The draft samples the pixel centres of every ghost whose bundle does not fold (FlareConfig::centreCellPx 0),
+// the small ones too, whose cells are under a pixel of their level (the others keep the exact clip there): on the
+// Nikon at 10 degrees 6.85% -> 7.10% L1 for a frame of 23.7-24.8 -> 20.8-21.3 ms median, 26.6-27.2 -> 24.0 ms
+// mean (three A/B rounds; the Canon 200mm at 5 degrees 6.89% either way, the fisheye at 20 degrees 20.6% ->
+// 20.7%; docs/PERFORMANCE.md, 2026-12-24 night).
+constexpr Preset kDraft{0, 16, 12, 8, 8, 1.5, 8.0, true, 3.0, 4.0, 0.3, 0.0, 0.0};
+constexpr Preset kDefault{0, 32, 16, 16, 16, 1.0, 24.0, true, 1.5, 4.0, 0.2, 0.02, 1.0};
+constexpr Preset kQuality{4, 32, 32, 16, 24, 1.0, 32.0, true, 1.5, 0.0, 0.0, 0.02, 1.0};
 
 } // namespace
 
@@ -97,6 +102,7 @@ FlareConfig withFlareQuality(FlareConfig c, FlareQuality q) {
     c.pilotReuseDeg = p.pilotReuseDeg;
     c.splatLevelSpanPx = p.splatLevelSpanPx;
     c.centreSampling = p.centreSampling;
+    c.centreCellPx = p.centreCellPx;
     c.sharedPathPx = p.sharedPathPx;
     c.sharedPathCells = p.sharedPathCells;
     c.cutLossBudget = p.cutLossBudget;

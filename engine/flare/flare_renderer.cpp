@@ -110,6 +110,7 @@ void FlareRenderer::init(const gpu::Context& ctx, const optics::Lens& lens, cons
         throwUserError("the grid factor at the cuts must be 1..16 and its reserve >= 0");
     if (!(config.cullThreshold < 1e6)) throwUserError("--cull-threshold must be a finite number");
     if (!(config.splatLevelSpanPx >= 0.0 && config.splatLevelSpanPx < 1e6)) throwUserError("the splat level span must be >= 0");
+    if (!(config.centreCellPx >= 0.0 && config.centreCellPx < 1e6)) throwUserError("the centre-sampling cell must be >= 0 pixels");
     if (!(config.replanDeg >= 0.0 && config.replanDeg <= 45.0)) throwUserError("the re-plan angle must be 0..45 degrees");
     if (!(config.pilotReuseDeg >= 0.0 && config.pilotReuseDeg <= 45.0))
         throwUserError("the pilot reuse angle must be 0..45 degrees");
@@ -565,6 +566,7 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
     f.sunRadiusRad = float(sunRadiusRad);
     f.estimateGrid = uint32_t(config_.estimateGrid > 0 ? config_.estimateGrid : config_.coarseGrid);
     f.centreSampling = config_.centreSampling ? 1u : 0u;
+    f.centreCellPx = float(config_.centreCellPx);
     f.sharedPathPx = float(config_.sharedPathPx);
     f.sharedPathCells = float(config_.sharedPathCells);
     f.sharedPathFolds = config_.sharedPathFolds ? 1u : 0u;

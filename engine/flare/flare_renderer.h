@@ -63,9 +63,12 @@ struct FlareConfig {
     VkFormat targetFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
     int apertureTextureSize = 512;
     bool splat = true;            // beauty through the splat pass (false: the triangle raster; same image)
-    // The splat samples pixel centres for ghosts whose grid cells are at least FL_FLARE_CENTRE_CELL_PX pixels of
-    // their level across and whose bundles do not fold (flare_shared.h); false: every triangle clipped exactly.
+    // The splat samples pixel centres for ghosts whose grid cells are at least centreCellPx pixels of their level
+    // across and whose bundles do not fold (FlareFrame.centreCellPx); false: every triangle clipped exactly.
+    // Below a pixel a triangle may hold no pixel centre or one whose pixel it overfills, so the smaller ghosts
+    // are clipped exactly unless the preset trades that for time (the draft: 0, every unfolded ghost sampled).
     bool centreSampling = true;
+    double centreCellPx = 1.0;
     // Reuse across frames. The plan (boxes, grids, culling) is kept while the sun stays within replanDeg of
     // the direction it was made for and nothing else it depends on changed (target size, solo ghost, a sun
     // brighter than 2x the planned one: culling is in display units); 0 re-plans every frame. A frame whose
