@@ -665,7 +665,9 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
         ++traces_;
         traceKey_ = key;
     }
-    barrier(cmd, cs, rw, VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+    // The raster's draws and the splat's dispatch read what the trace and the area pass wrote (the splat's
+    // barrier below is from the transfer alone, so the compute stage is named here).
+    barrier(cmd, cs, rw, VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | cs,
             VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
     timer.end(cmd);
 
