@@ -117,6 +117,11 @@ void main() {
             levels |= 1u << plans[g].misc.w;
         }
     }
+    // The item of each block's first vertex (flareItemOfVertex).
+    for (uint b = 0u, it = 0u; b * FL_FLARE_BLOCK_VERTICES < vertexCount; ++b) {
+        while (it + 1u < itemCount && items[it + 1u].ids.w <= b * FL_FLARE_BLOCK_VERTICES) ++it;
+        blockItems[b] = it;
+    }
     counters.counts = uvec4(itemCount, vertexCount, drawn, culled);
     counters.dispatch = dispatchOver(vertexCount);
     // The fine trace: an invocation per two vertices (flare_trace.comp).

@@ -28,6 +28,8 @@ layout(std140, set = 0, binding = 14) uniform ReflHalfBuf { uvec4 reflectanceHal
 // The one-path ghosts' fine vertices: each wavelength's throughput along the middle wavelength's path,
 // [v * K + w] (the fine trace's kSpectral pipeline writes it; the splat and the raster read it).
 layout(std430, set = 0, binding = 15) buffer SpectralBuf { float spectral[]; };
+// The item holding the first vertex of each block of FL_FLARE_BLOCK_VERTICES fine vertices (flare_alloc.comp).
+layout(std430, set = 0, binding = 16) buffer BlockBuf { uint blockItems[]; };
 
 const uint kNone = 0xffffffffu;
 
@@ -58,14 +60,14 @@ uint globalInvocation() {
 }
 
 // The fine pass's item holding vertex v (< counters.counts.y): the last whose first vertex is at or before it
-// (the allocation lays the items out in order). The trace, area and splat passes all find it so.
+// (the allocation lays the items out in order), from the item of v's block's first vertex on (blockItems; a
+// block spans one or two items where a grid holds at least FL_FLARE_BLOCK_VERTICES vertices, 8 x 8 or more).
+// The trace, area and splat passes all find it so: a binary search over the default's items was some 2.5 ms of
+// its splat on llvmpipe, which loads a storage buffer lane by lane.
 uint flareItemOfVertex(uint v) {
-    uint lo = 0u, hi = counters.counts.x - 1u;
-    while (lo < hi) {
-        uint mid = (lo + hi + 1u) / 2u;
-        if (items[mid].ids.w <= v) lo = mid; else hi = mid - 1u;
-    }
-    return lo;
+    uint it = blockItems[v / FL_FLARE_BLOCK_VERTICES];
+    while (it + 1u < counters.counts.x && items[it + 1u].ids.w <= v) ++it;
+    return it;
 }
 
 float apertureValue(vec2 stopCoord) { return flareApertureAt(apertureSdf, stopCoord); }

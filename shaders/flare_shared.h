@@ -31,6 +31,10 @@ using uint = uint32_t;
 // fits and the device binds that much (flare_common.h kReflectanceHalf); else the float storage buffer.
 #define FL_FLARE_REFLECTANCE_HALF_VEC4 4096
 #define FL_FLARE_GROUP 64
+// The fine vertices in blocks of this many: the allocation writes the item holding each block's first vertex,
+// from which the trace, area and splat passes find a vertex's item by a step or two (flare_common.h
+// flareItemOfVertex) instead of a binary search over every item.
+#define FL_FLARE_BLOCK_VERTICES 64u
 #define FL_FLARE_APERTURE_DOMAIN 1.25 // the aperture SDF texture covers [-1.25, 1.25]^2 stop radii
 // The splat pass's sums: for each wavelength a plane of pixels, each a 64-bit fixed-point pair of uints
 // (lo: fraction * 2^32, hi: whole part) of g * FL_FLARE_SPLAT_SCALE, g the pixel's irradiance ratio (the

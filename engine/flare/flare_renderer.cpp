@@ -43,20 +43,20 @@ const char* flareViewName(FlareView v) {
 
 namespace {
 
-constexpr uint32_t kComputeBindings = 16; // 0..12 buffers (12: the splat sums), 13 the aperture SDF, 14 the half table,
-                                          // 15 the one-path ghosts' spectral throughputs
+constexpr uint32_t kComputeBindings = 17; // 0..12 buffers (12: the splat sums), 13 the aperture SDF, 14 the half table,
+                                          // 15 the one-path ghosts' spectral throughputs, 16 the vertex blocks' items
 // The descriptor type of each of flare_common.h's bindings, for the layout and the writes alike: header,
 // frame, surfaces and indices are uniform buffers (llvmpipe reads a storage buffer lane by lane, a uniform
 // buffer with one load or a gather), the rest storage buffers, then the aperture SDF and the reflectance table as
-// half floats (a uniform buffer), then the spectral throughputs (storage).
+// half floats (a uniform buffer), then the spectral throughputs and the vertex blocks' items (storage).
 constexpr VkDescriptorType kComputeBindingTypes[kComputeBindings] = {
     VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
     VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
     VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
     VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
     VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
-    VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
-constexpr uint32_t kApertureBinding = 13, kReflectanceHalfBinding = 14, kSpectralBinding = 15;
+    VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
+constexpr uint32_t kApertureBinding = 13, kReflectanceHalfBinding = 14, kSpectralBinding = 15, kBlockItemsBinding = 16;
 constexpr VkDeviceSize kReflectanceHalfBytes = FL_FLARE_REFLECTANCE_HALF_VEC4 * 16;
 // flare_resolve.frag's and flare_level_colour.comp's bindings: header, frame, the splat sums, counters, the
 // colour images of levels 1..3.
@@ -178,7 +178,7 @@ void FlareRenderer::checkDeviceLimits(const gpu::Context& ctx, size_t ghosts, si
     const uint64_t turned = coarseVertexCount(ghosts, 0, g) * sizeof(gpu::FlareVertex);
     const uint64_t coarse = coarseVertexCount(ghosts, wavelengths, g) * sizeof(gpu::FlareVertex);
     const uint64_t others = coarse + uint64_t(capacity_) * (sizeof(gpu::FlareVertex) + sizeof(gpu::FlareAreaOut)) +
-                            spectralBytes() +
+                            (uint64_t(capacity_) / FL_FLARE_BLOCK_VERTICES + 1) * sizeof(uint32_t) + spectralBytes() +
                             uint64_t(ghosts) * wavelengths * sizeof(gpu::FlareItem) +
                             uint64_t(ghosts) * (sizeof(gpu::FlareGhostPlan) + 5 * sizeof(uint32_t));
     char text[512];
@@ -240,6 +240,7 @@ void FlareRenderer::createBuffers() {
     coarse_ = storage(coarseVertexCount(ghosts, k, g) * sizeof(gpu::FlareVertex));
     vertices_ = storage(uint64_t(capacity_) * sizeof(gpu::FlareVertex));
     areas_ = storage(uint64_t(capacity_) * sizeof(gpu::FlareAreaOut));
+    blockItems_ = storage((uint64_t(capacity_) / FL_FLARE_BLOCK_VERTICES + 1) * sizeof(uint32_t));
     spectral_ = storage(spectralBytes());
     plans_ = storage(ghosts * sizeof(gpu::FlareGhostPlan));
     draws_ = storage(ghosts * 5 * sizeof(uint32_t), VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT);
@@ -251,7 +252,8 @@ void FlareRenderer::createBuffers() {
     late_ = FlareStats{};
     // Cleared once so that a read before the first full frame sees zeros, never garbage.
     gpu::submitNow(ctx, [&](VkCommandBuffer cmd) {
-        for (gpu::Buffer* b : {&frame_, &items_, &counters_, &coarse_, &vertices_, &areas_, &spectral_, &plans_, &draws_})
+        for (gpu::Buffer* b : {&frame_, &items_, &counters_, &coarse_, &vertices_, &areas_, &blockItems_, &spectral_, &plans_,
+                               &draws_})
             vkCmdFillBuffer(cmd, b->buffer, 0, VK_WHOLE_SIZE, 0);
     });
 
@@ -383,7 +385,7 @@ void FlareRenderer::destroy() {
     retiredImages_.clear();
     levelExtent_ = {};
     for (gpu::Buffer* b : {&header_, &frame_, &surfaces_, &iors_, &reflectance_, &reflectanceHalf_, &ghosts_, &items_, &counters_,
-                           &coarse_, &vertices_, &plans_, &areas_, &spectral_, &draws_, &splat_, &statsCopies_[0],
+                           &coarse_, &vertices_, &plans_, &areas_, &spectral_, &draws_, &blockItems_, &splat_, &statsCopies_[0],
                            &statsCopies_[1]})
         gpu::destroyBuffer(ctx, *b);
     for (gpu::Buffer& b : retired_) gpu::destroyBuffer(ctx, b);
@@ -428,6 +430,8 @@ void FlareRenderer::dispatchCompute(VkCommandBuffer cmd, const gpu::Pipeline& p,
                                       &infos[kApertureBinding]));
     const VkDescriptorBufferInfo spectral{spectral_.buffer, 0, VK_WHOLE_SIZE};
     writes.push_back(gpu::writeBuffer(kSpectralBinding, kComputeBindingTypes[kSpectralBinding], &spectral));
+    const VkDescriptorBufferInfo blocks{blockItems_.buffer, 0, VK_WHOLE_SIZE};
+    writes.push_back(gpu::writeBuffer(kBlockItemsBinding, kComputeBindingTypes[kBlockItemsBinding], &blocks));
     gpu::pushDescriptors(*ctx_, cmd, p, writes);
     gpu::FlarePush push{glm::uvec4(mode, 0u, 0u, 0u)};
     vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);

@@ -241,7 +241,7 @@ private:
     LensUpload upload_;
     uint32_t capacity_ = 0;
     gpu::Buffer header_, frame_, surfaces_, iors_, reflectance_, reflectanceHalf_, ghosts_, items_, counters_, coarse_, vertices_,
-        plans_, areas_, draws_, spectral_;
+        plans_, areas_, draws_, spectral_, blockItems_;
     gpu::Buffer splat_;                  // the splat pass's sums for the target size of the last frames
     bool useReflectanceHalf_ = false;    // the tracer reads reflectanceHalf_ (flare_common.h kReflectanceHalf)
     // Device limits (init): what one storage buffer may bind, and the device-local memory the other flare
