@@ -110,17 +110,16 @@ void main() {
             for (uint w = 0u; w < paths; ++w) {
                 items[itemCount].ids = uvec4(g, paths == K ? w : K / 2u, n, vertexCount);
                 items[itemCount].box = plans[g].box;
+                // The blocks whose first vertex is this item's (flareItemOfVertex).
+                for (uint b = (vertexCount + FL_FLARE_BLOCK_VERTICES - 1u) / FL_FLARE_BLOCK_VERTICES;
+                     b * FL_FLARE_BLOCK_VERTICES < vertexCount + n * n; ++b)
+                    blockItems[b] = itemCount;
                 itemCount++;
                 vertexCount += n * n;
             }
             drawn++;
             levels |= 1u << plans[g].misc.w;
         }
-    }
-    // The item of each block's first vertex (flareItemOfVertex).
-    for (uint b = 0u, it = 0u; b * FL_FLARE_BLOCK_VERTICES < vertexCount; ++b) {
-        while (it + 1u < itemCount && items[it + 1u].ids.w <= b * FL_FLARE_BLOCK_VERTICES) ++it;
-        blockItems[b] = it;
     }
     counters.counts = uvec4(itemCount, vertexCount, drawn, culled);
     counters.dispatch = dispatchOver(vertexCount);

@@ -138,7 +138,7 @@ struct FlareFrame {
     float pixelAreaMm2;      // sensor area of one target pixel
     float sunRadiusRad;      // angular radius of the sun's disc (0: a point)
     uint estimateGrid;       // the estimating round's grid over each pilot box (<= pilotGrid)
-    uint centreSampling;     // 1: the splat may sample pixel centres (centreCellPx)
+    uint unused1;
     // One path for every wavelength of a ghost whose dispersion is this small (FlareConfig::sharedPathPx,
     // sharedPathCells): the largest move of a ray's landing between a wavelength and the middle one, in pixels
     // of the ghost's splat level (0: off), and the mean move of the grid quads' corners over the quads' size.
@@ -160,8 +160,8 @@ struct FlareFrame {
     uint shiftPlanBoxes;
     uint previousPlan;       // 1: planTan.zw is the tangent of a plan made before this one (its centroids in
                              // FlareGhostPlan.extent.z)
-    // Centre sampling in the splat (flare_splat.comp, FlareConfig::centreCellPx): a ghost whose fine-grid cells
-    // are at least this many pixels of its splat level across (its size over the grid's cells) and whose bundle
+    // Centre sampling in the splat (flare_splat.comp, FlareConfig::centreSampling, centreCellPx; the largest
+    // float when off): a ghost whose fine-grid cells are at least this many pixels of its splat level across (its size over the grid's cells) and whose bundle
     // does not fold lights each pixel by the irradiance at the pixel's centre; the others (small, focused or
     // folded bundles, where a triangle may be narrower than a pixel) clip each triangle to its pixels exactly.
     float centreCellPx;

@@ -330,8 +330,7 @@ void main() {
     gOnePath = plan.paths.x < kWavelengths; // every plane, by the triangle's ratios (splatTriangle)
     if (!gOnePath) gPlane += it.ids.y * gPlaneWords;
     gThrice = ghosts[it.ids.x].ids.z != 0u;
-    gCentre = frame.centreSampling != 0u && plan.extent.x / float(1u << gLevel) / float(n - 1u) >= frame.centreCellPx &&
-              plan.grid.w == 0u;
+    gCentre = plan.extent.x / float(1u << gLevel) / float(n - 1u) >= frame.centreCellPx && plan.grid.w == 0u;
     vec4 disc = plan.disc / vec4(vec3(float(1u << (2u * gLevel))), float(1u << gLevel));
     gDisc = kSunDisc && disc.x + disc.z > 0.0;
     gStopPerPx = disc.w > 0.0 ? 2.0 / disc.w : 0.0;

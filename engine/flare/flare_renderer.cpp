@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -178,7 +179,7 @@ void FlareRenderer::checkDeviceLimits(const gpu::Context& ctx, size_t ghosts, si
     const uint64_t turned = coarseVertexCount(ghosts, 0, g) * sizeof(gpu::FlareVertex);
     const uint64_t coarse = coarseVertexCount(ghosts, wavelengths, g) * sizeof(gpu::FlareVertex);
     const uint64_t others = coarse + uint64_t(capacity_) * (sizeof(gpu::FlareVertex) + sizeof(gpu::FlareAreaOut)) +
-                            (uint64_t(capacity_) / FL_FLARE_BLOCK_VERTICES + 1) * sizeof(uint32_t) + spectralBytes() +
+                            blockItemsBytes() + spectralBytes() +
                             uint64_t(ghosts) * wavelengths * sizeof(gpu::FlareItem) +
                             uint64_t(ghosts) * (sizeof(gpu::FlareGhostPlan) + 5 * sizeof(uint32_t));
     char text[512];
@@ -240,7 +241,7 @@ void FlareRenderer::createBuffers() {
     coarse_ = storage(coarseVertexCount(ghosts, k, g) * sizeof(gpu::FlareVertex));
     vertices_ = storage(uint64_t(capacity_) * sizeof(gpu::FlareVertex));
     areas_ = storage(uint64_t(capacity_) * sizeof(gpu::FlareAreaOut));
-    blockItems_ = storage((uint64_t(capacity_) / FL_FLARE_BLOCK_VERTICES + 1) * sizeof(uint32_t));
+    blockItems_ = storage(blockItemsBytes());
     spectral_ = storage(spectralBytes());
     plans_ = storage(ghosts * sizeof(gpu::FlareGhostPlan));
     draws_ = storage(ghosts * 5 * sizeof(uint32_t), VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT);
@@ -569,8 +570,8 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
     f.pixelAreaMm2 = float(pixelAreaMm2);
     f.sunRadiusRad = float(sunRadiusRad);
     f.estimateGrid = uint32_t(config_.estimateGrid > 0 ? config_.estimateGrid : config_.coarseGrid);
-    f.centreSampling = config_.centreSampling ? 1u : 0u;
-    f.centreCellPx = float(config_.centreCellPx);
+    // Centre sampling off: no cell is that large.
+    f.centreCellPx = config_.centreSampling ? float(config_.centreCellPx) : std::numeric_limits<float>::max();
     f.sharedPathPx = float(config_.sharedPathPx);
     f.sharedPathCells = float(config_.sharedPathCells);
     f.sharedPathFolds = config_.sharedPathFolds ? 1u : 0u;

@@ -209,6 +209,8 @@ private:
         const uint64_t k = upload_.wavelengthsNm.size();
         return config_.sharedPathPx > 0.0 && k > 1 ? uint64_t(capacity_) * k * sizeof(float) : 64;
     }
+    // The vertex blocks' items (flare_common.h flareItemOfVertex): one uint per FL_FLARE_BLOCK_VERTICES fine vertices.
+    uint64_t blockItemsBytes() const { return (uint64_t(capacity_) / FL_FLARE_BLOCK_VERTICES + 1) * sizeof(uint32_t); }
     std::vector<uint8_t> readBuffer(const gpu::Buffer& buffer) const;
     VkDeviceSize ensureSplatCapacity(VkExtent2D extent); // bytes of the sums for this extent (0: none, raster)
     void recordResolve(VkCommandBuffer cmd, VkImageView target, VkExtent2D extent, bool clear, gpu::GpuTimer& timer);
