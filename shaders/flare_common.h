@@ -232,14 +232,18 @@ bool intersectSurface(FlareSurface s, vec3 pWorld, vec3 d, bool alive, out float
     return false;
 }
 
-// Snell with eta = n1 / n2; false at total internal reflection (o is then meaningless).
-bool refractRay(vec3 d, vec3 nIn, float eta, out vec3 o) {
+// The ray's new direction o at unit normal nIn: the mirror direction where `reflects`, else Snell with eta =
+// n1 / n2; false at total internal reflection (o is then meaningless). Both are d scaled plus the normal
+// turned to face the ray scaled (the mirror's: d + 2 cos(i) n), so one formula and one renormalisation serve
+// both (llvmpipe computes every side of a select).
+bool redirectRay(vec3 d, vec3 nIn, float eta, bool reflects, out vec3 o) {
     float cosI = -dot(nIn, d);
     vec3 n = cosI < 0.0 ? -nIn : nIn;
     cosI = abs(cosI);
     float sin2T = eta * eta * (1.0 - cosI * cosI);
-    o = renormalized(eta * d + (eta * cosI - sqrt(max(1.0 - sin2T, 0.0))) * n); // unit for unit d and n
-    return sin2T <= 1.0;
+    float alongN = reflects ? 2.0 * cosI : eta * cosI - sqrt(max(1.0 - sin2T, 0.0));
+    o = renormalized((reflects ? 1.0 : eta) * d + alongN * n); // unit for unit d and n
+    return reflects || sin2T <= 1.0;
 }
 
 float surfaceReflectance(uint w, uint s, bool fromImageSide, float cosI) {
@@ -306,10 +310,10 @@ void traceStep(inout TraceState st, uint w, uint si, bool reflectHere) {
             st.spectralThroughput[k] *= acts ? (reflectHere ? rk : 1.0 - rk) : 1.0;
         }
     vec3 o;
-    bool refracted = refractRay(st.d, n, forward ? ior.z : ior.w, o);
-    st.alive = st.alive && (!acts || reflectHere || refracted); // total internal reflection ends the ray
+    bool redirected = redirectRay(st.d, n, forward ? ior.z : ior.w, reflectHere, o);
+    st.alive = st.alive && (!acts || redirected); // total internal reflection ends the ray
     st.throughput *= acts ? (reflectHere ? r : 1.0 - r) : 1.0;
-    st.d = acts ? (reflectHere ? renormalized(reflect(st.d, n)) : o) : st.d;
+    st.d = acts ? o : st.d;
 }
 
 // The coarse grids' layout: per ghost its K wavelengths, G x G vertices each (G the pilot's grid, the most the
@@ -383,20 +387,23 @@ bool ghostPathReflects(uint k, uint a, uint b) { return k == a || k == 2u * a - 
 FlareVertex traceGhost(uint ghost, uint w, vec2 entrance, vec3 light, uint spectralOut) {
     TraceState st = traceStart(entrance, light);
     uint a = ghosts[ghost].ids.x, b = ghosts[ghost].ids.y;
-    for (uint k = 0u; k < ghostPathLength(a, b); ++k)
+    for (uint k = 0u; k < ghostPathLength(a, b) && st.alive; ++k)
         traceStep(st, w, ghostPathSurface(k, a, b), ghostPathReflects(k, a, b));
     return traceEnd(st, w, spectralOut, true);
 }
 
 // Two rays of one ghost's path (their wavelengths and lights may differ) in the same loops: the path's bounds,
 // the surface's loads and the loops' bookkeeping are shared, and the two chains of dependent steps overlap
-// (the pilot round on llvmpipe 74 -> 66-70 ms against one ray an invocation). The second ray's spectral
-// throughputs are stored when store1.
+// (the pilot round on llvmpipe 74 -> 66-70 ms against one ray an invocation). The loop ends once neither ray
+// is alive (a ray that missed a surface or was reflected totally is written dead whatever follows): llvmpipe
+// runs a loop until the last lane of its SIMD group leaves it, so this pays where whole groups die, as over the
+// pilot round's full entrance box (its trace 58 -> 18 ms on the Nikon 28-75mm at 10 degrees). The second ray's
+// spectral throughputs are stored when store1.
 void traceGhostPair(uint ghost, uint w0, uint w1, vec2 entrance0, vec2 entrance1, vec3 light0, vec3 light1,
                     uint spectralOut0, uint spectralOut1, bool store1, out FlareVertex v0, out FlareVertex v1) {
     TraceState s0 = traceStart(entrance0, light0), s1 = traceStart(entrance1, light1);
     uint a = ghosts[ghost].ids.x, b = ghosts[ghost].ids.y;
-    for (uint k = 0u; k < ghostPathLength(a, b); ++k) {
+    for (uint k = 0u; k < ghostPathLength(a, b) && (s0.alive || s1.alive); ++k) {
         uint s = ghostPathSurface(k, a, b);
         bool reflects = ghostPathReflects(k, a, b);
         traceStep(s0, w0, s, reflects);
@@ -405,6 +412,10 @@ void traceGhostPair(uint ghost, uint w0, uint w1, vec2 entrance0, vec2 entrance1
     v0 = traceEnd(s0, w0, spectralOut0, true);
     v1 = traceEnd(s1, w1, spectralOut1, store1);
 }
+
+// How far a traced vertex is from passing every aperture (< 0: it passes, flare_plan.comp's pilot): the worse of
+// the relative radius over 1 and the stop's SDF (stop radii); 1e30 for a ray that missed.
+float missBy(FlareVertex v) { return v.sensor.w > 0.5 ? max(v.sensor.z - 1.0, v.stopB.w) : 1e30; }
 
 // Signed area of the grid quad p00 p10 p11 p01: half the cross product of its diagonals (exact).
 float signedQuadArea(vec2 p00, vec2 p10, vec2 p01, vec2 p11) {

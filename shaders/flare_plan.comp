@@ -11,10 +11,6 @@ layout(local_size_x = FL_FLARE_GROUP) in;
 
 layout(push_constant) uniform Push { FlarePush push; };
 
-// How far a vertex is from passing every aperture (<= 0: it passes): the worse of the relative radius over 1
-// and the stop's SDF (stop radii); +inf for a ray that missed.
-float missBy(FlareVertex v) { return v.sensor.w > 0.5 ? max(v.sensor.z - 1.0, v.stopB.w) : 1e30; }
-
 // Mode 0 (pilot): over the coarse grid of the middle wavelength over the full entrance box, the box of the rays that pass (plus 1.5
 // cells) or, when none passes, 1.5 cells around the ray that came nearest: a bundle narrower than a coarse
 // cell slips between the vertices, and the second coarse pass, over this box, finds it. An empty box when
@@ -29,10 +25,9 @@ void pilot(uint g) {
         uint base = coarseBase(g, K / 2u);
         for (uint j = 0u; j < G; ++j)
             for (uint i = 0u; i < G; ++i) {
-                FlareVertex v = vertices[base + j * G + i];
                 vec2 e = full.xy + cell * vec2(float(i), float(j));
-                float m = missBy(v);
-                if (m <= 0.0 && vertexPasses(v)) {
+                float m = vertices[base + j * G + i].sensor.x; // missBy (flare_trace.comp pilotMain)
+                if (m < 0.0) {
                     lo = min(lo, e);
                     hi = max(hi, e);
                 }

@@ -1,10 +1,11 @@
 #version 460
 // Trace pass: one invocation per two grid vertices (traceGhostPair: two rays of a ghost in the same loops).
-// Mode 0 (pilot): every ghost at its middle wavelength on a G x G grid over the full entrance box. Mode 2
-// (coarse): every (ghost, wavelength) on a G x G grid over the ghost's pilot box (the estimating grid,
+// Mode 0 (pilot, the pipeline without throughput): every ghost at its middle wavelength on a G x G grid over
+// the full entrance box, each ray written as how far it is from passing (pilotMain). Mode 2 (coarse): every
+// (ghost, wavelength) on a G x G grid over the ghost's pilot box (the estimating grid,
 // FlareFrame.estimateGrid), and with the sun's disc (FlareFrame.sunRadiusRad > 0) the middle wavelength again
 // with the light turned away from the axis at its even vertices (turnedBase). Mode 1 (fine): the compacted
-// items of the plan pass, each on its own box and grid, found by binary search on their first vertex, in two
+// items of the plan pass, each on its own box and grid, found from the allocation's block table, in two
 // dispatches: the one-path ghosts' (kSpectral) and the others'.
 #extension GL_GOOGLE_include_directive : require
 #include "flare_common.h"
@@ -34,42 +35,31 @@ TraceJob jobOf(uint v, uint itemHint) {
     uint n, first;
     vec4 box;
     float steps = 0.0; // > 0: the grid's steps across its box (the turned light's: half its estimating grid's)
-    if (push.args.x != 1u) { // the coarse grids: 0 over the full entrance box, 2 over each ghost's pilot box
-        n = push.args.x == 0u ? frame.pilotGrid : frame.estimateGrid;
+    if (push.args.x == 2u) { // the estimating round's grids, over each ghost's pilot box
+        n = frame.estimateGrid;
         uint perItem = n * n;
         uint item = v / perItem;
         uint K = header.counts.z;
-        if (push.args.x == 0u) {
-            // The pilot traces the middle wavelength alone (one item a ghost), written where the coarse grids'
-            // layout (ghost, wavelength) keeps it: it only finds where the bundle passes, and dispersion moves
-            // that by a fraction of a coarse cell, which the pilot box's margin covers.
-            if (item >= header.counts.y) return job;
-            job.ghost = item;
-            job.w = K / 2u;
+        uint grids = header.counts.y * K * perItem; // then the turned light's grids (turnedBase)
+        if (v < grids) {
+            job.ghost = item / K;
+            job.w = item % K;
             first = item * perItem;
             job.out_ = coarseBase(job.ghost, job.w) + (v - first);
         } else {
-            uint grids = header.counts.y * K * perItem; // then the turned light's grids (turnedBase)
-            if (v < grids) {
-                job.ghost = item / K;
-                job.w = item % K;
-                first = item * perItem;
-                job.out_ = coarseBase(job.ghost, job.w) + (v - first);
-            } else {
-                // The turned light: the even vertices of the ghost's estimating grid (a grid of `side`, twice the
-                // spacing), the middle wavelength.
-                uint side = FL_FLARE_TURNED_SIDE(n), u = v - grids;
-                job.ghost = u / (side * side);
-                if (frame.sunRadiusRad <= 0.0 || job.ghost >= header.counts.y) return job;
-                job.w = K / 2u;
-                first = v - u % (side * side);
-                job.out_ = turnedBase(job.ghost) + u % (side * side);
-                job.light = flareTurnedLight();
-                steps = 0.5 * float(n - 1u);
-                n = side;
-            }
+            // The turned light: the even vertices of the ghost's estimating grid (a grid of `side`, twice the
+            // spacing), the middle wavelength.
+            uint side = FL_FLARE_TURNED_SIDE(n), u = v - grids;
+            job.ghost = u / (side * side);
+            if (frame.sunRadiusRad <= 0.0 || job.ghost >= header.counts.y) return job;
+            job.w = K / 2u;
+            first = v - u % (side * side);
+            job.out_ = turnedBase(job.ghost) + u % (side * side);
+            job.light = flareTurnedLight();
+            steps = 0.5 * float(n - 1u);
+            n = side;
         }
-        box = push.args.x == 0u ? frame.fullBox : plans[job.ghost].box;
+        box = plans[job.ghost].box;
         job.exists = true;
         if (!(box.x < box.z && box.y < box.w)) return job; // the pilot found nothing: no ray to trace
     } else {
@@ -104,7 +94,36 @@ TraceJob jobOf(uint v, uint itemHint) {
     return job;
 }
 
+// The pilot round (mode 0): vertices 2p and 2p + 1 of a ghost's G x G grid over the full entrance box (the
+// renderer dispatches (G * G + 1) / 2 invocations a ghost, so that a pair never spans two ghosts), at the
+// ghost's middle wavelength (it only finds where the bundle passes, and dispersion moves that by a fraction
+// of a coarse cell, which the pilot box's margin covers), written where the coarse grids' layout (ghost,
+// wavelength) keeps them, each as how far its ray is from passing (missBy, in sensor.x: the plan pass's pilot
+// reads nothing else; llvmpipe stores a storage buffer lane by lane, and the whole vertex cost 9 of the
+// round's 67 ms).
+void pilotMain() {
+    uint n = frame.pilotGrid, perItem = n * n, pairs = (perItem + 1u) / 2u;
+    uint ghost = globalInvocation() / pairs;
+    if (ghost >= header.counts.y) return;
+    uint local0 = 2u * (globalInvocation() - ghost * pairs), local1 = min(local0 + 1u, perItem - 1u);
+    vec4 box = frame.fullBox;
+    float spacing = float(n - 1u);
+    vec2 e0 = mix(box.xy, box.zw, vec2(float(local0 % n), float(local0 / n)) / spacing);
+    vec2 e1 = mix(box.xy, box.zw, vec2(float(local1 % n), float(local1 / n)) / spacing);
+    uint w = header.counts.z / 2u;
+    vec3 light = frame.lightDirection.xyz;
+    FlareVertex r0, r1;
+    traceGhostPair(ghost, w, w, e0, e1, light, light, 0u, 0u, false, r0, r1);
+    uint base = coarseBase(ghost, w);
+    vertices[base + local0].sensor.x = missBy(r0);
+    vertices[base + local1].sensor.x = missBy(r1); // an odd grid's last pair: the same ray twice
+}
+
 void main() {
+    if (!kThroughput) {
+        pilotMain();
+        return;
+    }
     uint v0 = 2u * globalInvocation();
     uint hint0 = kNone, hint1 = kNone;
     if (push.args.x == 1u) {

@@ -621,7 +621,7 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
     const uint64_t g = uint64_t(config_.coarseGrid);
     timer.begin(cmd, "flare.pilot");
     if (!keepPlan && active && !reusePilot) {
-        dispatchCompute(cmd, pilot_, 0, groupsFor(pairsOf(uint64_t(ghostCount) * g * g)), coarse_, false);
+        dispatchCompute(cmd, pilot_, 0, groupsFor(uint64_t(ghostCount) * pairsOf(g * g)), coarse_, false); // whole pairs a ghost
         barrier(cmd, cs, rw, cs, rw);
         ++pilots_;
         pilotKey_ = key;
@@ -788,6 +788,17 @@ void FlareRenderer::recordStatsCopy(VkCommandBuffer cmd) {
     barrier(cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
             VK_ACCESS_2_HOST_READ_BIT);
     statsCopied_[slot] = frames_;
+}
+
+std::vector<glm::dvec4> FlareRenderer::readPilotBoxes() const {
+    const std::vector<uint8_t> p = readBuffer(plans_);
+    std::vector<glm::dvec4> out;
+    for (size_t g = 0; g < upload_.ghostList.size(); ++g) {
+        gpu::FlareGhostPlan plan;
+        std::memcpy(&plan, p.data() + g * sizeof(plan), sizeof(plan));
+        out.push_back(glm::dvec4(plan.pilotBox));
+    }
+    return out;
 }
 
 FlareRenderer::FineGrid FlareRenderer::readFineGrid(int ghost, int wavelength) const {

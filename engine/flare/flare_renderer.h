@@ -184,6 +184,8 @@ public:
         bool sharedPath = false;
     };
     FineGrid readFineGrid(int ghost, int wavelength) const;
+    // Each ghost's box from the last pilot round (the entrance plane, mm; empty where no ray arrived).
+    std::vector<glm::dvec4> readPilotBoxes() const;
     // Every output buffer of the last frame as floats (vertices, areas, plans, counters), for NaN checks.
     std::vector<float> readOutputs() const;
 

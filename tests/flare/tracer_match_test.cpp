@@ -91,6 +91,62 @@ protected:
     }
 };
 
+// The pilot round (every ghost on a coarse grid over the full entrance box, each ray kept only as how far it is
+// from passing) against the CPU tracer at the same entrance points: each ghost's pilot box holds every ray the
+// CPU sees pass, and reaches no further than a cell past them and the box's 1.5-cell margin. On an even grid
+// and an odd one (whose last vertex of a ghost is the only one of its pair).
+TEST_F(FlareTracerMatch, PilotBoxesHoldThePassingRaysOnEvenAndOddGrids) {
+    const optics::Lens lens = repoLens("lenses/nikon-28-75mm.lens");
+    std::vector<optics::Ghost> ghosts;
+    for (const char* l : {"6,5", "3,1", "19,14", "4,2", "9,1"}) ghosts.push_back(ghost(lens, l));
+    const glm::dvec3 light = flare::lightFromSunAngles(10.0, 0.0);
+    for (int g : {32, 31}) {
+        flare::FlareConfig config = sensorConfig(16, 3, ghosts);
+        config.coarseGrid = g;
+        config.estimateGrid = 16;
+        flare::FlareRenderer renderer;
+        renderer.init(ctx, lens, config);
+        flare::renderSensorImage(ctx, renderer, light, 64, 0);
+        const std::vector<glm::dvec4> boxes = renderer.readPilotBoxes();
+        ASSERT_EQ(boxes.size(), ghosts.size());
+        const double entranceZ = flare::entrancePlaneZMm(renderer.lens());
+        const glm::dvec4 full = flare::fullEntranceBox(renderer.lens(), entranceZ, light);
+        const glm::dvec2 cell = glm::dvec2(full.z - full.x, full.w - full.y) / double(g - 1);
+        const optics::TraceContext tc =
+            optics::makeTraceContext(renderer.lens(), optics::spectralSamples(3).wavelengthsNm[1]);
+        int found = 0;
+        for (size_t k = 0; k < ghosts.size(); ++k) {
+            const std::vector<optics::PathStep> path = optics::ghostPath(renderer.lens(), ghosts[k]);
+            glm::dvec2 lo(1e30), hi(-1e30);
+            int outside = 0, passes = 0;
+            for (int j = 0; j < g; ++j)
+                for (int i = 0; i < g; ++i) {
+                    const glm::dvec2 e(full.x + cell.x * i, full.y + cell.y * j);
+                    if (!optics::tracePath(tc, path, optics::Ray{{e.x, e.y, entranceZ}, light}).passes()) continue;
+                    ++passes;
+                    lo = glm::min(lo, e);
+                    hi = glm::max(hi, e);
+                    const glm::dvec4& b = boxes[k];
+                    if (e.x < b.x - 1e-4 || e.x > b.z + 1e-4 || e.y < b.y - 1e-4 || e.y > b.w + 1e-4) ++outside;
+                }
+            const glm::dvec4& b = boxes[k];
+            std::printf("grid %d ghost %s: %d rays pass on the CPU, %d of them outside the pilot box "
+                        "(%.3f,%.3f)-(%.3f,%.3f) mm\n",
+                        g, optics::ghostLabel(ghosts[k]).c_str(), passes, outside, b.x, b.y, b.z, b.w);
+            found += passes > 0 ? 1 : 0;
+            EXPECT_EQ(outside, 0) << "grid " << g << " ghost " << k;
+            if (passes == 0) continue;
+            const glm::dvec2 reach = 2.5 * cell + 1e-4;
+            EXPECT_GE(b.x, std::max(full.x, lo.x - reach.x)) << "grid " << g << " ghost " << k;
+            EXPECT_GE(b.y, std::max(full.y, lo.y - reach.y)) << "grid " << g << " ghost " << k;
+            EXPECT_LE(b.z, std::min(full.z, hi.x + reach.x)) << "grid " << g << " ghost " << k;
+            EXPECT_LE(b.w, std::min(full.w, hi.y + reach.y)) << "grid " << g << " ghost " << k;
+        }
+        EXPECT_GE(found, 3) << "grid " << g; // the bundles of most of these ghosts are found at all
+        renderer.destroy();
+    }
+}
+
 TEST_F(FlareTracerMatch, Nikon) { check("lenses/nikon-28-75mm.lens", 10.0, {"6,5", "3,1", "19,14"}); }
 TEST_F(FlareTracerMatch, Planar) { check("lenses/zeiss-planar-50mm-f1.4.lens", 15.0, {"8,3", "4,2", "3,1"}); }
 // The Planar with four surfaces made extended aspheres: odd powers on surfaces 1 and 3, even powers of rho
