@@ -40,10 +40,13 @@ float flareApertureAt(sampler2D sdf, vec2 stopCoord) {
     return textureLod(sdf, inside / (2.0 * FL_FLARE_APERTURE_DOMAIN) + 0.5, 0.0).r + length(stopCoord - inside);
 }
 // The worst SDF over a ray's stop crossings: stopA.xy the first, stopA.zw and stopC the second and third
-// (for a ghost crossing once all three are the first: `thrice` false reads it once).
+// (for a ghost crossing once all three are the first: `thrice` false reads it once). A loop, not a branch:
+// llvmpipe runs both sides of a branch over its SIMD lanes, but leaves a loop once no lane goes on, so a
+// ghost crossing once pays one texture lookup, not three (the pilot round 16.1-16.3 -> 15.3-15.4 ms).
 float flareStopSdf(sampler2D sdf, vec4 stopA, vec2 stopC, bool thrice) {
-    float v = flareApertureAt(sdf, stopA.xy);
-    if (thrice) v = max(v, max(flareApertureAt(sdf, stopA.zw), flareApertureAt(sdf, stopC)));
+    float v = -1e30;
+    for (int c = 0; c < (thrice ? 3 : 1); ++c)
+        v = max(v, flareApertureAt(sdf, c == 0 ? stopA.xy : c == 1 ? stopA.zw : stopC));
     return v;
 }
 
