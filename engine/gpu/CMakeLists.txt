@@ -6,7 +6,8 @@ target_sources(flarelab_engine PRIVATE
     presenter_headless.cpp
     presenter_window.cpp
     frame_loop.cpp
-    timestamps.cpp)
+    timestamps.cpp
+    descriptor_limits.cpp)
 target_compile_definitions(flarelab_engine PRIVATE
     FLARELAB_GLSLANG="${GLSLANG_VALIDATOR}"
     FLARELAB_SHADER_SOURCE_DIR="${CMAKE_SOURCE_DIR}/shaders")

@@ -195,6 +195,13 @@ void createContext(Context& ctx, const ContextOptions& options) {
         throw std::runtime_error("no Vulkan device found (Debian: install mesa-vulkan-drivers for lavapipe)");
     ctx.physicalDevice = devices[chooseDevice(devices, options.deviceSelector)];
     vkGetPhysicalDeviceProperties(ctx.physicalDevice, &ctx.properties);
+    {
+        VkPhysicalDevicePushDescriptorPropertiesKHR push{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PUSH_DESCRIPTOR_PROPERTIES_KHR};
+        VkPhysicalDeviceProperties2 props{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+        props.pNext = &push;
+        vkGetPhysicalDeviceProperties2(ctx.physicalDevice, &props);
+        ctx.maxPushDescriptors = push.maxPushDescriptors;
+    }
     vkGetPhysicalDeviceMemoryProperties(ctx.physicalDevice, &ctx.memoryProperties);
     ctx.driverName = describe(ctx.physicalDevice, 0).driverName;
 

@@ -53,6 +53,7 @@ struct Context {
     bool timestampsSupported = false;
     bool depthClampSupported = false;
     PFN_vkCmdPushDescriptorSetKHR cmdPushDescriptorSet = nullptr; // device-level: one per device
+    uint32_t maxPushDescriptors = 0; // VkPhysicalDevicePushDescriptorPropertiesKHR: every pipeline's set 0 is pushed
 };
 
 // True when --validate was not given but FLARELAB_VALIDATE=1 is set.

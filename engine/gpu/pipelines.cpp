@@ -1,5 +1,7 @@
 #include "gpu/pipelines.h"
 
+#include "gpu/descriptor_limits.h"
+
 #include "core/paths.h"
 #include "gpu/vk_check.h"
 
@@ -75,6 +77,11 @@ void createLayout(const Context& ctx, const std::vector<VkDescriptorSetLayoutBin
 
 bool createGraphicsPipeline(const Context& ctx, const GraphicsPipelineDesc& desc, Pipeline& out,
                             std::string& error) {
+    const std::string problem = descriptorLimitProblem(ctx.properties.limits, ctx.maxPushDescriptors, desc.bindings);
+    if (!problem.empty()) {
+        error = desc.vertexShader + "+" + desc.fragmentShader + ": its descriptor set " + problem;
+        return false;
+    }
     VkShaderModule vs = loadShaderModule(ctx, desc.vertexShader, error);
     if (!vs)
         return false;
@@ -187,6 +194,11 @@ bool createGraphicsPipeline(const Context& ctx, const GraphicsPipelineDesc& desc
 bool createComputePipeline(const Context& ctx, const std::string& shader,
                            const std::vector<VkDescriptorSetLayoutBinding>& bindings, uint32_t pushConstantBytes,
                            Pipeline& out, std::string& error, const std::vector<uint32_t>& specialization) {
+    const std::string problem = descriptorLimitProblem(ctx.properties.limits, ctx.maxPushDescriptors, bindings);
+    if (!problem.empty()) {
+        error = shader + ": its descriptor set " + problem;
+        return false;
+    }
     VkShaderModule cs = loadShaderModule(ctx, shader, error);
     if (!cs)
         return false;
