@@ -43,13 +43,22 @@ void writeTextFile(const std::filesystem::path& path, const std::string& text) {
     });
 }
 
-namespace {
-
-std::string num(double v) {
+std::string csvNumber(double v) {
     char b[40];
     std::snprintf(b, sizeof(b), "%.6g", std::isfinite(v) ? v : -1.0); // never NaN in a file (checked below)
     return b;
 }
+
+void appendCsvNumbers(std::string& line, const std::vector<double>& values) {
+    for (double v : values) {
+        line += ','; // appended apart: GCC 12 warns (-Wrestrict, a false positive) on "," + std::string
+        line += csvNumber(v);
+    }
+}
+
+namespace {
+
+std::string num(double v) { return csvNumber(v); }
 
 std::string quoted(const std::string& s) { return "\"" + s + "\""; }
 
@@ -78,8 +87,9 @@ std::vector<double> rowNumbers(const BenchRow& r, bool pareto) {
     return {r.sunDeg, double(r.isDefault), double(r.isBaseline), double(r.paraxial), double(r.grid),
             double(r.wavelengths), r.cullThreshold, double(r.resolutionDivisor), double(r.targetWidth),
             double(r.targetHeight), double(m.frames), planMs(m),
-            passMs(m, "flare.pilot"), passMs(m, "flare.trace"),
-            passMs(m, "flare.area"), passMs(m, "flare.raster") + passMs(m, "flare.splat") + passMs(m, "flare.resolve"), passMs(m, "screen flares"), m.gpuMs, m.cpuRecordMs,
+            passMs(m, "flare.pilot"), passMs(m, "flare.trace"), passMs(m, "flare.area"),
+            passMs(m, "flare.raster") + passMs(m, "flare.splat") + passMs(m, "flare.resolve"),
+            passMs(m, "screen flares"), m.gpuMs, m.cpuRecordMs,
             m.wallMeanMs, r.error.l1, r.error.rmse, r.error.relativeRmse, r.energyError, r.referenceNoise.l1,
             r.referenceNoise.rmse, r.referenceNoise.relativeRmse, double(pareto), double(m.stats.drawn),
             double(m.stats.culled), double(m.stats.lowered), double(m.stats.folds), double(m.stats.vertices),
@@ -89,7 +99,7 @@ std::vector<double> rowNumbers(const BenchRow& r, bool pareto) {
 std::string csvRow(const BenchRow& r, bool pareto) {
     const std::vector<double> v = rowNumbers(r, pareto);
     std::string line = quoted(r.lens) + "," + num(v[0]) + "," + quoted(r.method) + "," + quoted(r.series);
-    for (size_t i = 1; i < v.size(); ++i) line += "," + num(v[i]);
+    appendCsvNumbers(line, std::vector<double>(v.begin() + 1, v.end()));
     return line + "\n";
 }
 

@@ -18,6 +18,11 @@ std::vector<bool> paretoFront(const std::vector<double>& timeMs, const std::vect
 
 void writeFlareBenchFiles(const std::filesystem::path& dir, const FlareBenchResult& result);
 
+// A number as the benchmarks' CSV files write it (6 significant digits; -1 for a non-finite value, which the
+// writers refuse before they get here), and `values` appended to a CSV line, each after a comma.
+std::string csvNumber(double v);
+void appendCsvNumbers(std::string& line, const std::vector<double>& values);
+
 // A file-name-safe form of a lens name or a number ("nikon-28-75mm", "10deg").
 std::string fileStem(const std::string& text);
 

@@ -43,12 +43,6 @@ void probeLens(const optics::Lens& lens, const glm::dvec3& light, double& tir, d
     if (total > 0) tir = double(tirCount) / double(total), lost = double(lostCount) / double(total);
 }
 
-std::string num(double v) {
-    char b[40];
-    std::snprintf(b, sizeof(b), "%.6g", std::isfinite(v) ? v : -1.0);
-    return b;
-}
-
 } // namespace
 
 StabilityResult runStability(const gpu::Context& ctx, const StabilitySettings& s) {
@@ -89,7 +83,7 @@ StabilityResult runStability(const gpu::Context& ctx, const StabilitySettings& s
             const optics::Lens lens = factor == 1.0 ? own : flare::lensAtFNumber(own, nominal * factor);
             const double sunScale = benchSunScale(lens, s.sunLux, s.ev100, timing.width, timing.height);
             const glm::dvec3 light = lightForSunDeg(deg);
-            if (s.log) s.log(own.name + ": sun " + num(deg) + " deg, f/" + num(nominal * factor));
+            if (s.log) s.log(own.name + ": sun " + csvNumber(deg) + " deg, f/" + csvNumber(nominal * factor));
             BenchReference ref;
             const bool hasReference = std::abs(deg) < 89.0;
             BenchReferenceSettings rs = s.reference;
@@ -161,7 +155,7 @@ void writeStabilityFiles(const std::filesystem::path& dir, const StabilityResult
                                        double(w.vertices), double(w.sprites), w.gpuLostFraction, w.tirFraction,
                                        w.lostFraction, w.wallMs};
         csv += "\"" + w.lens + "\",\"" + w.method + "\"";
-        for (double x : v) csv += "," + num(x);
+        appendCsvNumbers(csv, v);
         csv += "\n";
         j["rows"].push_back({{"lens", w.lens}, {"method", w.method}, {"sun_deg", w.sunDeg}, {"f_number", w.fNumber},
                              {"has_reference", w.hasReference}, {"l1", w.l1}, {"relative_rmse", w.relativeRmse},
@@ -186,7 +180,7 @@ void writeStabilityFiles(const std::filesystem::path& dir, const StabilityResult
             dat += "\"" + m + "\" \"sun_deg\" \"l1\"\n";
             for (const StabilityRow* w : rows)
                 if (w->method == m && w->hasReference && std::abs(w->fNumber - rows.front()->fNumber) < 1e-9)
-                    dat += num(w->sunDeg) + " " + num(std::max(w->l1, 1e-6)) + "\n";
+                    dat += csvNumber(w->sunDeg) + " " + csvNumber(std::max(w->l1, 1e-6)) + "\n";
             dat += "\n\n";
         }
         writeTextFile(dir / ("stability-" + fileStem(lens) + ".dat"), dat);
