@@ -40,8 +40,9 @@ layout(constant_id = 0) const bool kLensHasAspheres = true;
 // 1: the frame draws the sun's disc (FlareFrame.sunRadiusRad > 0): the splat's disc code, compiled out of the
 // point sun's pipeline (the renderer holds both).
 layout(constant_id = 1) const bool kSunDisc = true;
-// 0: the tracer leaves the throughput at 1 (no reflectance lookups: the pilot round only finds where the rays
-// pass, and the reflectance table's storage-buffer reads were a quarter of the trace on llvmpipe).
+// 0: the pilot round's pipeline (flare_trace.comp runs pilotMain): the tracer leaves the throughput at 1 (no
+// reflectance lookups: the pilot only finds where the rays pass, and the reflectance table's storage-buffer
+// reads were a quarter of the trace on llvmpipe).
 layout(constant_id = 2) const bool kThroughput = true;
 // 1: the reflectance table is read from the half-float uniform buffer (it fits FL_FLARE_REFLECTANCE_HALF_VEC4 and
 // the device binds 64 KiB of uniforms): a gather on llvmpipe instead of the storage buffer's lane-by-lane loads.
