@@ -189,7 +189,7 @@ bool intersectSurface(FlareSurface s, vec3 pWorld, vec3 d, bool alive, out float
     vec3 h = p + t * d;
     // |n|^2 = 1 + c (c |h|^2 - 2 h_z): 1 on the sphere, and h is on it to its rounding (c |h|^2 - 2 h_z, twice the
     // distance from the sphere, about 1e-6 mm), so |n| is 1 to some 1e-7 without a renormalisation, which was a
-    // tenth of the estimating trace on llvmpipe (60 -> 56 ms; the images' L1 against the reference the same).
+    // fifteenth of the estimating trace on llvmpipe (60 -> 56 ms; the images' L1 against the reference the same).
     normal = vec3(-c * h.x, -c * h.y, 1.0 - c * h.z);
     if (!kLensHasAspheres || kind != FL_SURFACE_ASPHERE || !alive) return hit;
     // Aspheres (even, extended, odd): Newton on z(t) - sag(r(t)) from the base sphere or, for a flat base, the
