@@ -29,28 +29,29 @@ std::array<bool, kKinds> kindsOf(VkDescriptorType type) {
     return k;
 }
 
-constexpr std::array<const char*, kKinds> kNouns = {"samplers", "uniform buffers", "storage buffers", "sampled images",
-                                                   "storage images", "input attachments"};
+// Each kind's noun and its limits, per stage and per set, by member and by name.
+struct KindLimits {
+    const char* noun;
+    uint32_t VkPhysicalDeviceLimits::*perStage;
+    const char* perStageName;
+    uint32_t VkPhysicalDeviceLimits::*perSet;
+    const char* perSetName;
+};
+#define FL_KIND(noun, stage, set) {noun, &VkPhysicalDeviceLimits::stage, #stage, &VkPhysicalDeviceLimits::set, #set}
+constexpr std::array<KindLimits, kKinds> kLimits = {{
+    FL_KIND("samplers", maxPerStageDescriptorSamplers, maxDescriptorSetSamplers),
+    FL_KIND("uniform buffers", maxPerStageDescriptorUniformBuffers, maxDescriptorSetUniformBuffers),
+    FL_KIND("storage buffers", maxPerStageDescriptorStorageBuffers, maxDescriptorSetStorageBuffers),
+    FL_KIND("sampled images", maxPerStageDescriptorSampledImages, maxDescriptorSetSampledImages),
+    FL_KIND("storage images", maxPerStageDescriptorStorageImages, maxDescriptorSetStorageImages),
+    FL_KIND("input attachments", maxPerStageDescriptorInputAttachments, maxDescriptorSetInputAttachments),
+}};
+#undef FL_KIND
 
 } // namespace
 
 std::string descriptorLimitProblem(const VkPhysicalDeviceLimits& limits, uint32_t maxPushDescriptors,
                                    const std::vector<VkDescriptorSetLayoutBinding>& bindings) {
-    const std::array<uint32_t, kKinds> perStage = {
-        limits.maxPerStageDescriptorSamplers,      limits.maxPerStageDescriptorUniformBuffers,
-        limits.maxPerStageDescriptorStorageBuffers, limits.maxPerStageDescriptorSampledImages,
-        limits.maxPerStageDescriptorStorageImages,  limits.maxPerStageDescriptorInputAttachments};
-    const std::array<const char*, kKinds> perStageNames = {
-        "maxPerStageDescriptorSamplers",      "maxPerStageDescriptorUniformBuffers",
-        "maxPerStageDescriptorStorageBuffers", "maxPerStageDescriptorSampledImages",
-        "maxPerStageDescriptorStorageImages",  "maxPerStageDescriptorInputAttachments"};
-    const std::array<uint32_t, kKinds> perSet = {
-        limits.maxDescriptorSetSamplers,      limits.maxDescriptorSetUniformBuffers,
-        limits.maxDescriptorSetStorageBuffers, limits.maxDescriptorSetSampledImages,
-        limits.maxDescriptorSetStorageImages,  limits.maxDescriptorSetInputAttachments};
-    const std::array<const char*, kKinds> perSetNames = {
-        "maxDescriptorSetSamplers",      "maxDescriptorSetUniformBuffers", "maxDescriptorSetStorageBuffers",
-        "maxDescriptorSetSampledImages", "maxDescriptorSetStorageImages",  "maxDescriptorSetInputAttachments"};
     struct Stage {
         VkShaderStageFlagBits bit;
         const char* name;
@@ -72,10 +73,10 @@ std::string descriptorLimitProblem(const VkPhysicalDeviceLimits& limits, uint32_
             resources += b.descriptorType == VK_DESCRIPTOR_TYPE_SAMPLER ? 0 : b.descriptorCount;
         }
         for (int i = 0; i < kKinds; ++i)
-            if (count[size_t(i)] > perStage[size_t(i)])
-                return "needs " + std::to_string(count[size_t(i)]) + " " + kNouns[size_t(i)] + " in the " + stage.name +
-                       " stage, more than this device allows (" + perStageNames[size_t(i)] + " " +
-                       std::to_string(perStage[size_t(i)]) + ")";
+            if (const KindLimits& k = kLimits[size_t(i)]; count[size_t(i)] > limits.*k.perStage)
+                return "needs " + std::to_string(count[size_t(i)]) + " " + k.noun + " in the " + stage.name +
+                       " stage, more than this device allows (" + k.perStageName + " " +
+                       std::to_string(limits.*k.perStage) + ")";
         if (resources > resourcesWorst) resourcesWorst = resources, resourcesStage = stage.name;
     }
     if (resourcesWorst > limits.maxPerStageResources)
@@ -92,10 +93,10 @@ std::string descriptorLimitProblem(const VkPhysicalDeviceLimits& limits, uint32_
         return "needs " + std::to_string(pushed) + " descriptors pushed at once, more than this device allows "
                "(maxPushDescriptors " + std::to_string(maxPushDescriptors) + ")";
     for (int i = 0; i < kKinds; ++i)
-        if (inSet[size_t(i)] > perSet[size_t(i)])
-            return "needs " + std::to_string(inSet[size_t(i)]) + " " + kNouns[size_t(i)] +
-                   " in one descriptor set, more than this device allows (" + perSetNames[size_t(i)] + " " +
-                   std::to_string(perSet[size_t(i)]) + ")";
+        if (const KindLimits& k = kLimits[size_t(i)]; inSet[size_t(i)] > limits.*k.perSet)
+            return "needs " + std::to_string(inSet[size_t(i)]) + " " + k.noun +
+                   " in one descriptor set, more than this device allows (" + k.perSetName + " " +
+                   std::to_string(limits.*k.perSet) + ")";
     return {};
 }
 
