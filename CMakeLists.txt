@@ -38,6 +38,8 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(TinyGLTF REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+# Descriptor bindings read from the shaders' SPIR-V (engine/gpu/shader_reflection.h).
+pkg_check_modules(SPIRV_CROSS REQUIRED IMPORTED_TARGET spirv-cross-c-shared)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
 # -Wno-missing-field-initializers: Vulkan structs are zero-initialised by `VkFoo info{VK_STRUCTURE_TYPE_FOO}`.

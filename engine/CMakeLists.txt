@@ -19,7 +19,8 @@ add_subdirectory(capture)
 add_library(flarelab_engine STATIC)
 target_link_libraries(flarelab_engine PUBLIC
     flarelab_core flarelab_optics flarelab_scene flarelab_capture
-    Vulkan::Vulkan PkgConfig::GLFW3 OpenEXR::OpenEXR PkgConfig::STB)
+    Vulkan::Vulkan PkgConfig::GLFW3 OpenEXR::OpenEXR PkgConfig::STB
+    PRIVATE PkgConfig::SPIRV_CROSS)
 add_subdirectory(gpu)
 add_subdirectory(validation)
 add_subdirectory(overlay)

@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
     build-essential cmake pkg-config git
     libglfw3-dev libvulkan-dev vulkan-validationlayers mesa-vulkan-drivers vulkan-tools
-    glslang-tools glslang-dev spirv-tools
+    glslang-tools glslang-dev spirv-tools libspirv-cross-c-shared-dev
     libglm-dev libtinygltf-dev libstb-dev nlohmann-json3-dev libcli11-dev libvkfft-dev
     libopenexr-dev libimath-dev openexr
     libgtest-dev

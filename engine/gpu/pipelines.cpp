@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -29,7 +30,8 @@ const VkSpecializationInfo* specializationInfo(const std::vector<uint32_t>& valu
 
 } // namespace
 
-VkShaderModule loadShaderModule(const Context& ctx, const std::string& name, std::string& error) {
+VkShaderModule loadShaderModule(const Context& ctx, const std::string& name, std::string& error,
+                                std::vector<ShaderBinding>* used) {
     std::filesystem::path path = shaderDir() / (name + ".spv");
     std::ifstream in(path, std::ios::binary);
     if (!in) {
@@ -40,6 +42,14 @@ VkShaderModule loadShaderModule(const Context& ctx, const std::string& name, std
     if (bytes.empty() || bytes.size() % 4 != 0) {
         error = path.string() + ": not a SPIR-V module";
         return VK_NULL_HANDLE;
+    }
+    if (used) {
+        std::vector<uint32_t> words(bytes.size() / 4);
+        std::memcpy(words.data(), bytes.data(), bytes.size());
+        if (!reflectShaderBindings(words, *used, error)) {
+            error = path.string() + ": " + error;
+            return VK_NULL_HANDLE;
+        }
     }
     VkShaderModuleCreateInfo info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
     info.codeSize = bytes.size();
@@ -82,12 +92,21 @@ bool createGraphicsPipeline(const Context& ctx, const GraphicsPipelineDesc& desc
         error = desc.vertexShader + "+" + desc.fragmentShader + ": its descriptor set " + problem;
         return false;
     }
-    VkShaderModule vs = loadShaderModule(ctx, desc.vertexShader, error);
+    std::vector<ShaderBinding> vsUsed, fsUsed;
+    VkShaderModule vs = loadShaderModule(ctx, desc.vertexShader, error, &vsUsed);
     if (!vs)
         return false;
-    VkShaderModule fs = loadShaderModule(ctx, desc.fragmentShader, error);
+    VkShaderModule fs = loadShaderModule(ctx, desc.fragmentShader, error, &fsUsed);
     if (!fs) {
         vkDestroyShaderModule(ctx.device, vs, nullptr);
+        return false;
+    }
+    std::string mismatch = layoutMismatch(vsUsed, VK_SHADER_STAGE_VERTEX_BIT, desc.bindings);
+    if (mismatch.empty()) mismatch = layoutMismatch(fsUsed, VK_SHADER_STAGE_FRAGMENT_BIT, desc.bindings);
+    if (!mismatch.empty()) {
+        error = desc.vertexShader + "+" + desc.fragmentShader + ": " + mismatch;
+        vkDestroyShaderModule(ctx.device, vs, nullptr);
+        vkDestroyShaderModule(ctx.device, fs, nullptr);
         return false;
     }
     Pipeline p;
@@ -199,9 +218,15 @@ bool createComputePipeline(const Context& ctx, const std::string& shader,
         error = shader + ": its descriptor set " + problem;
         return false;
     }
-    VkShaderModule cs = loadShaderModule(ctx, shader, error);
+    std::vector<ShaderBinding> used;
+    VkShaderModule cs = loadShaderModule(ctx, shader, error, &used);
     if (!cs)
         return false;
+    if (const std::string mismatch = layoutMismatch(used, VK_SHADER_STAGE_COMPUTE_BIT, bindings); !mismatch.empty()) {
+        error = shader + ": " + mismatch;
+        vkDestroyShaderModule(ctx.device, cs, nullptr);
+        return false;
+    }
     Pipeline p;
     p.bindPoint = VK_PIPELINE_BIND_POINT_COMPUTE;
     createLayout(ctx, bindings, pushConstantBytes, VK_SHADER_STAGE_COMPUTE_BIT, p);

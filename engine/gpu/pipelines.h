@@ -4,6 +4,7 @@
 // Creation returns false with a message instead of aborting, so the viewer survives a bad shader edit.
 
 #include "gpu/context.h"
+#include "gpu/shader_reflection.h"
 
 #include <string>
 #include <vector>
@@ -44,7 +45,9 @@ struct GraphicsPipelineDesc {
 };
 
 // Reads <shaderDir>/<name>.spv. Returns VK_NULL_HANDLE and sets `error` when missing or invalid.
-VkShaderModule loadShaderModule(const Context& ctx, const std::string& name, std::string& error);
+// `used`, when given: the descriptor bindings the module statically uses (gpu/shader_reflection.h).
+VkShaderModule loadShaderModule(const Context& ctx, const std::string& name, std::string& error,
+                                std::vector<ShaderBinding>* used = nullptr);
 
 bool createGraphicsPipeline(const Context& ctx, const GraphicsPipelineDesc& desc, Pipeline& out,
                             std::string& error);
