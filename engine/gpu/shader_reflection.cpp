@@ -92,11 +92,11 @@ bool reflectShaderBindings(const std::vector<uint32_t>& spirv, std::vector<Shade
             b.binding = spvc_compiler_get_decoration(compiler, list[i].id, SpvDecorationBinding);
             b.name = list[i].name ? list[i].name : "";
             spvc_type type = spvc_compiler_get_type_handle(compiler, list[i].type_id);
-            const bool texel = (k.resource == SPVC_RESOURCE_TYPE_SAMPLED_IMAGE ||
-                                k.resource == SPVC_RESOURCE_TYPE_SEPARATE_IMAGE ||
-                                k.resource == SPVC_RESOURCE_TYPE_STORAGE_IMAGE) &&
-                               spvc_type_get_image_dimension(spvc_compiler_get_type_handle(compiler, list[i].base_type_id)) ==
-                                   SpvDimBuffer;
+            const bool image = k.resource == SPVC_RESOURCE_TYPE_SAMPLED_IMAGE ||
+                               k.resource == SPVC_RESOURCE_TYPE_SEPARATE_IMAGE ||
+                               k.resource == SPVC_RESOURCE_TYPE_STORAGE_IMAGE;
+            const spvc_type base = spvc_compiler_get_type_handle(compiler, list[i].base_type_id);
+            const bool texel = image && spvc_type_get_image_dimension(base) == SpvDimBuffer;
             b.type = texel ? k.texelType : k.type;
             for (unsigned d = 0; d < spvc_type_get_num_array_dimensions(type); ++d)
                 b.count *= spvc_type_array_dimension_is_literal(type, d) ? spvc_type_get_array_dimension(type, d) : 0u;

@@ -68,7 +68,8 @@ TEST(ShaderReflection, ALayoutThatDiffersFromTheShaderIsNamed) {
     auto layout = [&](VkDescriptorType t, VkShaderStageFlags stages, uint32_t count = 1) {
         return std::vector<VkDescriptorSetLayoutBinding>{{4, t, count, stages, nullptr}};
     };
-    EXPECT_EQ(gpu::layoutMismatch(used, VK_SHADER_STAGE_COMPUTE_BIT, layout(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs)), "");
+    EXPECT_EQ(gpu::layoutMismatch(used, VK_SHADER_STAGE_COMPUTE_BIT, layout(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs)),
+              "");
     EXPECT_EQ(gpu::layoutMismatch(used, VK_SHADER_STAGE_COMPUTE_BIT,
                                   layout(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC, cs)),
               "");
