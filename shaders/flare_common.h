@@ -420,6 +420,11 @@ void traceGhostPair(uint ghost, uint w0, uint w1, vec2 entrance0, vec2 entrance1
 // How far a traced vertex is from passing every aperture (< 0: it passes, flare_plan.comp's pilot): the worse of
 // the relative radius over 1 and the stop's SDF (stop radii); 1e30 for a ray that missed.
 float missBy(FlareVertex v) { return v.sensor.w > 0.5 ? max(v.sensor.z - 1.0, v.stopB.w) : 1e30; }
+// The pilot round's vertices hold their miss alone, in their first word (llvmpipe stores a storage buffer lane
+// by lane, and the whole vertex cost 9 of the round's 67 ms): written by flare_trace.comp's pilotMain, read by
+// flare_plan.comp's pilot, and by nothing else (the estimating round writes whole vertices over them).
+void storePilotMiss(uint vertex, float miss) { vertices[vertex].sensor.x = miss; }
+float pilotMiss(uint vertex) { return vertices[vertex].sensor.x; }
 
 // Signed area of the grid quad p00 p10 p11 p01: half the cross product of its diagonals (exact).
 float signedQuadArea(vec2 p00, vec2 p10, vec2 p01, vec2 p11) {

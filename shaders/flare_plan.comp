@@ -26,7 +26,7 @@ void pilot(uint g) {
         for (uint j = 0u; j < G; ++j)
             for (uint i = 0u; i < G; ++i) {
                 vec2 e = full.xy + cell * vec2(float(i), float(j));
-                float m = vertices[base + j * G + i].sensor.x; // missBy (flare_trace.comp pilotMain)
+                float m = pilotMiss(base + j * G + i);
                 if (m < 0.0) {
                     lo = min(lo, e);
                     hi = max(hi, e);

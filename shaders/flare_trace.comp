@@ -98,9 +98,7 @@ TraceJob jobOf(uint v, uint itemHint) {
 // renderer dispatches (G * G + 1) / 2 invocations a ghost, so that a pair never spans two ghosts), at the
 // ghost's middle wavelength (it only finds where the bundle passes, and dispersion moves that by a fraction
 // of a coarse cell, which the pilot box's margin covers), written where the coarse grids' layout (ghost,
-// wavelength) keeps them, each as how far its ray is from passing (missBy, in sensor.x: the plan pass's pilot
-// reads nothing else; llvmpipe stores a storage buffer lane by lane, and the whole vertex cost 9 of the
-// round's 67 ms).
+// wavelength) keeps them, each as how far its ray is from passing (storePilotMiss).
 void pilotMain() {
     uint n = frame.pilotGrid, perItem = n * n, pairs = (perItem + 1u) / 2u;
     uint ghost = globalInvocation() / pairs;
@@ -115,8 +113,8 @@ void pilotMain() {
     FlareVertex r0, r1;
     traceGhostPair(ghost, w, w, e0, e1, light, light, 0u, 0u, false, r0, r1);
     uint base = coarseBase(ghost, w);
-    vertices[base + local0].sensor.x = missBy(r0);
-    vertices[base + local1].sensor.x = missBy(r1); // an odd grid's last pair: the same ray twice
+    storePilotMiss(base + local0, missBy(r0));
+    storePilotMiss(base + local1, missBy(r1)); // an odd grid's last pair: the same ray twice
 }
 
 void main() {

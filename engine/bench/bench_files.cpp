@@ -58,8 +58,6 @@ void appendCsvNumbers(std::string& line, const std::vector<double>& values) {
 
 namespace {
 
-std::string num(double v) { return csvNumber(v); }
-
 std::string quoted(const std::string& s) { return "\"" + s + "\""; }
 
 double passMs(const MethodRun& run, const std::string& name) {
@@ -98,7 +96,7 @@ std::vector<double> rowNumbers(const BenchRow& r, bool pareto) {
 
 std::string csvRow(const BenchRow& r, bool pareto) {
     const std::vector<double> v = rowNumbers(r, pareto);
-    std::string line = quoted(r.lens) + "," + num(v[0]) + "," + quoted(r.method) + "," + quoted(r.series);
+    std::string line = quoted(r.lens) + "," + csvNumber(v[0]) + "," + quoted(r.method) + "," + quoted(r.series);
     appendCsvNumbers(line, std::vector<double>(v.begin() + 1, v.end()));
     return line + "\n";
 }
@@ -133,18 +131,22 @@ void writeFlareBenchFiles(const std::filesystem::path& dir, const FlareBenchResu
     std::string ghosts = "lens,sun_deg,method,rank,ghost,reference_power_mm2,energy_error,l1,rmse,relative_rmse,"
                          "ref_noise_l1,ref_noise_rmse\n";
     for (const BenchRow& r : result.rows)
-        for (const GhostError& g : r.ghosts)
-            ghosts += quoted(r.lens) + "," + num(r.sunDeg) + "," + quoted(r.method) + "," + num(g.rank) + "," +
-                      quoted(g.ghost) + "," + num(g.referencePowerMm2) + "," + num(g.energyError) + "," +
-                      num(g.error.l1) + "," + num(g.error.rmse) + "," + num(g.error.relativeRmse) + "," +
-                      num(g.referenceNoise.l1) + "," + num(g.referenceNoise.rmse) + "\n";
+        for (const GhostError& g : r.ghosts) {
+            ghosts += quoted(r.lens) + "," + csvNumber(r.sunDeg) + "," + quoted(r.method) + "," + csvNumber(g.rank) +
+                      "," + quoted(g.ghost);
+            appendCsvNumbers(ghosts, {g.referencePowerMm2, g.energyError, g.error.l1, g.error.rmse,
+                                      g.error.relativeRmse, g.referenceNoise.l1, g.referenceNoise.rmse});
+            ghosts += "\n";
+        }
     writeTextFile(dir / "ghosts.csv", ghosts);
 
     std::string refs = "lens,sun_deg,width,height,ghosts,rays,seconds,noise_l1,noise_rmse,noise_relative_rmse,sun_scale\n";
-    for (const ReferenceInfo& r : result.references)
-        refs += quoted(r.lens) + "," + num(r.sunDeg) + "," + num(r.width) + "," + num(r.height) + "," + num(r.ghosts) +
-                "," + num(double(r.rays)) + "," + num(r.seconds) + "," + num(r.noise.l1) + "," + num(r.noise.rmse) +
-                "," + num(r.noise.relativeRmse) + "," + num(r.sunScale) + "\n";
+    for (const ReferenceInfo& r : result.references) {
+        refs += quoted(r.lens);
+        appendCsvNumbers(refs, {r.sunDeg, double(r.width), double(r.height), double(r.ghosts), double(r.rays), r.seconds,
+                                r.noise.l1, r.noise.rmse, r.noise.relativeRmse, r.sunScale});
+        refs += "\n";
+    }
     writeTextFile(dir / "references.csv", refs);
 
     nlohmann::json j;
@@ -186,7 +188,7 @@ void writeFlareBenchFiles(const std::filesystem::path& dir, const FlareBenchResu
                           "# wall_frame_ms total_l1 method; blocks: one per series, then the Pareto front and the "
                           "reference's noise\n";
         auto point = [&](const BenchRow& r) {
-            return num(r.run.wallMeanMs) + " " + num(std::max(r.error.l1, 1e-6)) + " " + quoted(r.method) + "\n";
+            return csvNumber(r.run.wallMeanMs) + " " + csvNumber(std::max(r.error.l1, 1e-6)) + " " + quoted(r.method) + "\n";
         };
         for (const std::string& s : series) {
             dat += quoted(s) + " \"wall_ms\" \"l1\"\n";
@@ -209,8 +211,8 @@ void writeFlareBenchFiles(const std::filesystem::path& dir, const FlareBenchResu
         dat += "\n\n\"reference noise\" \"wall_ms\" \"l1\"\n";
         double tMin = 1e30, tMax = 0.0;
         for (size_t i : rows) tMin = std::min(tMin, result.rows[i].run.wallMeanMs), tMax = std::max(tMax, result.rows[i].run.wallMeanMs);
-        dat += num(tMin) + " " + num(std::max(noise, 1e-6)) + " \"\"\n" + num(tMax) + " " + num(std::max(noise, 1e-6)) + " \"\"\n";
-        writeTextFile(dir / ("chart-" + fileStem(key.first) + "-" + fileStem(num(key.second)) + "deg.dat"), dat);
+        dat += csvNumber(tMin) + " " + csvNumber(std::max(noise, 1e-6)) + " \"\"\n" + csvNumber(tMax) + " " + csvNumber(std::max(noise, 1e-6)) + " \"\"\n";
+        writeTextFile(dir / ("chart-" + fileStem(key.first) + "-" + fileStem(csvNumber(key.second)) + "deg.dat"), dat);
     }
 }
 

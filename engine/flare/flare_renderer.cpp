@@ -790,14 +790,16 @@ void FlareRenderer::recordStatsCopy(VkCommandBuffer cmd) {
     statsCopied_[slot] = frames_;
 }
 
-std::vector<glm::dvec4> FlareRenderer::readPilotBoxes() const {
+std::vector<gpu::FlareGhostPlan> FlareRenderer::readPlans() const {
     const std::vector<uint8_t> p = readBuffer(plans_);
+    std::vector<gpu::FlareGhostPlan> plans(upload_.ghostList.size());
+    std::memcpy(plans.data(), p.data(), std::min(p.size(), plans.size() * sizeof(gpu::FlareGhostPlan)));
+    return plans;
+}
+
+std::vector<glm::dvec4> FlareRenderer::readPilotBoxes() const {
     std::vector<glm::dvec4> out;
-    for (size_t g = 0; g < upload_.ghostList.size(); ++g) {
-        gpu::FlareGhostPlan plan;
-        std::memcpy(&plan, p.data() + g * sizeof(plan), sizeof(plan));
-        out.push_back(glm::dvec4(plan.pilotBox));
-    }
+    for (const gpu::FlareGhostPlan& plan : readPlans()) out.push_back(glm::dvec4(plan.pilotBox));
     return out;
 }
 
@@ -805,9 +807,7 @@ FlareRenderer::FineGrid FlareRenderer::readFineGrid(int ghost, int wavelength) c
     FineGrid out;
     if (ghost < 0 || size_t(ghost) >= upload_.ghostList.size() || wavelength < 0 || wavelength >= wavelengthCount())
         return out;
-    const std::vector<uint8_t> p = readBuffer(plans_);
-    gpu::FlareGhostPlan plan;
-    std::memcpy(&plan, p.data() + size_t(ghost) * sizeof(plan), sizeof(plan));
+    const gpu::FlareGhostPlan plan = readPlans()[size_t(ghost)];
     if (plan.grid.z == 0 || plan.grid.x < 2) return out;
     out.n = int(plan.grid.x);
     out.box = glm::dvec4(plan.box);

@@ -214,6 +214,7 @@ private:
     // The vertex blocks' items (flare_common.h flareItemOfVertex): one uint per FL_FLARE_BLOCK_VERTICES fine vertices.
     uint64_t blockItemsBytes() const { return (uint64_t(capacity_) / FL_FLARE_BLOCK_VERTICES + 1) * sizeof(uint32_t); }
     std::vector<uint8_t> readBuffer(const gpu::Buffer& buffer) const;
+    std::vector<gpu::FlareGhostPlan> readPlans() const; // every ghost's plan, as the last frame left it
     VkDeviceSize ensureSplatCapacity(VkExtent2D extent); // bytes of the sums for this extent (0: none, raster)
     void recordResolve(VkCommandBuffer cmd, VkImageView target, VkExtent2D extent, bool clear, gpu::GpuTimer& timer);
     // The level colour images for `extent`, made (and put in VK_IMAGE_LAYOUT_GENERAL in `cmd`) where new.

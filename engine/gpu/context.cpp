@@ -97,7 +97,9 @@ std::vector<VkPhysicalDevice> enumerate(VkInstance instance) {
 }
 
 PhysicalDeviceInfo describe(VkPhysicalDevice device, uint32_t index) {
+    VkPhysicalDevicePushDescriptorPropertiesKHR push{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PUSH_DESCRIPTOR_PROPERTIES_KHR};
     VkPhysicalDeviceDriverProperties driver{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES};
+    driver.pNext = &push;
     VkPhysicalDeviceProperties2 props{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
     props.pNext = &driver;
     vkGetPhysicalDeviceProperties2(device, &props);
@@ -113,6 +115,7 @@ PhysicalDeviceInfo describe(VkPhysicalDevice device, uint32_t index) {
     info.driverInfo = driver.driverInfo;
     info.typeName = typeName(props.properties.deviceType);
     info.apiVersion = props.properties.apiVersion;
+    info.maxPushDescriptors = push.maxPushDescriptors;
     info.suitable = props.properties.apiVersion >= VK_API_VERSION_1_3 && f13.dynamicRendering &&
                     f13.synchronization2;
     return info;
@@ -195,15 +198,10 @@ void createContext(Context& ctx, const ContextOptions& options) {
         throw std::runtime_error("no Vulkan device found (Debian: install mesa-vulkan-drivers for lavapipe)");
     ctx.physicalDevice = devices[chooseDevice(devices, options.deviceSelector)];
     vkGetPhysicalDeviceProperties(ctx.physicalDevice, &ctx.properties);
-    {
-        VkPhysicalDevicePushDescriptorPropertiesKHR push{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PUSH_DESCRIPTOR_PROPERTIES_KHR};
-        VkPhysicalDeviceProperties2 props{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
-        props.pNext = &push;
-        vkGetPhysicalDeviceProperties2(ctx.physicalDevice, &props);
-        ctx.maxPushDescriptors = push.maxPushDescriptors;
-    }
     vkGetPhysicalDeviceMemoryProperties(ctx.physicalDevice, &ctx.memoryProperties);
-    ctx.driverName = describe(ctx.physicalDevice, 0).driverName;
+    const PhysicalDeviceInfo chosen = describe(ctx.physicalDevice, 0);
+    ctx.driverName = chosen.driverName;
+    ctx.maxPushDescriptors = chosen.maxPushDescriptors;
 
     uint32_t familyCount = 0;
     vkGetPhysicalDeviceQueueFamilyProperties(ctx.physicalDevice, &familyCount, nullptr);

@@ -25,6 +25,7 @@ struct PhysicalDeviceInfo {
     std::string driverInfo;
     std::string typeName;
     uint32_t apiVersion = 0;
+    uint32_t maxPushDescriptors = 0; // VkPhysicalDevicePushDescriptorPropertiesKHR
     bool suitable = false; // Vulkan 1.3 with the features we need
 };
 

@@ -30,33 +30,37 @@ const VkSpecializationInfo* specializationInfo(const std::vector<uint32_t>& valu
 
 } // namespace
 
-VkShaderModule loadShaderModule(const Context& ctx, const std::string& name, std::string& error,
-                                std::vector<ShaderBinding>* used) {
-    std::filesystem::path path = shaderDir() / (name + ".spv");
+bool readSpirv(const std::string& name, std::vector<uint32_t>& words, std::string& error) {
+    const std::filesystem::path path = shaderDir() / (name + ".spv");
     std::ifstream in(path, std::ios::binary);
     if (!in) {
         error = path.string() + ": cannot open compiled shader";
-        return VK_NULL_HANDLE;
+        return false;
     }
     std::vector<char> bytes((std::istreambuf_iterator<char>(in)), {});
     if (bytes.empty() || bytes.size() % 4 != 0) {
         error = path.string() + ": not a SPIR-V module";
+        return false;
+    }
+    words.resize(bytes.size() / 4);
+    std::memcpy(words.data(), bytes.data(), bytes.size());
+    return true;
+}
+
+VkShaderModule loadShaderModule(const Context& ctx, const std::string& name, std::string& error,
+                                std::vector<ShaderBinding>* used) {
+    std::vector<uint32_t> words;
+    if (!readSpirv(name, words, error)) return VK_NULL_HANDLE;
+    if (used && !reflectShaderBindings(words, *used, error)) {
+        error = (shaderDir() / (name + ".spv")).string() + ": " + error;
         return VK_NULL_HANDLE;
     }
-    if (used) {
-        std::vector<uint32_t> words(bytes.size() / 4);
-        std::memcpy(words.data(), bytes.data(), bytes.size());
-        if (!reflectShaderBindings(words, *used, error)) {
-            error = path.string() + ": " + error;
-            return VK_NULL_HANDLE;
-        }
-    }
     VkShaderModuleCreateInfo info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-    info.codeSize = bytes.size();
-    info.pCode = reinterpret_cast<const uint32_t*>(bytes.data());
+    info.codeSize = words.size() * sizeof(uint32_t);
+    info.pCode = words.data();
     VkShaderModule module = VK_NULL_HANDLE;
     if (vkCreateShaderModule(ctx.device, &info, nullptr, &module) != VK_SUCCESS) {
-        error = path.string() + ": vkCreateShaderModule failed";
+        error = (shaderDir() / (name + ".spv")).string() + ": vkCreateShaderModule failed";
         return VK_NULL_HANDLE;
     }
     return module;

@@ -45,6 +45,8 @@ struct GraphicsPipelineDesc {
 };
 
 // Reads <shaderDir>/<name>.spv. Returns VK_NULL_HANDLE and sets `error` when missing or invalid.
+// The build's SPIR-V of shader `name` (<shaderDir>/<name>.spv) as words; false with a message naming the file.
+bool readSpirv(const std::string& name, std::vector<uint32_t>& words, std::string& error);
 // `used`, when given: the descriptor bindings the module statically uses (gpu/shader_reflection.h).
 VkShaderModule loadShaderModule(const Context& ctx, const std::string& name, std::string& error,
                                 std::vector<ShaderBinding>* used = nullptr);

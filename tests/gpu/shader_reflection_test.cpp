@@ -1,26 +1,14 @@
 // The descriptor bindings read from the shaders' SPIR-V (gpu/shader_reflection.h) against the GLSL that declares
 // them (flare_common.h: the one layout of the flare's compute passes, written out here as the reference), and a
 // pipeline whose layout differs from its shader refused with the binding named.
-#include "core/paths.h"
 #include "gpu/pipelines.h"
 #include "gpu/shader_reflection.h"
 #include "support/gpu_test.h"
 
-#include <cstring>
-#include <fstream>
-#include <iterator>
 #include <map>
 
 namespace fl::test {
 namespace {
-
-std::vector<uint32_t> readSpirv(const std::string& name) {
-    std::ifstream in(shaderDir() / (name + ".spv"), std::ios::binary);
-    std::vector<char> bytes((std::istreambuf_iterator<char>(in)), {});
-    std::vector<uint32_t> words(bytes.size() / 4);
-    std::memcpy(words.data(), bytes.data(), words.size() * 4);
-    return words;
-}
 
 // flare_common.h's declarations: bindings 0-3 and 14 uniform buffers, 13 the aperture's sampler, the others
 // storage buffers.
@@ -32,8 +20,10 @@ VkDescriptorType declaredFlareBinding(uint32_t b) {
 
 std::map<uint32_t, gpu::ShaderBinding> reflect(const std::string& shader) {
     std::vector<gpu::ShaderBinding> used;
+    std::vector<uint32_t> words;
     std::string error;
-    EXPECT_TRUE(gpu::reflectShaderBindings(readSpirv(shader), used, error)) << shader << ": " << error;
+    EXPECT_TRUE(gpu::readSpirv(shader, words, error)) << error;
+    EXPECT_TRUE(gpu::reflectShaderBindings(words, used, error)) << shader << ": " << error;
     std::map<uint32_t, gpu::ShaderBinding> byBinding;
     for (const gpu::ShaderBinding& b : used) {
         EXPECT_EQ(b.set, 0u) << shader;
