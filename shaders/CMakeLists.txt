@@ -14,6 +14,7 @@ set(FLARELAB_SHADERS
     image_compare.frag
     test_flat.vert
     test_flat.frag
+    test_out_of_bounds.comp
     flare_trace.comp
     flare_plan.comp
     flare_alloc.comp
@@ -41,24 +42,37 @@ list(APPEND FLARELAB_SHADERS
     diffraction_multiply.comp
     diffraction_unpack.comp)
 
+# The same shaders again with debug information (glslang -g) into build/shaders-debug: GPU-assisted validation
+# names the GLSL file and line of an out-of-bounds access from it (FLARELAB_SHADER_DIR=build/shaders-debug,
+# docs/GPU.md).
+set(FLARELAB_SHADER_DEBUG_DIR ${CMAKE_BINARY_DIR}/shaders-debug)
 set(spirv_outputs)
 foreach(shader ${FLARELAB_SHADERS})
     set(source ${CMAKE_CURRENT_SOURCE_DIR}/${shader})
-    set(output ${FLARELAB_SHADER_DIR}/${shader}.spv)
     # Compute shaders as SPIR-V 1.5: glslang's SPIR-V 1.6 uses LocalSizeId, which needs maintenance4.
     set(target_env vulkan1.3)
     if(shader MATCHES "\\.comp$")
         set(target_env vulkan1.2)
     endif()
-    add_custom_command(
-        OUTPUT ${output}
-        COMMAND ${CMAKE_COMMAND} -E make_directory ${FLARELAB_SHADER_DIR}
-        COMMAND ${GLSLANG_VALIDATOR} --target-env ${target_env} -I${CMAKE_CURRENT_SOURCE_DIR}
-                --depfile ${output}.d -o ${output} ${source}
-        DEPENDS ${source}
-        DEPFILE ${output}.d
-        COMMENT "glslang ${shader}"
-        VERBATIM)
-    list(APPEND spirv_outputs ${output})
+    foreach(variant release debug)
+        if(variant STREQUAL "release")
+            set(dir ${FLARELAB_SHADER_DIR})
+            set(debug_flag)
+        else()
+            set(dir ${FLARELAB_SHADER_DEBUG_DIR})
+            set(debug_flag -g)
+        endif()
+        set(output ${dir}/${shader}.spv)
+        add_custom_command(
+            OUTPUT ${output}
+            COMMAND ${CMAKE_COMMAND} -E make_directory ${dir}
+            COMMAND ${GLSLANG_VALIDATOR} --target-env ${target_env} ${debug_flag} -I${CMAKE_CURRENT_SOURCE_DIR}
+                    --depfile ${output}.d -o ${output} ${source}
+            DEPENDS ${source}
+            DEPFILE ${output}.d
+            COMMENT "glslang ${debug_flag} ${shader}"
+            VERBATIM)
+        list(APPEND spirv_outputs ${output})
+    endforeach()
 endforeach()
 add_custom_target(flarelab_shaders ALL DEPENDS ${spirv_outputs})

@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "core/input_limits.h"
+#include "gpu/barriers.h"
 #include "gpu/vk_check.h"
 
 #include <algorithm>
@@ -43,6 +44,8 @@ const char* flareViewName(FlareView v) {
 }
 
 namespace {
+
+using Use = gpu::MemoryUse;
 
 constexpr uint32_t kComputeBindings = 17; // 0..12 buffers (12: the splat sums), 13 the aperture SDF, 14 the half table,
                                           // 15 the one-path ghosts' spectral throughputs, 16 the vertex blocks' items
@@ -397,19 +400,6 @@ void FlareRenderer::destroy() {
     ctx_ = nullptr;
 }
 
-void FlareRenderer::barrier(VkCommandBuffer cmd, VkPipelineStageFlags2 src, VkAccessFlags2 srcAccess,
-                            VkPipelineStageFlags2 dst, VkAccessFlags2 dstAccess) {
-    VkMemoryBarrier2 b{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-    b.srcStageMask = src;
-    b.srcAccessMask = srcAccess;
-    b.dstStageMask = dst;
-    b.dstAccessMask = dstAccess;
-    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-    dep.memoryBarrierCount = 1;
-    dep.pMemoryBarriers = &b;
-    vkCmdPipelineBarrier2(cmd, &dep);
-}
-
 void FlareRenderer::dispatchCompute(VkCommandBuffer cmd, const gpu::Pipeline& p, uint32_t mode, uint32_t groups,
                                     const gpu::Buffer& vertexBuffer, bool indirect, VkDeviceSize indirectOffset) {
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
@@ -479,15 +469,13 @@ void FlareRenderer::recordResolve(VkCommandBuffer cmd, VkImageView target, VkExt
         writes.push_back(gpu::writeImage(4 + l, kResolveBindingTypes[4 + l], &li[l]));
     }
     // The coarse levels' colour: the splat's sums (or the kept ones) are complete before this.
-    barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-            VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
-            VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+    // (and the last resolve's reads of the level images are done before they are written again).
+    gpu::memoryBarrier(cmd, Use::ComputeWrite | Use::FragmentRead, Use::ComputeRead | Use::ComputeWrite);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, levelColourPass_.pipeline);
     gpu::pushDescriptors(*ctx_, cmd, levelColourPass_, writes);
     const VkExtent2D level1{FL_FLARE_LEVEL_SIZE(extent.width, 1), FL_FLARE_LEVEL_SIZE(extent.height, 1)};
     vkCmdDispatch(cmd, (level1.width + 7) / 8, (level1.height + 7) / 8, FL_FLARE_SPLAT_LEVELS - 1);
-    barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-            VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+    gpu::memoryBarrier(cmd, Use::ComputeWrite, Use::FragmentRead);
     gpu::beginColorRendering(cmd, target, extent, clear ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_LOAD);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, resolve_.pipeline);
     gpu::pushDescriptors(*ctx_, cmd, resolve_, writes);
@@ -597,17 +585,16 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
     f.cutGridMax = uint32_t(cutGridMax(config_));
     f.cutFrameBudget = float(std::clamp(config_.cutFrameBudget, 0.0, 1.0));
 
-    // The previous frame's draws and reads are done before this frame's writes (one queue, in order).
-    barrier(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT,
-            VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-            VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT);
+    // The previous frame's passes, draws and stats copy are done with the buffers before this frame writes
+    // them, and its writes are seen by this frame's reads: a kept plan's indirect dispatches and draws read the
+    // counters and draw arguments an earlier frame's compute passes wrote.
+    const gpu::MemoryUses everyUse = gpu::kAnyShaderRead | Use::ComputeWrite | Use::IndirectRead |
+                                     Use::TransferRead | Use::TransferWrite;
+    gpu::memoryBarrier(cmd, everyUse, everyUse);
     vkCmdUpdateBuffer(cmd, frame_.buffer, 0, sizeof(f), &f);
-    barrier(cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-            VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT |
-                VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-            VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_UNIFORM_READ_BIT);
-    const VkPipelineStageFlags2 cs = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
-    const VkAccessFlags2 rw = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+    gpu::memoryBarrier(cmd, Use::TransferWrite, gpu::kAnyShaderRead);
+    // Each compute pass reads what the one before wrote, the counters among it as indirect arguments.
+    const gpu::MemoryUses nextPass = Use::ComputeRead | Use::ComputeWrite | Use::IndirectRead;
 
     if (sameImage) { // nothing traced: the kept sums under this frame's sun scale
         ++resolvesOnly_;
@@ -622,7 +609,7 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
     timer.begin(cmd, "flare.pilot");
     if (!keepPlan && active && !reusePilot) {
         dispatchCompute(cmd, pilot_, 0, groupsFor(uint64_t(ghostCount) * pairsOf(g * g)), coarse_, false); // whole pairs a ghost
-        barrier(cmd, cs, rw, cs, rw);
+        gpu::memoryBarrier(cmd, Use::ComputeWrite, nextPass);
         ++pilots_;
         pilotKey_ = key;
     }
@@ -632,24 +619,24 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
     timer.begin(cmd, "flare.coarse");
     if (!keepPlan && active) {
         dispatchCompute(cmd, plan_, reusePilot ? 3 : 0, groupsFor(ghostCount), coarse_, false); // the pilot boxes
-        barrier(cmd, cs, rw, cs, rw);
+        gpu::memoryBarrier(cmd, Use::ComputeWrite, nextPass);
         // With the sun's disc (f.sunRadiusRad > 0) the middle wavelength again at a turned light (flare_trace.comp).
         const uint64_t g2 = f.estimateGrid, side = FL_FLARE_TURNED_SIDE(g2);
         const uint64_t turned = f.sunRadiusRad > 0.0f ? uint64_t(ghostCount) * side * side : 0;
         dispatchCompute(cmd, trace_, 2, groupsFor(pairsOf(uint64_t(ghostCount) * k * g2 * g2 + turned)), coarse_, false);
-        barrier(cmd, cs, rw, cs, rw);
+        gpu::memoryBarrier(cmd, Use::ComputeWrite, nextPass);
     }
     timer.end(cmd);
     timer.begin(cmd, "flare.estimate");
     if (!keepPlan && active) {
         dispatchCompute(cmd, plan_, 1, groupsFor(ghostCount), coarse_, false);
-        barrier(cmd, cs, rw, cs, rw);
+        gpu::memoryBarrier(cmd, Use::ComputeWrite, nextPass);
     }
     timer.end(cmd);
     timer.begin(cmd, "flare.alloc");
     if (!keepPlan) {
         dispatchCompute(cmd, alloc_, 0, 1, coarse_, false);
-        barrier(cmd, cs, rw, cs | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT, rw | VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT);
+        gpu::memoryBarrier(cmd, Use::ComputeWrite, nextPass | gpu::kAnyShaderRead);
         ++plansMade_;
         planKey_ = key;
     }
@@ -659,9 +646,12 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
     timer.begin(cmd, "flare.trace");
     if (!sameTrace) {
         // The one-path ghosts' vertices (first) with every wavelength's throughput, then the others'.
+        // Their vertices do not overlap, but both may reset the trace's fold counts (plans, counters):
+        // ordered like any two passes.
         dispatchCompute(cmd, traceSpectral_, 1, 0, vertices_, true, offsetof(gpu::FlareCounters, dispatchOnePath));
+        gpu::memoryBarrier(cmd, Use::ComputeWrite, nextPass);
         dispatchCompute(cmd, trace_, 1, 0, vertices_, true, offsetof(gpu::FlareCounters, dispatchRest));
-        barrier(cmd, cs, rw, cs, rw);
+        gpu::memoryBarrier(cmd, Use::ComputeWrite, nextPass);
     }
     timer.end(cmd);
     timer.begin(cmd, "flare.area");
@@ -670,19 +660,16 @@ void FlareRenderer::recordPasses(VkCommandBuffer cmd, VkImageView target, VkExte
         ++traces_;
         traceKey_ = key;
     }
-    // The raster's draws and the splat's dispatch read what the trace and the area pass wrote (the splat's
-    // barrier below is from the transfer alone, so the compute stage is named here).
-    barrier(cmd, cs, rw, VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | cs,
-            VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+    // The raster's draws and the splat's (indirect) dispatch read what the trace and the area pass wrote.
+    gpu::memoryBarrier(cmd, Use::ComputeWrite, nextPass | gpu::kAnyShaderRead);
     timer.end(cmd);
 
     if (splat) {
         timer.begin(cmd, "flare.splat");
         vkCmdFillBuffer(cmd, splat_.buffer, 0, splatBytes, 0); // this target's planes only
-        barrier(cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, cs, rw);
+        gpu::memoryBarrier(cmd, Use::TransferWrite, Use::ComputeRead | Use::ComputeWrite);
         if (active) dispatchCompute(cmd, f.sunRadiusRad > 0.0f ? splatDisc_ : splatPass_, 0, 0, vertices_, true);
-        barrier(cmd, cs, rw, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_UNIFORM_READ_BIT);
+        gpu::memoryBarrier(cmd, Use::ComputeWrite, Use::ComputeRead | Use::FragmentRead);
         timer.end(cmd);
         recordResolve(cmd, target, extent, in.clearTarget, timer);
         return;
@@ -779,14 +766,12 @@ void FlareRenderer::recordStatsCopy(VkCommandBuffer cmd) {
         const uint8_t* bytes = static_cast<const uint8_t*>(copy.mapped);
         late_ = statsFrom(bytes, bytes + sizeof(gpu::FlareCounters));
     }
-    barrier(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
-            VK_ACCESS_2_TRANSFER_READ_BIT);
+    gpu::memoryBarrier(cmd, Use::ComputeWrite | Use::TransferWrite, Use::TransferRead);
     VkBufferCopy a{0, 0, sizeof(gpu::FlareCounters)};
     vkCmdCopyBuffer(cmd, counters_.buffer, copy.buffer, 1, &a);
     VkBufferCopy b{0, sizeof(gpu::FlareCounters), plans_.size};
     vkCmdCopyBuffer(cmd, plans_.buffer, copy.buffer, 1, &b);
-    barrier(cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
-            VK_ACCESS_2_HOST_READ_BIT);
+    gpu::memoryBarrier(cmd, Use::TransferWrite, Use::HostRead);
     statsCopied_[slot] = frames_;
 }
 

@@ -198,8 +198,6 @@ private:
     void checkDeviceLimits(const gpu::Context& ctx, size_t ghosts, size_t wavelengths);
     void createBuffers();
     void createPipelines();
-    void barrier(VkCommandBuffer cmd, VkPipelineStageFlags2 src, VkAccessFlags2 srcAccess, VkPipelineStageFlags2 dst,
-                 VkAccessFlags2 dstAccess);
     // indirect: the workgroups from counters_ at indirectOffset (FlareCounters' dispatch, the default: every
     // fine vertex), else `groups`.
     void dispatchCompute(VkCommandBuffer cmd, const gpu::Pipeline& p, uint32_t mode, uint32_t groups,

@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "diffraction_shared.h"
+#include "gpu/barriers.h"
 #include "gpu/vk_check.h"
 #include "screen_ghost_shared.h"
 
@@ -313,20 +314,12 @@ void DiffractionPass::buildKernel(const FlareFamilyFrame& frame, const Starburst
             if (level->grid.width == 0) continue;
             for (int c = 0; c < 3; ++c) {
                 level->plans[size_t(c)].record(cmd, level->grids[size_t(c)], false);
-                VkMemoryBarrier toCopy{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-                toCopy.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
-                toCopy.dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
-                vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 1,
-                                     &toCopy, 0, nullptr, 0, nullptr);
+                gpu::memoryBarrier(cmd, gpu::MemoryUse::ComputeWrite, gpu::MemoryUse::TransferRead);
                 const VkBufferCopy copy{0, 0, level->grids[size_t(c)].size};
                 vkCmdCopyBuffer(cmd, level->grids[size_t(c)].buffer, level->kernels[size_t(c)].buffer, 1, &copy);
             }
         }
-        VkMemoryBarrier toShaders{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-        toShaders.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-        toShaders.dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
-        vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1,
-                             &toShaders, 0, nullptr, 0, nullptr);
+        gpu::memoryBarrier(cmd, gpu::MemoryUse::TransferWrite, gpu::MemoryUse::ComputeRead);
     });
 }
 
@@ -364,11 +357,8 @@ void DiffractionPass::recordConvolution(VkCommandBuffer cmd, const render::HdrPa
     const VkDescriptorImageInfo hdr{VK_NULL_HANDLE, info.hdrView, VK_IMAGE_LAYOUT_GENERAL};
     const auto sb = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
     // The grids and the core are reused every frame: the last frame's reads come before these writes.
-    VkMemoryBarrier barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-    barrier.srcAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
-    barrier.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
-    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1,
-                         &barrier, 0, nullptr, 0, nullptr);
+    const gpu::MemoryUses compute = gpu::MemoryUse::ComputeRead | gpu::MemoryUse::ComputeWrite;
+    gpu::memoryBarrier(cmd, compute, compute);
     gpu::transitionImage(cmd, info.hdrImage, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pack_.pipeline);
     gpu::pushDescriptors(ctx, cmd, pack_,

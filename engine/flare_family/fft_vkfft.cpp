@@ -6,6 +6,7 @@
 // the address. Warnings are off for this file only (engine/flare_family/CMakeLists.txt).
 #include "flare_family/fft.h"
 
+#include "gpu/barriers.h"
 #include "gpu/vk_check.h"
 
 #include <glslang/Include/glslang_c_interface.h>
@@ -128,11 +129,8 @@ void FftPlan2D::destroy() {
 }
 
 void FftPlan2D::record(VkCommandBuffer cmd, const gpu::Buffer& buffer, bool inverse) const {
-    VkMemoryBarrier barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-    barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
-    barrier.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
-    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1,
-                         &barrier, 0, nullptr, 0, nullptr);
+    const gpu::MemoryUses compute = gpu::MemoryUse::ComputeRead | gpu::MemoryUse::ComputeWrite;
+    gpu::memoryBarrier(cmd, compute, compute);
     VkCommandBuffer c = cmd;
     VkBuffer b = buffer.buffer;
     VkFFTLaunchParams launch{};
@@ -140,8 +138,7 @@ void FftPlan2D::record(VkCommandBuffer cmd, const gpu::Buffer& buffer, bool inve
     launch.buffer = &b;
     const VkFFTResult r = VkFFTAppend(&impl_->app, inverse ? 1 : -1, &launch);
     if (r != VKFFT_SUCCESS) throw std::runtime_error("VkFFT transform failed: VkFFTResult " + std::to_string(int(r)));
-    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1,
-                         &barrier, 0, nullptr, 0, nullptr);
+    gpu::memoryBarrier(cmd, compute, compute);
 }
 
 } // namespace fl::flare_family

@@ -1,5 +1,6 @@
 #include "flare_family/visibility.h"
 
+#include "gpu/barriers.h"
 #include "gpu/vk_check.h"
 
 #include <algorithm>
@@ -72,15 +73,7 @@ void LightVisibility::record(VkCommandBuffer cmd, const render::HdrPassInfo& inf
         ri.layerCount = 1;
         ri.pDepthAttachment = &depth;
         // The scene pass's depth writes must land before the probes test against them.
-        VkMemoryBarrier2 mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-        mb.srcStageMask = VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
-        mb.srcAccessMask = VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
-        mb.dstStageMask = VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
-        mb.dstAccessMask = VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
-        VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-        dep.memoryBarrierCount = 1;
-        dep.pMemoryBarriers = &mb;
-        vkCmdPipelineBarrier2(cmd, &dep);
+        gpu::memoryBarrier(cmd, gpu::MemoryUse::DepthWrite, gpu::MemoryUse::DepthWrite);
         vkCmdBeginRendering(cmd, &ri);
         VkViewport vp{0, 0, float(info.extent.width), float(info.extent.height), 0.0f, 1.0f};
         VkRect2D sc{{0, 0}, info.extent};
@@ -101,16 +94,8 @@ void LightVisibility::record(VkCommandBuffer cmd, const render::HdrPassInfo& inf
     if (count_ > 0)
         vkCmdCopyQueryPoolResults(cmd, queries_[slot_], 0, count_, visibility_[slot_].buffer, 0, sizeof(uint32_t),
                                   VK_QUERY_RESULT_WAIT_BIT);
-    VkMemoryBarrier2 mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-    mb.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
-    mb.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
-    mb.dstStageMask = VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT |
-                      VK_PIPELINE_STAGE_2_HOST_BIT;
-    mb.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_HOST_READ_BIT;
-    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-    dep.memoryBarrierCount = 1;
-    dep.pMemoryBarriers = &mb;
-    vkCmdPipelineBarrier2(cmd, &dep);
+    gpu::memoryBarrier(cmd, gpu::MemoryUse::TransferWrite,
+                       gpu::MemoryUse::VertexRead | gpu::MemoryUse::FragmentRead | gpu::MemoryUse::HostRead);
 }
 
 std::vector<uint32_t> LightVisibility::readVisibility() const {

@@ -2,6 +2,9 @@ target_sources(flarelab_engine PRIVATE
     vk_check.cpp
     context.cpp
     resources.cpp
+    barriers.cpp
+    descriptor_arena.cpp
+    device_support.cpp
     pipelines.cpp
     presenter_headless.cpp
     presenter_window.cpp

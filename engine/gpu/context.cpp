@@ -1,6 +1,7 @@
 #include "gpu/context.h"
 
 #include "core/error.h"
+#include "gpu/device_support.h"
 #include "gpu/vk_check.h"
 
 #include <algorithm>
@@ -58,7 +59,7 @@ bool hasLayer(const char* name) {
                        [&](const VkLayerProperties& l) { return std::strcmp(l.layerName, name) == 0; });
 }
 
-VkInstance createInstance(const std::vector<std::string>& extensions, bool validate) {
+VkInstance createInstance(const std::vector<std::string>& extensions, bool validate, const ValidationChecks& checks) {
     VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
     app.pApplicationName = "flarelab";
     app.pEngineName = "flarelab";
@@ -75,6 +76,23 @@ VkInstance createInstance(const std::vector<std::string>& extensions, bool valid
         exts.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
     }
     VkInstanceCreateInfo info{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
+    // The layer's optional checks (docs/GPU.md): synchronization validation finds hazards lavapipe forgives
+    // (it runs every command in order); GPU-assisted validation instruments the shaders to find reads and
+    // writes out of a buffer's bounds.
+    std::vector<VkValidationFeatureEnableEXT> enables;
+    if (validate && checks.synchronization)
+        enables.push_back(VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT);
+    if (validate && checks.gpuAssisted) {
+        enables.push_back(VK_VALIDATION_FEATURE_ENABLE_GPU_ASSISTED_EXT);
+        enables.push_back(VK_VALIDATION_FEATURE_ENABLE_GPU_ASSISTED_RESERVE_BINDING_SLOT_EXT);
+    }
+    VkValidationFeaturesEXT features{VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT};
+    features.enabledValidationFeatureCount = uint32_t(enables.size());
+    features.pEnabledValidationFeatures = enables.data();
+    if (!enables.empty()) {
+        exts.push_back(VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);
+        info.pNext = &features;
+    }
     info.pApplicationInfo = &app;
     info.enabledExtensionCount = uint32_t(exts.size());
     info.ppEnabledExtensionNames = exts.data();
@@ -171,6 +189,25 @@ uint32_t chooseDevice(const std::vector<VkPhysicalDevice>& devices, const std::s
 
 } // namespace
 
+ValidationChecks validationChecksFromEnvironment() {
+    ValidationChecks checks;
+    const char* env = std::getenv("FLARELAB_VALIDATE_CHECKS");
+    if (!env) return checks;
+    std::string text = env, item;
+    for (size_t start = 0; start <= text.size();) {
+        size_t end = text.find(',', start);
+        if (end == std::string::npos) end = text.size();
+        item = text.substr(start, end - start);
+        if (item == "sync") checks.synchronization = true;
+        else if (item == "gpuav") checks.gpuAssisted = true;
+        else if (!item.empty() && item != "none")
+            throwUserError("FLARELAB_VALIDATE_CHECKS='" + text + "': unknown check '" + item +
+                           "' (expected a comma-separated list of sync, gpuav, or none)");
+        start = end + 1;
+    }
+    return checks;
+}
+
 bool validationRequestedByEnvironment() {
     const char* env = std::getenv("FLARELAB_VALIDATE");
     return env && (std::strcmp(env, "1") == 0 || std::strcmp(env, "true") == 0);
@@ -178,7 +215,9 @@ bool validationRequestedByEnvironment() {
 
 void createContext(Context& ctx, const ContextOptions& options) {
     ctx.validationEnabled = options.validate;
-    ctx.instance = createInstance(options.instanceExtensions, options.validate);
+    const ValidationChecks checks = options.validate ? validationChecksFromEnvironment() : ValidationChecks{};
+    ctx.validationChecks = checks;
+    ctx.instance = createInstance(options.instanceExtensions, options.validate, checks);
     if (options.validate) {
         VkDebugUtilsMessengerCreateInfoEXT info{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
         info.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT |
@@ -202,6 +241,10 @@ void createContext(Context& ctx, const ContextOptions& options) {
     const PhysicalDeviceInfo chosen = describe(ctx.physicalDevice, 0);
     ctx.driverName = chosen.driverName;
     ctx.maxPushDescriptors = chosen.maxPushDescriptors;
+
+    if (const std::string missing = missingNeeds(deviceNeeds(ctx.physicalDevice)); !missing.empty())
+        throw std::runtime_error(std::string("the Vulkan device ") + ctx.properties.deviceName + " lacks " + missing +
+                                 " (docs/GPU.md lists what each GPU has)");
 
     uint32_t familyCount = 0;
     vkGetPhysicalDeviceQueueFamilyProperties(ctx.physicalDevice, &familyCount, nullptr);
@@ -236,7 +279,7 @@ void createContext(Context& ctx, const ContextOptions& options) {
     f13.maintenance4 = VK_TRUE; // required by Vulkan 1.3; SPIR-V 1.6 compute shaders use LocalSizeId
     VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
     features.pNext = &f12;
-    features.features.fillModeNonSolid = supported.fillModeNonSolid;
+    features.features.fillModeNonSolid = VK_TRUE; // checked by deviceNeeds
     features.features.samplerAnisotropy = supported.samplerAnisotropy;
     features.features.depthClamp = supported.depthClamp;
     ctx.depthClampSupported = supported.depthClamp;
@@ -259,6 +302,8 @@ void createContext(Context& ctx, const ContextOptions& options) {
     ctx.cmdPushDescriptorSet = reinterpret_cast<PFN_vkCmdPushDescriptorSetKHR>(
         vkGetDeviceProcAddr(ctx.device, "vkCmdPushDescriptorSetKHR"));
 
+    if (checks.gpuAssisted) ctx.descriptorArena = std::make_unique<DescriptorArena>();
+
     VkCommandPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     poolInfo.flags = VK_COMMAND_POOL_CREATE_TRANSIENT_BIT | VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
     poolInfo.queueFamilyIndex = ctx.queueFamily;
@@ -279,6 +324,8 @@ void destroyContext(Context& ctx) {
     if (ctx.device) {
         vkDeviceWaitIdle(ctx.device);
         vkDestroyCommandPool(ctx.device, ctx.transientPool, nullptr);
+        if (ctx.descriptorArena) ctx.descriptorArena->destroy(ctx.device);
+        ctx.descriptorArena.reset();
         vkDestroyDevice(ctx.device, nullptr);
     }
     if (ctx.messenger) {
@@ -294,7 +341,7 @@ void destroyContext(Context& ctx) {
 }
 
 std::vector<PhysicalDeviceInfo> listPhysicalDevices() {
-    VkInstance instance = createInstance({}, false);
+    VkInstance instance = createInstance({}, false, {});
     std::vector<PhysicalDeviceInfo> infos;
     std::vector<VkPhysicalDevice> devices = enumerate(instance);
     for (uint32_t i = 0; i < devices.size(); ++i)

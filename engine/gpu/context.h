@@ -2,6 +2,8 @@
 // The Vulkan instance, the chosen physical device, the logical device and its one queue, and the validation
 // messenger. One owner (whoever calls createContext), destroyed last, after every object made from it.
 
+#include "gpu/descriptor_arena.h"
+
 #include <vulkan/vulkan.h>
 
 #include <atomic>
@@ -10,6 +12,16 @@
 #include <vector>
 
 namespace fl::gpu {
+
+// The validation layer's optional checks, chosen by FLARELAB_VALIDATE_CHECKS (a comma-separated list of
+// "sync" and "gpuav") wherever validation is on: the contract of the GPUs lavapipe cannot stand for.
+struct ValidationChecks {
+    bool synchronization = false; // VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT
+    bool gpuAssisted = false;     // VK_VALIDATION_FEATURE_ENABLE_GPU_ASSISTED_EXT (bounds of every buffer access)
+};
+
+// Throws a user error naming the variable for an unknown check.
+ValidationChecks validationChecksFromEnvironment();
 
 struct ContextOptions {
     bool validate = false;          // Khronos validation layer + debug messenger
@@ -48,6 +60,7 @@ struct Context {
     VkQueue queue = VK_NULL_HANDLE;
     VkCommandPool transientPool = VK_NULL_HANDLE; // for one-shot uploads and readbacks
     bool validationEnabled = false;
+    ValidationChecks validationChecks; // the optional checks on, where validation is
     std::string driverName;
     std::unique_ptr<ValidationCounter> validation = std::make_unique<ValidationCounter>();
     float timestampPeriodNs = 1.0f;
@@ -55,6 +68,8 @@ struct Context {
     bool depthClampSupported = false;
     PFN_vkCmdPushDescriptorSetKHR cmdPushDescriptorSet = nullptr; // device-level: one per device
     uint32_t maxPushDescriptors = 0; // VkPhysicalDevicePushDescriptorPropertiesKHR: every pipeline's set 0 is pushed
+    // Under GPU-assisted validation set 0 is bound from here instead of pushed (gpu/descriptor_arena.h).
+    std::unique_ptr<DescriptorArena> descriptorArena;
 };
 
 // True when --validate was not given but FLARELAB_VALIDATE=1 is set.

@@ -72,7 +72,8 @@ void createLayout(const Context& ctx, const std::vector<VkDescriptorSetLayoutBin
                   uint32_t pushBytes, VkShaderStageFlags pushStages, Pipeline& out,
                   const std::vector<VkDescriptorSetLayout>& extraSets = {}) {
     VkDescriptorSetLayoutCreateInfo setInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    setInfo.flags = VK_DESCRIPTOR_SET_LAYOUT_CREATE_PUSH_DESCRIPTOR_BIT_KHR;
+    // Pushed, except under GPU-assisted validation (gpu/descriptor_arena.h).
+    setInfo.flags = ctx.descriptorArena ? 0 : VK_DESCRIPTOR_SET_LAYOUT_CREATE_PUSH_DESCRIPTOR_BIT_KHR;
     setInfo.bindingCount = uint32_t(bindings.size());
     setInfo.pBindings = bindings.data();
     VK_CHECK(vkCreateDescriptorSetLayout(ctx.device, &setInfo, nullptr, &out.setLayout));
@@ -263,6 +264,11 @@ void destroyPipeline(const Context& ctx, Pipeline& p) {
 
 void pushDescriptors(const Context& ctx, VkCommandBuffer cmd, const Pipeline& pipeline,
                      const std::vector<VkWriteDescriptorSet>& writes) {
+    if (ctx.descriptorArena) {
+        const VkDescriptorSet set = ctx.descriptorArena->write(ctx.device, pipeline.setLayout, writes);
+        vkCmdBindDescriptorSets(cmd, pipeline.bindPoint, pipeline.layout, 0, 1, &set, 0, nullptr);
+        return;
+    }
     ctx.cmdPushDescriptorSet(cmd, pipeline.bindPoint, pipeline.layout, 0, uint32_t(writes.size()), writes.data());
 }
 

@@ -59,7 +59,8 @@ bool createComputePipeline(const Context& ctx, const std::string& shader,
                            Pipeline& out, std::string& error, const std::vector<uint32_t>& specialization = {});
 void destroyPipeline(const Context& ctx, Pipeline& pipeline);
 
-// vkCmdPushDescriptorSetKHR on set 0 of `pipeline`.
+// vkCmdPushDescriptorSetKHR on set 0 of `pipeline` (bound from the context's DescriptorArena under GPU-assisted
+// validation).
 void pushDescriptors(const Context& ctx, VkCommandBuffer cmd, const Pipeline& pipeline,
                      const std::vector<VkWriteDescriptorSet>& writes);
 

@@ -16,7 +16,11 @@ add_executable(flarelab_gpu_tests
     sun_visibility_test.cpp
     device_limits_cli_test.cpp
     descriptor_limits_test.cpp
-    shader_reflection_test.cpp)
+    shader_reflection_test.cpp
+    subgroup_size_test.cpp
+    barriers_test.cpp
+    gpu_assisted_test.cpp
+    device_support_test.cpp)
 target_link_libraries(flarelab_gpu_tests PRIVATE flarelab_engine flarelab_test_support GTest::gtest_main)
 add_dependencies(flarelab_gpu_tests flarelab flarelab_shaders)
 gtest_discover_tests(flarelab_gpu_tests PROPERTIES LABELS gpu ENVIRONMENT "FLARELAB_VALIDATE=1"
