@@ -90,7 +90,9 @@ void main() {
             uint baseGrid = plans[g].grid.x, n = baseGrid;
             float baseLoss = plans[g].dispersion.z;
             if (keep) n = raisedAtCuts(baseLoss, baseGrid, drawnEnergy > 0.0 ? plans[g].stats.x / drawnEnergy : 0.0);
-            while (keep && vertexCount + n * n * paths > capacity) {
+            // vertexCount <= capacity throughout, so the room left cannot wrap; n <= 256 (FlareRenderer::init)
+            // keeps n * n * paths within 32 bits.
+            while (keep && n * n * paths > capacity - vertexCount) {
                 n = n > baseGrid ? baseGrid : lowerGrid(n); // a raised grid goes back first
                 plans[g].misc.z = 1u;
                 if (n == 0u) keep = false;

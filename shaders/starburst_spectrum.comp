@@ -21,6 +21,9 @@ float power(ivec2 b) {
 }
 float powerAt(vec2 b) {
     vec2 f = floor(b);
+    // Past the spectrum's half (all four taps zero) or not a number: 0, before the float -> int conversion,
+    // which is undefined out of int's range and would let a wrapped index past power()'s bound.
+    if (!all(lessThan(abs(f), vec2(float(n / 2 + 1))))) return 0.0;
     vec2 t = b - f;
     ivec2 i = ivec2(f);
     return mix(mix(power(i), power(i + ivec2(1, 0)), t.x), mix(power(i + ivec2(0, 1)), power(i + ivec2(1, 1)), t.x), t.y);

@@ -107,6 +107,7 @@ void FlareRenderer::init(const gpu::Context& ctx, const optics::Lens& lens, cons
         throwUserError("the estimating grid must be 4..the coarse grid (" + std::to_string(config.coarseGrid) + ")");
     if (config.minAdaptiveGrid < 2 || config.minAdaptiveGrid > config.maxAdaptiveGrid)
         throwUserError("the smallest adaptive grid must be 2..the largest");
+    if (config.maxAdaptiveGrid > 256) throwUserError("the largest adaptive grid must be at most 256"); // flare_alloc.comp
     if (!(config.cutLossBudget < 1.0) || !(config.cutFrameBudget >= 0.0 && config.cutFrameBudget < 1.0))
         throwUserError("the loss budgets at the cuts must be below 1 (the frame's at least 0)");
     if (!(config.sharedPathArea >= 0.0 && config.sharedPathArea < 1e6)) throwUserError("the one-path area share must be >= 0");

@@ -63,5 +63,22 @@ TEST_F(FlareDeviceLimits, ALensOfMoreSurfacesThanTheTracerHoldsIsRefused) {
     EXPECT_FALSE(renderer.initialised());
 }
 
+// flare_alloc.comp's room check multiplies grid x grid x wavelengths in 32 bits: a largest adaptive grid past 256
+// is refused before anything is made.
+TEST_F(FlareDeviceLimits, AnAdaptiveGridPast256IsRefused) {
+    const optics::Lens lens = repoLens("lenses/dgauss-50mm.lens");
+    flare::FlareConfig config = sensorConfig(0, 3);
+    config.maxAdaptiveGrid = 16384;
+    flare::FlareRenderer renderer;
+    try {
+        renderer.init(ctx, lens, config);
+        renderer.destroy();
+        FAIL() << "accepted";
+    } catch (const UserError& e) {
+        EXPECT_NE(std::string(e.what()).find("at most 256"), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(renderer.initialised());
+}
+
 } // namespace
 } // namespace fl::test

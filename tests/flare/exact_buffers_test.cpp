@@ -95,7 +95,12 @@ TEST_F(FlareExactBuffers, FixedOddGridsTriangleRasterEveryGhost) {
 }
 
 TEST_F(FlareExactBuffers, AdaptiveGridsWithTheSunsDisc) {
-    flare::FlareConfig c = sensorConfig(0, 3);
+    // Eight ghosts of every kind (bright, three stop crossings, wide and faint, one-path): the disc's splat
+    // over all 351 takes minutes under GPU-AV.
+    const optics::Lens lens = repoLens("lenses/nikon-28-75mm.lens");
+    std::vector<optics::Ghost> ghosts;
+    for (const char* g : {"6,5", "19,14", "3,1", "28,26", "4,2", "12,10", "16,13", "9,3"}) ghosts.push_back(ghost(lens, g));
+    flare::FlareConfig c = sensorConfig(0, 3, ghosts);
     c.maxAdaptiveGrid = 16;
     expectInRangeWithExactBuffers(ctx, c, 0.53);
 }

@@ -101,9 +101,11 @@ TEST(GpuAssisted, NightStreetScreenFlaresAreClean) {
 }
 
 TEST(GpuAssisted, FlareDebugViewsAreClean) {
+    // The draft preset: the views' own shaders are what is checked here, the default's passes above.
     for (const char* view : {"reldist", "grid"})
         expectCleanUnderGpuAssisted({"render", repoPath("scenes/outdoor.gltf"), "--lens",
-                                     repoPath("lenses/nikon-28-75mm.lens"), "--sun-deg", "4,2", "--view", view});
+                                     repoPath("lenses/nikon-28-75mm.lens"), "--sun-deg", "4,2", "--view", view,
+                                     "--flare-quality", "draft"});
 }
 
 TEST(GpuAssisted, CaptureWithAMovingSunIsClean) {
