@@ -14,6 +14,19 @@ namespace {
 
 class FlareDeviceLimits : public GpuTest {};
 
+// The renderer's refusal of `config` (its UserError's message), "" where it was accepted; nothing is left made.
+std::string refusal(const gpu::Context& ctx, const optics::Lens& lens, const flare::FlareConfig& config) {
+    flare::FlareRenderer renderer;
+    try {
+        renderer.init(ctx, lens, config);
+        renderer.destroy();
+        return "";
+    } catch (const UserError& e) {
+        EXPECT_FALSE(renderer.initialised());
+        return e.what();
+    }
+}
+
 TEST_F(FlareDeviceLimits, CoarseGridsPastTheStorageRangeAreRefusedBeforeAllocating) {
     const optics::Lens lens = repoLens("lenses/nikon-28-75mm.lens");
     flare::FlareConfig config = sensorConfig(8, 16);
@@ -24,22 +37,15 @@ TEST_F(FlareDeviceLimits, CoarseGridsPastTheStorageRangeAreRefusedBeforeAllocati
     const uint64_t turned = ghosts * 16 * 16 * 48; // the sun disc's turned light, every other vertex each way
     const uint64_t fits = (range - turned) / perWavelength;
     ASSERT_GT(perWavelength * 16 + turned, range) << "this device binds it all: nothing to refuse";
-    flare::FlareRenderer renderer;
-    try {
-        renderer.init(ctx, lens, config);
-        renderer.destroy();
-        FAIL() << "accepted";
-    } catch (const UserError& e) {
-        const std::string what = e.what();
-        EXPECT_NE(what.find("maxStorageBufferRange"), std::string::npos) << what;
-        EXPECT_NE(what.find(std::to_string(ghosts) + " ghosts x 16 wavelengths on a 32 x 32 grid"), std::string::npos)
-            << what;
-        EXPECT_NE(what.find("at most " + std::to_string(fits) + " wavelengths"), std::string::npos)
-            << what;
-    }
-    EXPECT_FALSE(renderer.initialised());
+    const std::string what = refusal(ctx, lens, config);
+    ASSERT_NE(what, "") << "accepted";
+    EXPECT_NE(what.find("maxStorageBufferRange"), std::string::npos) << what;
+    EXPECT_NE(what.find(std::to_string(ghosts) + " ghosts x 16 wavelengths on a 32 x 32 grid"), std::string::npos)
+        << what;
+    EXPECT_NE(what.find("at most " + std::to_string(fits) + " wavelengths"), std::string::npos) << what;
     // The count it names fits.
     config.wavelengths = int(std::max<uint64_t>(1, fits));
+    flare::FlareRenderer renderer;
     renderer.init(ctx, lens, config);
     EXPECT_TRUE(renderer.initialised());
     renderer.destroy();
@@ -50,17 +56,10 @@ TEST_F(FlareDeviceLimits, CoarseGridsPastTheStorageRangeAreRefusedBeforeAllocati
 TEST_F(FlareDeviceLimits, ALensOfMoreSurfacesThanTheTracerHoldsIsRefused) {
     optics::Lens lens = repoLens("lenses/dgauss-50mm.lens");
     while (lens.surfaces.size() <= limits::kMaxLensSurfaces) lens.surfaces.insert(lens.surfaces.begin(), lens.surfaces[0]);
-    flare::FlareRenderer renderer;
-    try {
-        renderer.init(ctx, lens, sensorConfig(8, 3));
-        renderer.destroy();
-        FAIL() << "accepted";
-    } catch (const UserError& e) {
-        const std::string what = e.what();
-        EXPECT_NE(what.find(std::to_string(lens.surfaces.size())), std::string::npos) << what;
-        EXPECT_NE(what.find("maximum " + std::to_string(limits::kMaxLensSurfaces)), std::string::npos) << what;
-    }
-    EXPECT_FALSE(renderer.initialised());
+    const std::string what = refusal(ctx, lens, sensorConfig(8, 3));
+    ASSERT_NE(what, "") << "accepted";
+    EXPECT_NE(what.find(std::to_string(lens.surfaces.size())), std::string::npos) << what;
+    EXPECT_NE(what.find("maximum " + std::to_string(limits::kMaxLensSurfaces)), std::string::npos) << what;
 }
 
 // flare_alloc.comp's room check multiplies grid x grid x wavelengths in 32 bits: a largest adaptive grid past 256
@@ -69,15 +68,8 @@ TEST_F(FlareDeviceLimits, AnAdaptiveGridPast256IsRefused) {
     const optics::Lens lens = repoLens("lenses/dgauss-50mm.lens");
     flare::FlareConfig config = sensorConfig(0, 3);
     config.maxAdaptiveGrid = 16384;
-    flare::FlareRenderer renderer;
-    try {
-        renderer.init(ctx, lens, config);
-        renderer.destroy();
-        FAIL() << "accepted";
-    } catch (const UserError& e) {
-        EXPECT_NE(std::string(e.what()).find("at most 256"), std::string::npos) << e.what();
-    }
-    EXPECT_FALSE(renderer.initialised());
+    const std::string what = refusal(ctx, lens, config);
+    EXPECT_NE(what.find("at most 256"), std::string::npos) << (what.empty() ? "accepted" : what);
 }
 
 } // namespace
