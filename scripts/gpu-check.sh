@@ -45,7 +45,7 @@ if [ "${SKIP_TESTS:-0}" != 1 ]; then
         --timeout ${TEST_TIMEOUT:-420} --output-on-failure"
 fi
 step bench-flare "$FL" bench flare "${DEV[@]}" --lens lenses/nikon-28-75mm.lens --sun-deg 10 --size 1280x720 \
-    --out "$OUT/bench-flare" --methods preset-draft,preset-default,preset-quality --ref-rays 20000000 \
+    --out "$OUT/bench-flare" --methods preset-draft,preset-default,preset-quality --ref-rays 10000000 \
     --frames 12 --warmup 2 --compare-width 64 --no-plot
 for size in 1280x720 3840x2160; do
     step "bench-frame-$size" "$FL" bench frame "${DEV[@]}" scenes/outdoor.gltf --lens lenses/nikon-28-75mm.lens \
