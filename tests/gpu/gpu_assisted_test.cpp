@@ -71,6 +71,15 @@ uint32_t messagesReading(uint32_t count, uint32_t index) {
     return ctx.validation->total();
 }
 
+TEST(ValidationChecks, AnUnknownCheckIsRefusedWithTheVariableNamed) {
+    CliResult r = runFlarelab({"render", repoPath("scenes/validation.gltf"), "--width", "32", "--height", "32", "--out",
+                               makeTempDir("checks") + "/x.png"},
+                              {"FLARELAB_VALIDATE=1", "FLARELAB_VALIDATE_CHECKS=sync,bogus"});
+    EXPECT_EQ(r.exitCode, 1) << r.output;
+    EXPECT_NE(r.output.find("FLARELAB_VALIDATE_CHECKS='sync,bogus': unknown check 'bogus'"), std::string::npos)
+        << r.output;
+}
+
 TEST(GpuAssisted, SeesAReadOnePastTheEndOfABuffer) {
     EXPECT_EQ(messagesReading(64, 63), 0u) << "the last element is in bounds";
     EXPECT_GE(messagesReading(64, 64), 1u) << "one past the end must be reported";
