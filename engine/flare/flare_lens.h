@@ -24,7 +24,7 @@ bool lensHasCoatings(const optics::Lens& lens);
 // integrates it far better (on the Nikon 28-75mm at 10 degrees the default's L1 3.60% -> 2.87%). A multilayer
 // stack reflects least in the middle of the spectrum, where the parabola through three samples then puts a
 // channel below zero (the fisheye's ghost 6,5 at 40 degrees: green -111%); past 7 samples the intervals are
-// within 1% and the quadratic weights grow uneven at the spectrum's ends (docs/PERFORMANCE.md, 2026-12-24).
+// within 1% and the quadratic weights grow uneven at the spectrum's ends (docs/PERFORMANCE.md).
 optics::SpectralWeighting chooseSpectralWeighting(const optics::Lens& lens, int wavelengths);
 // The GPU ghosts' wavelengths and their RGB weights (optics::spectralSamples under chooseSpectralWeighting).
 optics::SpectralSamples ghostSpectralSamples(const optics::Lens& lens, int wavelengths);

@@ -3,36 +3,32 @@
 namespace fl::gpu {
 namespace {
 
+// A use's stage, what it writes (made available by a barrier after it) and what it reads (a barrier before it
+// makes the earlier writes visible to both: a shader that writes also reads, atomics and read-modify-write).
 struct UseScope {
     MemoryUse use;
     VkPipelineStageFlags2 stage;
-    VkAccessFlags2 access;
-    bool write;
+    VkAccessFlags2 writes, reads;
 };
 
 constexpr VkAccessFlags2 kShaderReads =
     VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_UNIFORM_READ_BIT | VK_ACCESS_2_SHADER_SAMPLED_READ_BIT;
 
 constexpr UseScope kScopes[] = {
-    {MemoryUse::ComputeRead, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, kShaderReads, false},
-    {MemoryUse::ComputeWrite, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, true},
-    {MemoryUse::IndirectRead, VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT, VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT, false},
-    {MemoryUse::VertexRead, VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT, kShaderReads, false},
-    {MemoryUse::FragmentRead, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, kShaderReads, false},
-    {MemoryUse::FragmentWrite, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, true},
-    {MemoryUse::ColorWrite, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-     VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT, true},
+    {MemoryUse::ComputeRead, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, 0, kShaderReads},
+    {MemoryUse::ComputeWrite, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+     VK_ACCESS_2_SHADER_STORAGE_READ_BIT},
+    {MemoryUse::IndirectRead, VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT, 0, VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT},
+    {MemoryUse::VertexRead, VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT, 0, kShaderReads},
+    {MemoryUse::FragmentRead, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, 0, kShaderReads},
+    {MemoryUse::ColorWrite, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+     VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT},
     {MemoryUse::DepthWrite, VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-     VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT, true},
-    {MemoryUse::TransferRead, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_READ_BIT, false},
-    {MemoryUse::TransferWrite, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, true},
-    {MemoryUse::HostRead, VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT, false},
-    {MemoryUse::HostWrite, VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_WRITE_BIT, true},
+     VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT},
+    {MemoryUse::TransferRead, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, 0, VK_ACCESS_2_TRANSFER_READ_BIT},
+    {MemoryUse::TransferWrite, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, 0},
+    {MemoryUse::HostRead, VK_PIPELINE_STAGE_2_HOST_BIT, 0, VK_ACCESS_2_HOST_READ_BIT},
 };
-
-// An attachment's reads (blending, the depth test) are not made available: only its writes.
-constexpr VkAccessFlags2 kAttachmentReads =
-    VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT;
 
 } // namespace
 
@@ -41,18 +37,13 @@ VkMemoryBarrier2 memoryBarrierInfo(MemoryUses producer, MemoryUses consumer) {
     for (const UseScope& s : kScopes) {
         if (producer.has(s.use)) {
             b.srcStageMask |= s.stage;
-            if (s.write) b.srcAccessMask |= s.access & ~kAttachmentReads;
+            b.srcAccessMask |= s.writes;
         }
         if (consumer.has(s.use)) {
             b.dstStageMask |= s.stage;
-            b.dstAccessMask |= s.access;
+            b.dstAccessMask |= s.writes | s.reads;
         }
     }
-    // A shader that writes also reads what it writes (atomics, read-modify-write): both accesses wait.
-    if (consumer.has(MemoryUse::ComputeWrite)) b.dstAccessMask |= VK_ACCESS_2_SHADER_STORAGE_READ_BIT;
-    if (consumer.has(MemoryUse::FragmentWrite)) b.dstAccessMask |= VK_ACCESS_2_SHADER_STORAGE_READ_BIT;
-    if (b.srcStageMask == 0) b.srcStageMask = VK_PIPELINE_STAGE_2_NONE;
-    if (b.dstStageMask == 0) b.dstStageMask = VK_PIPELINE_STAGE_2_NONE;
     return b;
 }
 

@@ -17,13 +17,11 @@ enum class MemoryUse : uint32_t {
     IndirectRead = 1u << 2,  // vkCmdDispatchIndirect / vkCmdDrawIndirect arguments
     VertexRead = 1u << 3,    // storage and uniform buffers read by a vertex shader
     FragmentRead = 1u << 4,  // storage and uniform buffers, sampled and storage images, in a fragment shader
-    FragmentWrite = 1u << 5, // storage buffers and images written by a fragment shader
-    ColorWrite = 1u << 6,    // colour attachments (blending reads them too)
-    DepthWrite = 1u << 11,   // depth attachments (the depth test reads them too)
+    ColorWrite = 1u << 5,    // colour attachments (blending reads them too)
+    DepthWrite = 1u << 6,    // depth attachments (the depth test reads them too)
     TransferRead = 1u << 7,  // copy sources
     TransferWrite = 1u << 8, // copy destinations, vkCmdFillBuffer, vkCmdUpdateBuffer
     HostRead = 1u << 9,      // mapped memory read by the CPU after a fence
-    HostWrite = 1u << 10,    // mapped memory written by the CPU before the submission
 };
 
 struct MemoryUses {

@@ -121,11 +121,6 @@ PhysicalDeviceInfo describe(VkPhysicalDevice device, uint32_t index) {
     VkPhysicalDeviceProperties2 props{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
     props.pNext = &driver;
     vkGetPhysicalDeviceProperties2(device, &props);
-    VkPhysicalDeviceVulkan13Features f13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
-    VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
-    features.pNext = &f13;
-    if (props.properties.apiVersion >= VK_API_VERSION_1_3)
-        vkGetPhysicalDeviceFeatures2(device, &features);
     PhysicalDeviceInfo info;
     info.index = index;
     info.name = props.properties.deviceName;
@@ -134,8 +129,8 @@ PhysicalDeviceInfo describe(VkPhysicalDevice device, uint32_t index) {
     info.typeName = typeName(props.properties.deviceType);
     info.apiVersion = props.properties.apiVersion;
     info.maxPushDescriptors = push.maxPushDescriptors;
-    info.suitable = props.properties.apiVersion >= VK_API_VERSION_1_3 && f13.dynamicRendering &&
-                    f13.synchronization2;
+    info.missing = props.properties.apiVersion >= VK_API_VERSION_1_3 ? missingNeeds(deviceNeeds(device)) : "Vulkan 1.3";
+    info.suitable = info.missing.empty();
     return info;
 }
 
@@ -157,8 +152,8 @@ uint32_t chooseDevice(const std::vector<VkPhysicalDevice>& devices, const std::s
                                  : lower(info.name).find(lower(selector)) != std::string::npos;
             if (match) {
                 if (!info.suitable)
-                    throwUserError("--device " + selector + ": " + info.name +
-                                   " lacks Vulkan 1.3 dynamic rendering or synchronization2");
+                    throwUserError("--device " + selector + ": " + info.name + " lacks " + info.missing +
+                                   " (docs/GPU.md lists what each GPU has)");
                 return info.index;
             }
         }
@@ -182,8 +177,11 @@ uint32_t chooseDevice(const std::vector<VkPhysicalDevice>& devices, const std::s
         if (typeRank(p.deviceType) < typeRank(q.deviceType))
             best = int(info.index);
     }
-    if (best < 0)
-        throw std::runtime_error("no Vulkan 1.3 device with dynamic rendering and synchronization2 found");
+    if (best < 0) {
+        std::string lacks;
+        for (const PhysicalDeviceInfo& info : infos) lacks += "\n  " + info.name + " lacks " + info.missing;
+        throw std::runtime_error("no Vulkan device has what Flarelab needs (docs/GPU.md):" + lacks);
+    }
     return uint32_t(best);
 }
 
@@ -242,10 +240,6 @@ void createContext(Context& ctx, const ContextOptions& options) {
     ctx.driverName = chosen.driverName;
     ctx.maxPushDescriptors = chosen.maxPushDescriptors;
 
-    if (const std::string missing = missingNeeds(deviceNeeds(ctx.physicalDevice)); !missing.empty())
-        throw std::runtime_error(std::string("the Vulkan device ") + ctx.properties.deviceName + " lacks " + missing +
-                                 " (docs/GPU.md lists what each GPU has)");
-
     uint32_t familyCount = 0;
     vkGetPhysicalDeviceQueueFamilyProperties(ctx.physicalDevice, &familyCount, nullptr);
     std::vector<VkQueueFamilyProperties> families(familyCount);
@@ -279,7 +273,7 @@ void createContext(Context& ctx, const ContextOptions& options) {
     f13.maintenance4 = VK_TRUE; // required by Vulkan 1.3; SPIR-V 1.6 compute shaders use LocalSizeId
     VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
     features.pNext = &f12;
-    features.features.fillModeNonSolid = VK_TRUE; // checked by deviceNeeds
+    features.features.fillModeNonSolid = VK_TRUE; // chooseDevice took a device with deviceNeeds met
     features.features.samplerAnisotropy = supported.samplerAnisotropy;
     features.features.depthClamp = supported.depthClamp;
     ctx.depthClampSupported = supported.depthClamp;

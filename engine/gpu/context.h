@@ -38,7 +38,8 @@ struct PhysicalDeviceInfo {
     std::string typeName;
     uint32_t apiVersion = 0;
     uint32_t maxPushDescriptors = 0; // VkPhysicalDevicePushDescriptorPropertiesKHR
-    bool suitable = false; // Vulkan 1.3 with the features we need
+    bool suitable = false; // Vulkan 1.3 with everything deviceNeeds lists (gpu/device_support.h)
+    std::string missing;   // else what it lacks, by name
 };
 
 // Counts validation messages of warning or error severity (and prints them). Shared by the messenger.

@@ -68,6 +68,9 @@ VkShaderModule loadShaderModule(const Context& ctx, const std::string& name, std
 
 namespace {
 
+// maxPushDescriptors where set 0 is pushed; 0 (not checked) where it is bound from the arena.
+uint32_t pushedLimit(const Context& ctx) { return ctx.descriptorArena ? 0 : ctx.maxPushDescriptors; }
+
 void createLayout(const Context& ctx, const std::vector<VkDescriptorSetLayoutBinding>& bindings,
                   uint32_t pushBytes, VkShaderStageFlags pushStages, Pipeline& out,
                   const std::vector<VkDescriptorSetLayout>& extraSets = {}) {
@@ -92,7 +95,7 @@ void createLayout(const Context& ctx, const std::vector<VkDescriptorSetLayoutBin
 
 bool createGraphicsPipeline(const Context& ctx, const GraphicsPipelineDesc& desc, Pipeline& out,
                             std::string& error) {
-    const std::string problem = descriptorLimitProblem(ctx.properties.limits, ctx.maxPushDescriptors, desc.bindings);
+    const std::string problem = descriptorLimitProblem(ctx.properties.limits, pushedLimit(ctx), desc.bindings);
     if (!problem.empty()) {
         error = desc.vertexShader + "+" + desc.fragmentShader + ": its descriptor set " + problem;
         return false;
@@ -218,7 +221,7 @@ bool createGraphicsPipeline(const Context& ctx, const GraphicsPipelineDesc& desc
 bool createComputePipeline(const Context& ctx, const std::string& shader,
                            const std::vector<VkDescriptorSetLayoutBinding>& bindings, uint32_t pushConstantBytes,
                            Pipeline& out, std::string& error, const std::vector<uint32_t>& specialization) {
-    const std::string problem = descriptorLimitProblem(ctx.properties.limits, ctx.maxPushDescriptors, bindings);
+    const std::string problem = descriptorLimitProblem(ctx.properties.limits, pushedLimit(ctx), bindings);
     if (!problem.empty()) {
         error = shader + ": its descriptor set " + problem;
         return false;

@@ -6,12 +6,10 @@
 #include "flare/sensor_image.h"
 #include "flare_test_util.h"
 #include "gpu/context.h"
-#include "support/run_cli.h"
+#include "support/validation_env.h"
 
 #include <gtest/gtest.h>
 
-#include <cstdlib>
-#include <filesystem>
 
 namespace fl::test {
 namespace {
@@ -21,11 +19,6 @@ namespace {
 class FlareExactBuffers : public ::testing::Test {
 protected:
     void SetUp() override {
-        saveEnv("FLARELAB_VALIDATE_CHECKS", checks_);
-        saveEnv("FLARELAB_SHADER_DIR", shaders_);
-        setenv("FLARELAB_VALIDATE_CHECKS", "gpuav", 1);
-        const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe");
-        setenv("FLARELAB_SHADER_DIR", (exe.parent_path().parent_path() / "shaders-debug").c_str(), 1);
         gpu::ContextOptions options;
         options.validate = true;
         gpu::createContext(ctx, options);
@@ -33,22 +26,11 @@ protected:
     }
     void TearDown() override {
         gpu::destroyContext(ctx);
-        restoreEnv("FLARELAB_VALIDATE_CHECKS", checks_);
-        restoreEnv("FLARELAB_SHADER_DIR", shaders_);
         EXPECT_EQ(ctx.validation->total(), 0u) << "validation messages during the test (printed above)";
     }
-    struct Saved {
-        bool had = false;
-        std::string value;
-    };
-    static void saveEnv(const char* name, Saved& s) {
-        if (const char* v = std::getenv(name)) s.had = true, s.value = v;
-    }
-    static void restoreEnv(const char* name, const Saved& s) {
-        s.had ? (void)setenv(name, s.value.c_str(), 1) : (void)unsetenv(name);
-    }
+    EnvScope checks_{"FLARELAB_VALIDATE_CHECKS", "gpuav"};
+    EnvScope shaders_{"FLARELAB_SHADER_DIR", debugShaderDir()};
     gpu::Context ctx;
-    Saved checks_, shaders_;
 };
 
 struct Frame {

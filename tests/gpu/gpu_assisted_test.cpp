@@ -5,6 +5,7 @@
 #include "gpu/pipelines.h"
 #include "gpu/resources.h"
 #include "support/run_cli.h"
+#include "support/validation_env.h"
 
 #include <gtest/gtest.h>
 
@@ -16,28 +17,10 @@
 namespace fl::test {
 namespace {
 
-// The debug-info shaders beside the release ones (shaders/CMakeLists.txt), so that a message names file:line.
-std::string debugShaderDir() {
-    return (std::filesystem::path(FLARELAB_EXE).parent_path().parent_path() / "shaders-debug").string();
-}
-
-// Sets FLARELAB_VALIDATE_CHECKS for one scope (the test process may run under another mode).
-struct ChecksScope {
-    std::string before;
-    bool had = false;
-    explicit ChecksScope(const char* value) {
-        if (const char* v = std::getenv("FLARELAB_VALIDATE_CHECKS")) had = true, before = v;
-        setenv("FLARELAB_VALIDATE_CHECKS", value, 1);
-    }
-    ~ChecksScope() {
-        had ? (void)setenv("FLARELAB_VALIDATE_CHECKS", before.c_str(), 1) : (void)unsetenv("FLARELAB_VALIDATE_CHECKS");
-    }
-};
-
 // One dispatch of test_out_of_bounds.comp reading data[index] from a buffer of `count` uints; returns the
 // validation messages it raised.
 uint32_t messagesReading(uint32_t count, uint32_t index) {
-    ChecksScope scope("gpuav");
+    EnvScope scope("FLARELAB_VALIDATE_CHECKS", "gpuav");
     gpu::Context ctx;
     gpu::ContextOptions options;
     options.validate = true;
